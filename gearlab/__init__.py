@@ -1,0 +1,20 @@
+"""gearlab: vibration of spur gear pairs, for teaching and analysis.
+
+Three lines for a demo::
+
+    import gearlab
+    r = gearlab.simulate(gearlab.presets.seed_pair(), gearlab.presets.seed_operating())
+    print(r.acceleration["pinion_y"].std())
+"""
+
+__version__ = "0.1.0"
+
+from . import presets
+from .model import MeshTable, mesh_table, modes
+from .params import Gear, GearPair, Operating, PinionGear, Scenario
+from .simulate import Response, simulate, warmup
+from .stiffness import iso6336_stiffness, mesh_stiffness, tooth_pair_stiffness
+
+__all__ = ["Gear", "GearPair", "Operating", "PinionGear", "Scenario", "Response", "MeshTable",
+           "simulate", "warmup", "mesh_stiffness", "tooth_pair_stiffness", "iso6336_stiffness",
+           "mesh_table", "modes", "presets"]

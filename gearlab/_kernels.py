@@ -1,0 +1,205 @@
+"""Every numba-compiled function of gearlab: the equations of motion and fixed-step RK4.
+
+Float64 arrays and scalars only; nothing here knows about dataclasses. ``model.py``
+packs the parameters into the vector ``P`` (indices below) and the mesh into a
+periodic piecewise-Chebyshev table. All functions are ``cache=True`` so a process
+pays the compile once per installation.
+
+State y (12): x_p, y_p, θ_p, x_g, y_g, θ_g, then their velocities. x is off the
+line of action (LOA), y along it; θ_g is positive in the gear's direction of rotation.
+"""
+
+import math
+
+import numpy as np
+from numba import njit
+
+# indices into the parameter vector P
+# (the masses and inertias enter as reciprocals; W_P, W_G project out the rigid rotation)
+INV_M_P, INV_M_G, INV_I_P, INV_I_G, RB_P, RB_G = 0, 1, 2, 3, 4, 5
+KX_P, KY_P, KX_G, KY_G, CX_P, CY_P, CX_G, CY_G = 6, 7, 8, 9, 10, 11, 12, 13
+C_MESH, T_P, T_G, RHO_P0, RHO_G0, T_MESH = 14, 15, 16, 17, 18, 19
+S_START, P_BASE, E_MEAN, E_AMP, OMEGA_M, E_PHASE, MU0, SEPARATION = 20, 21, 22, 23, 24, 25, 26, 27
+W_P, W_G = 28, 29
+N_PARAMS = 30
+
+# columns of the tabulated random excitation, sampled every half step
+EXT_E, EXT_MU, EXT_S = 0, 1, 2
+
+
+@njit(cache=True)
+def _clenshaw(c, piece, j, x):
+    """Chebyshev series sum_k c[piece, j, k] T_k(x)."""
+    b1 = 0.0
+    b2 = 0.0
+    for k in range(c.shape[2] - 1, 0, -1):
+        b1, b2 = 2.0 * x * b1 - b2 + c[piece, j, k], b1
+    return x * b1 - b2 + c[piece, j, 0]
+
+
+@njit(cache=True)
+def rhs(t, y, dy, P, bp, coef, sign, piece, kper, ext, t0, half):
+    """Right-hand side of the equations of motion; writes dy and returns (N, δ, e).
+
+    ``piece`` is the mesh-table piece the current (sub)step lies in and ``kper`` the
+    mesh period it belongs to: contact and friction direction are constant within a
+    piece, which is what lets RK4 keep its order across contact changes.
+    """
+    rbp = P[RB_P]
+    rbg = P[RB_G]
+    tm = P[T_MESH]
+    # random excitation (linear interpolation between half-step samples)
+    e_noise = 0.0
+    mu_noise = 0.0
+    s_noise = 0.0
+    if ext.shape[0] > 1:
+        f = (t - t0) / half
+        i = int(math.floor(f))
+        if i < 0:
+            i = 0
+        elif i > ext.shape[0] - 2:
+            i = ext.shape[0] - 2
+        w = f - i
+        e_noise = (1.0 - w) * ext[i, EXT_E] + w * ext[i + 1, EXT_E]
+        mu_noise = (1.0 - w) * ext[i, EXT_MU] + w * ext[i + 1, EXT_MU]
+        s_noise = (1.0 - w) * ext[i, EXT_S] + w * ext[i + 1, EXT_S]
+    e = P[E_MEAN] + P[E_AMP] * math.sin(P[OMEGA_M] * t + P[E_PHASE]) + e_noise
+    mu = P[MU0] + mu_noise
+    if mu < 0.0:
+        mu = 0.0
+
+    q = y[1] - y[4] + rbp * y[2] - rbg * y[5]          # relative LOA displacement (DTE)
+    qd = y[7] - y[10] + rbp * y[8] - rbg * y[11]
+    delta = q + e
+
+    # mesh: stiffness of each pair slot on this piece, at this instant
+    phase = t / tm - kper
+    a = bp[piece]
+    b = bp[piece + 1]
+    xc = (2.0 * phase - a - b) / (b - a)
+    ktot = 0.0
+    fsum = 0.0
+    tp = 0.0
+    tg = 0.0
+    for j in range(coef.shape[1]):
+        sg = sign[piece, j]
+        if sg == 0.0:
+            continue
+        kj = _clenshaw(coef, piece, j, xc)
+        s = P[S_START] + (phase + j) * P[P_BASE] + s_noise
+        ktot += kj
+        fsum += sg * kj
+        tp += sg * kj * (P[RHO_P0] + s)
+        tg += sg * kj * (P[RHO_G0] - s)
+    n = ktot * delta + P[C_MESH] * qd
+    if P[SEPARATION] != 0.0 and (delta <= 0.0 or n < 0.0):
+        n = 0.0
+    share = mu * n / ktot if ktot > 0.0 else 0.0        # μ N_j / k_j, the same for every pair
+    ffx = share * fsum                                   # friction on the pinion, +x
+    for k in range(6):
+        dy[k] = y[k + 6]
+    dy[6] = (-P[KX_P] * y[0] - P[CX_P] * y[6] + ffx) * P[INV_M_P]
+    dy[7] = (-P[KY_P] * y[1] - P[CY_P] * y[7] - n) * P[INV_M_P]
+    dy[9] = (-P[KX_G] * y[3] - P[CX_G] * y[9] - ffx) * P[INV_M_G]
+    dy[10] = (-P[KY_G] * y[4] - P[CY_G] * y[10] + n) * P[INV_M_G]
+    ap = (P[T_P] - rbp * n - share * tp) * P[INV_I_P]
+    ag = (-P[T_G] + rbg * n + share * tg) * P[INV_I_G]
+    # remove the rigid-body rotation (mass-orthogonal projection): the drive holds
+    # the mean speed, so only the relative rotation vibrates
+    arb = P[W_P] * ap + P[W_G] * ag
+    dy[8] = ap - arb
+    dy[11] = ag - arb * rbp / rbg
+    return n, delta, e
+
+
+@njit(cache=True)
+def _rk4(t, h, y, P, bp, coef, sign, piece, kper, ext, t0, half, k1, k2, k3, k4, tmp):
+    """One classical RK4 step of length h from (t, y), in place; k1 must hold f(t, y)."""
+    for i in range(12):
+        tmp[i] = y[i] + 0.5 * h * k1[i]
+    rhs(t + 0.5 * h, tmp, k2, P, bp, coef, sign, piece, kper, ext, t0, half)
+    for i in range(12):
+        tmp[i] = y[i] + 0.5 * h * k2[i]
+    rhs(t + 0.5 * h, tmp, k3, P, bp, coef, sign, piece, kper, ext, t0, half)
+    for i in range(12):
+        tmp[i] = y[i] + h * k3[i]
+    rhs(t + h, tmp, k4, P, bp, coef, sign, piece, kper, ext, t0, half)
+    for i in range(12):
+        y[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
+
+
+@njit(cache=True)
+def _locate(mid_phase, bp):
+    """Mesh period index and table piece that contain ``mid_phase``."""
+    kper = math.floor(mid_phase)
+    f = mid_phase - kper
+    piece = 0
+    while piece < bp.shape[0] - 2 and f >= bp[piece + 1]:
+        piece += 1
+    return kper, piece
+
+
+@njit(cache=True)
+def _next_break(ta, tb, tm, bp, nb):
+    """The first mesh-table breakpoint after ta, or tb if none comes before it."""
+    kper = math.floor(ta / tm)
+    nxt = tb
+    for kk in range(2):
+        for m in range(nb):
+            t_b = (kper + kk + bp[m]) * tm
+            if t_b > ta + 1e-12 * tm and t_b < nxt:
+                nxt = t_b
+    if nxt > tb - 1e-12 * tm:
+        nxt = tb
+    return nxt
+
+
+@njit(cache=True)
+def integrate(y0, t0, dt, n_steps, stride, P, bp, coef, sign, ext, out_y, out_acc, out_f):
+    """Fixed-step RK4 from t0, storing every ``stride``-th step.
+
+    A step that contains a mesh-table breakpoint (a pair entering or leaving
+    contact, or a pair crossing the pitch point) is split into sub-steps that end
+    exactly on it, so the integrand is smooth inside every (sub)step.
+
+    Returns the number of stored samples, or −(index + 1) of the first sample whose
+    state was not finite.
+    """
+    tm = P[T_MESH]
+    half = 0.5 * dt
+    y = y0.copy()
+    k1 = np.empty(12)
+    k2 = np.empty(12)
+    k3 = np.empty(12)
+    k4 = np.empty(12)
+    tmp = np.empty(12)
+    nb = bp.shape[0] - 1
+    stored = 0
+    for n in range(n_steps + 1):
+        t = t0 + n * dt
+        tb = t + dt
+        # the first (sub)step ends at the next breakpoint after t, or at t + dt
+        ta = t
+        nxt = _next_break(ta, tb, tm, bp, nb)
+        kp, piece = _locate(0.5 * (ta + nxt) / tm, bp)
+        fn, _, _ = rhs(ta, y, k1, P, bp, coef, sign, piece, kp, ext, t0, half)
+        if n % stride == 0:
+            for i in range(12):
+                out_y[stored, i] = y[i]
+                if not math.isfinite(y[i]):
+                    return -(stored + 1)
+            for i in range(6):
+                out_acc[stored, i] = k1[6 + i]
+            out_f[stored] = fn
+            stored += 1
+        if n == n_steps:
+            break
+        while True:
+            _rk4(ta, nxt - ta, y, P, bp, coef, sign, piece, kp, ext, t0, half, k1, k2, k3, k4, tmp)
+            if nxt >= tb:
+                break
+            ta = nxt
+            nxt = _next_break(ta, tb, tm, bp, nb)
+            kp, piece = _locate(0.5 * (ta + nxt) / tm, bp)
+            rhs(ta, y, k1, P, bp, coef, sign, piece, kp, ext, t0, half)
+    return stored

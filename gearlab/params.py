@@ -1,0 +1,296 @@
+"""Parameter objects: frozen dataclasses in SI units, validated on construction.
+
+Every numeric field declares its unit and valid range once, in its ``metadata``;
+:func:`_validate` checks them all, so an error always names the class, the field,
+the value it got and the range it accepts::
+
+    ValueError: Gear.mass = -1.0 kg is out of range: must be in (0, 1e+05] kg
+
+Angles are in radians, lengths in metres, stiffnesses in N/m, damping in N·s/m,
+speeds in rev/min (the one customary unit, named in the field ``speed_rpm``).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import MISSING, dataclass, field, fields
+from functools import cached_property
+from typing import NamedTuple
+
+import numpy as np
+
+from . import geometry
+
+__all__ = ["Gear", "GearPair", "Operating", "PinionGear", "Scenario"]
+
+
+class PinionGear(NamedTuple):
+    """A value for each member of the pair (pinion first)."""
+
+    pinion: float
+    gear: float
+
+
+def spec(lo: float, hi: float, unit: str = "", *, default=MISSING, lo_open: bool = False,
+         hi_open: bool = False, integer: bool = False):
+    """A dataclass field with its valid range and unit recorded in metadata."""
+    return field(default=default, metadata={"range": (lo, hi, lo_open, hi_open),
+                                            "unit": unit, "integer": integer})
+
+
+def _fmt_range(lo, hi, lo_open, hi_open, unit):
+    u = f" {unit}" if unit else ""
+    return f"{'(' if lo_open else '['}{lo:g}, {hi:g}{')' if hi_open else ']'}{u}"
+
+
+def _validate(obj) -> None:
+    """Check every field of ``obj`` that carries a ``range`` in its metadata."""
+    cls = type(obj).__name__
+    for f in fields(obj):
+        if "range" not in f.metadata:
+            continue
+        value = getattr(obj, f.name)
+        lo, hi, lo_open, hi_open = f.metadata["range"]
+        unit = f.metadata["unit"]
+        where = f"{cls}.{f.name}"
+        if f.metadata["integer"]:
+            if isinstance(value, bool) or not isinstance(value, (int, np.integer)):
+                raise TypeError(f"{where} must be an integer, got {value!r} "
+                                f"({type(value).__name__})")
+        elif isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)):
+            raise TypeError(f"{where} must be a real number in {unit or 'SI units'}, got "
+                            f"{value!r} ({type(value).__name__})")
+        v = float(value)
+        ok = (math.isfinite(v)
+              and (v > lo if lo_open else v >= lo)
+              and (v < hi if hi_open else v <= hi))
+        if not ok:
+            raise ValueError(f"{where} = {value!r}{' ' + unit if unit else ''} is out of range: "
+                             f"must be in {_fmt_range(lo, hi, lo_open, hi_open, unit)}")
+
+
+@dataclass(frozen=True)
+class Gear:
+    """One member of the pair: teeth, inertia properties and its bearing support.
+
+    Parameters
+    ----------
+    teeth : int
+        Number of teeth, 12 to 400 (below about 17 a 20° standard tooth undercuts).
+    mass : float
+        Mass, kg.
+    inertia : float
+        Polar mass moment of inertia about the axis, kg·m².
+    bore_radius : float
+        Radius of the bore (rim inner radius) used by the fillet-foundation term of
+        the mesh stiffness, m. Must lie below the root circle.
+    stiffness_x, stiffness_y : float
+        Bearing/shaft support stiffness off (x) and along (y) the line of action, N/m.
+    damping_x, damping_y : float
+        Support viscous damping off and along the line of action, N·s/m.
+    """
+
+    teeth: int = spec(12, 400, integer=True)
+    mass: float = spec(0, 1e5, "kg", lo_open=True)
+    inertia: float = spec(0, 1e5, "kg·m²", lo_open=True)
+    bore_radius: float = spec(0, 10, "m", lo_open=True)
+    stiffness_x: float = spec(0, 1e13, "N/m", lo_open=True)
+    stiffness_y: float = spec(0, 1e13, "N/m", lo_open=True)
+    damping_x: float = spec(0, 1e9, "N·s/m", default=0.0)
+    damping_y: float = spec(0, 1e9, "N·s/m", default=0.0)
+
+    def __post_init__(self) -> None:
+        _validate(self)
+
+
+@dataclass(frozen=True)
+class GearPair:
+    """A standard external spur gear pair (zero profile shift, standard centre distance).
+
+    The model frame is fixed to the line of action (LOA): ``y`` along it, in the
+    direction the pinion pushes the gear; ``x`` perpendicular to it, off the line of
+    action, in the direction of the sliding friction on the pinion during recess.
+
+    Parameters
+    ----------
+    pinion, gear : Gear
+        The driving and the driven member.
+    module : float
+        Module, m (7 mm is ``0.007``).
+    pressure_angle : float
+        Pressure angle of the basic rack, rad (20° is ``math.radians(20)``).
+    face_width : float
+        Face width, m.
+    addendum, dedendum : float
+        Addendum and dedendum coefficients (multiples of the module) of both members.
+    mesh_damping_ratio : float
+        Viscous damping ratio ζ of the mesh, referred to the mean mesh stiffness and
+        the torsional equivalent mass: c_m = 2 ζ sqrt(k_mean m_e).
+    youngs_modulus : float
+        Young's modulus of both members, Pa.
+    poisson_ratio : float
+        Poisson's ratio of both members.
+    """
+
+    pinion: Gear
+    gear: Gear
+    module: float = spec(1e-4, 0.1, "m")
+    pressure_angle: float = spec(math.radians(10), math.radians(35), "rad")
+    face_width: float = spec(0, 2, "m", lo_open=True)
+    addendum: float = spec(0.5, 1.5, default=1.0)
+    dedendum: float = spec(0.8, 2.0, default=1.25)
+    mesh_damping_ratio: float = spec(0, 1, default=0.05)
+    youngs_modulus: float = spec(1e9, 1e12, "Pa", default=206e9)
+    poisson_ratio: float = spec(0, 0.5, hi_open=True, default=0.3)
+
+    def __post_init__(self) -> None:
+        for name in ("pinion", "gear"):
+            if not isinstance(getattr(self, name), Gear):
+                raise TypeError(f"GearPair.{name} must be a gearlab.Gear, got "
+                                f"{type(getattr(self, name)).__name__}")
+        _validate(self)
+        for name in ("pinion", "gear"):
+            g, rf = getattr(self, name), getattr(self.root_radius, name)
+            if g.bore_radius >= rf:
+                raise ValueError(f"GearPair.{name}.bore_radius = {g.bore_radius:g} m is out of "
+                                 f"range: must be in (0, {rf:g}) m, below the root radius")
+        eps = self.contact_ratio
+        if not eps >= 1.0:
+            raise ValueError(f"GearPair has contact ratio {eps:.3f}: must be at least 1 "
+                             "(raise the addendum or the tooth counts)")
+
+    # -- geometry (all derived from the fields; see gearlab.geometry) -------------
+    @property
+    def pitch_radius(self) -> PinionGear:
+        """Pitch (reference) radii r = m z / 2, m."""
+        return PinionGear(self.module * self.pinion.teeth / 2, self.module * self.gear.teeth / 2)
+
+    @property
+    def base_radius(self) -> PinionGear:
+        """Base-circle radii r_b = r cos α, m. The normal mesh force acts at this arm."""
+        return PinionGear(*(r * math.cos(self.pressure_angle) for r in self.pitch_radius))
+
+    @property
+    def tip_radius(self) -> PinionGear:
+        """Tip (outside) radii r + h_a m, m."""
+        return PinionGear(*(r + self.addendum * self.module for r in self.pitch_radius))
+
+    @property
+    def root_radius(self) -> PinionGear:
+        """Root radii r − h_f m, m."""
+        return PinionGear(*(r - self.dedendum * self.module for r in self.pitch_radius))
+
+    @property
+    def centre_distance(self) -> float:
+        """Standard centre distance, m."""
+        return sum(self.pitch_radius)
+
+    @property
+    def base_pitch(self) -> float:
+        """Base pitch p_b = π m cos α, m: the LOA distance between successive pairs."""
+        return math.pi * self.module * math.cos(self.pressure_angle)
+
+    @property
+    def ratio(self) -> float:
+        """Gear ratio z_gear / z_pinion."""
+        return self.gear.teeth / self.pinion.teeth
+
+    @cached_property
+    def path_of_contact(self) -> tuple[float, float]:
+        """Start and end of contact along the LOA, m, measured from the pitch point.
+
+        Contact starts (negative value) where the gear tip meets the pinion flank and
+        ends (positive) at the pinion tip.
+        """
+        return geometry.path_of_contact(self.base_radius, self.tip_radius, self.pressure_angle)
+
+    @property
+    def contact_ratio(self) -> float:
+        """Transverse contact ratio ε = (length of path of contact) / p_b."""
+        s0, s1 = self.path_of_contact
+        return (s1 - s0) / self.base_pitch
+
+    def curvature_radius(self, s) -> PinionGear:
+        """Radius of curvature of each flank at contact position ``s`` (m from the pitch point).
+
+        ρ_p = r_bp tan α + s and ρ_g = r_bg tan α − s, m. These are the moment arms
+        of the sliding-friction force about each centre.
+        """
+        rb = self.base_radius
+        t = math.tan(self.pressure_angle)
+        s = np.asarray(s, dtype=float)
+        return PinionGear(rb.pinion * t + s, rb.gear * t - s)
+
+    def shaft_frequency(self, operating: Operating) -> PinionGear:
+        """Rotation frequencies of pinion and gear, Hz."""
+        fp = operating.speed_rpm / 60.0
+        return PinionGear(fp, fp / self.ratio)
+
+    def mesh_frequency(self, operating: Operating) -> float:
+        """Mesh frequency f_m = z_p n_p / 60, Hz."""
+        return self.pinion.teeth * operating.speed_rpm / 60.0
+
+    def sliding_velocity(self, s, operating: Operating):
+        """Sliding velocity of the pinion flank relative to the gear flank, m/s.
+
+        v_s = ω_p ρ_p − ω_g ρ_g = (ω_p + ω_g) s: negative in approach (s < 0), zero at
+        the pitch point, positive in recess. Friction on the pinion points along +x
+        when v_s > 0.
+        """
+        fp, fg = self.shaft_frequency(operating)
+        return 2 * math.pi * (fp + fg) * np.asarray(s, dtype=float)
+
+
+@dataclass(frozen=True)
+class Operating:
+    """The operating point.
+
+    Parameters
+    ----------
+    speed_rpm : float
+        Pinion speed, rev/min.
+    torque : float
+        Pinion (input) torque, N·m. The gear carries the balancing load torque
+        ``torque * ratio``.
+    """
+
+    speed_rpm: float = spec(0, 1e5, "rpm", lo_open=True)
+    torque: float = spec(0, 1e7, "N·m")
+
+    def __post_init__(self) -> None:
+        _validate(self)
+
+
+@dataclass(frozen=True)
+class Scenario:
+    """What excites the pair, and how the mesh contact behaves.
+
+    Parameters
+    ----------
+    te_mean : float
+        Mean composite transmission error e_m, m.
+    te_amplitude : float
+        Amplitude E of the harmonic transmission error e(t) = e_m + E sin(ω_m t + φ), m.
+        The default, 5 µm, is of the order of half the ISO 1328 grade-6 profile form
+        tolerance of the seed pair.
+    te_phase : float
+        Phase φ of the harmonic error, rad.
+    mu_mean : float
+        Coulomb coefficient of sliding friction μ0 (seed value 0.109). 0 turns friction off.
+    tooth_separation : bool
+        When true the mesh force cannot pull: the teeth lose contact when the mesh
+        deflection reaches zero (Kahraman & Singh 1990). When false the mesh is linear.
+    """
+
+    te_mean: float = spec(-1e-3, 1e-3, "m", default=0.0)
+    te_amplitude: float = spec(0, 1e-3, "m", default=5e-6)
+    te_phase: float = spec(-10 * math.pi, 10 * math.pi, "rad", default=0.0)
+    mu_mean: float = spec(0, 1, default=0.109)
+    tooth_separation: bool = True
+
+    def __post_init__(self) -> None:
+        _validate(self)
+        if not isinstance(self.tooth_separation, (bool, np.bool_)):
+            raise TypeError(f"Scenario.tooth_separation must be True or False, got "
+                            f"{self.tooth_separation!r}")
+

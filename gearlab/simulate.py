@@ -1,0 +1,239 @@
+"""``simulate(pair, operating, scenario)`` → :class:`Response`: step choice, stability check, run."""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from . import _kernels as K
+from .model import (AUTO_OMEGA_DT, COORDINATES, MeshTable, kernel_parameters, mesh_table, modes,
+                    stability_limit, static_state)
+from .params import GearPair, Operating, Scenario
+
+__all__ = ["Coordinates", "Response", "simulate", "warmup"]
+
+#: the most samples one response may store (each sample holds 19 float64 values)
+MAX_SAMPLES = 5_000_000
+
+
+class Coordinates(Mapping):
+    """Read-only mapping from coordinate name (``pinion_x`` … ``gear_theta``) to its samples.
+
+    ``array`` holds all six as columns of one (n, 6) array, in :data:`COORDINATES` order.
+    """
+
+    def __init__(self, array: np.ndarray):
+        array.setflags(write=False)
+        self.array = array
+
+    def __getitem__(self, name: str) -> np.ndarray:
+        try:
+            return self.array[:, COORDINATES.index(name)]
+        except ValueError:
+            raise KeyError(f"unknown coordinate {name!r}; choose from {', '.join(COORDINATES)}") from None
+
+    def __iter__(self):
+        return iter(COORDINATES)
+
+    def __len__(self) -> int:
+        return len(COORDINATES)
+
+    def __repr__(self) -> str:
+        return f"Coordinates({', '.join(COORDINATES)}; {self.array.shape[0]} samples)"
+
+
+@dataclass(frozen=True, eq=False)
+class Response:
+    """The result of :func:`simulate`, with everything needed to reproduce it.
+
+    Attributes
+    ----------
+    t : ndarray
+        Sample times, s, counted from the start of the run (the first sample follows
+        the discarded transient and falls at the start of a mesh period).
+    dt : float
+        Integration step, s.
+    displacement, velocity, acceleration : Coordinates
+        Per coordinate: m, m/s, m/s² for translations; rad, rad/s, rad/s² for rotations.
+        Rotations are vibratory: the rigid-body rotation at nominal speed is removed.
+    dte : ndarray
+        Dynamic transmission error along the line of action,
+        y_p − y_g + r_bp θ_p − r_bg θ_g, m.
+    te : ndarray
+        Composite transmission error e(t) that excited the run, m.
+    mesh_force : ndarray
+        Normal mesh force (sum over the pairs in contact), N.
+    pair, operating, scenario
+        The parameters of the run.
+    mesh : MeshTable
+        The mesh stiffness used.
+    transient : float
+        Length of the discarded start, s.
+    stability_limit : float
+        RK4 stability limit of this model, s; ``limiting_mode`` names the mode.
+    """
+
+    t: np.ndarray
+    dt: float
+    displacement: Coordinates
+    velocity: Coordinates
+    acceleration: Coordinates
+    dte: np.ndarray
+    te: np.ndarray
+    mesh_force: np.ndarray
+    pair: GearPair
+    operating: Operating
+    scenario: Scenario
+    mesh: MeshTable = field(repr=False)
+    transient: float
+    stability_limit: float
+    limiting_mode: str
+    version: str
+
+    @property
+    def mesh_frequency(self) -> float:
+        """Mesh frequency of the run, Hz."""
+        return self.pair.mesh_frequency(self.operating)
+
+    @property
+    def sample_rate(self) -> float:
+        """Samples per second of the stored series, Hz."""
+        return 1.0 / (self.t[1] - self.t[0])
+
+    @property
+    def mesh_deflection(self) -> np.ndarray:
+        """Mesh deflection δ = dte + e(t), m; the teeth are out of contact where δ ≤ 0."""
+        return self.dte + self.te
+
+
+def _positive(name: str, value, hi: float, unit: str) -> float:
+    if isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)):
+        raise TypeError(f"simulate {name} must be a number in {unit}, got {value!r}")
+    v = float(value)
+    if not (math.isfinite(v) and 0 < v <= hi):
+        raise ValueError(f"simulate {name} = {value!r} {unit} is out of range: must be in (0, {hi:g}] {unit}")
+    return v
+
+
+def simulate(pair: GearPair, operating: Operating, scenario: Scenario | None = None,
+             duration: float = 0.25, dt: float | None = None, *,
+             transient: float | None = None, sample_rate: float | None = None) -> Response:
+    """Integrate the six-coordinate spur-pair model by fixed-step RK4.
+
+    Parameters
+    ----------
+    pair : GearPair
+    operating : Operating
+    scenario : Scenario, optional
+        Excitation and contact settings; ``Scenario()`` by default.
+    duration : float
+        Length of the recorded response after the transient, s.
+    dt : float, optional
+        Integration step, s. By default it is chosen so that the highest natural
+        frequency ω_max of the model gives ω_max dt ≤ 0.3 with a whole number of steps
+        per mesh period. A step past the RK4 stability limit raises ``ValueError``.
+    transient : float, optional
+        Start to discard, s. By default ten time constants of the least damped mode,
+        at least 20 and at most 1000 mesh periods, rounded up to whole mesh periods.
+    sample_rate : float, optional
+        Store only about this many samples per second (every k-th step), Hz; every
+        step by default.
+
+    Returns
+    -------
+    Response
+
+    Raises
+    ------
+    ValueError
+        For a bad argument, a step past the stability limit, or a run that would
+        store more than 5 million samples.
+
+    Examples
+    --------
+    >>> import gearlab
+    >>> r = gearlab.simulate(gearlab.presets.seed_pair(), gearlab.presets.seed_operating(), duration=0.01)
+    >>> round(r.mesh_frequency)
+    1100
+    """
+    from . import __version__
+
+    for name, value, cls in (("pair", pair, GearPair), ("operating", operating, Operating)):
+        if not isinstance(value, cls):
+            raise TypeError(f"simulate {name} must be a gearlab.{cls.__name__}, got {type(value).__name__}")
+    scenario = Scenario() if scenario is None else scenario
+    if not isinstance(scenario, Scenario):
+        raise TypeError(f"simulate scenario must be a gearlab.Scenario, got {type(scenario).__name__}")
+    duration = _positive("duration", duration, 1e4, "s")
+
+    table = mesh_table(pair)
+    k_min, k_max = table.extremes
+    k_mean = float(np.mean(table.stiffness(np.linspace(0, 1, 2001)[:-1])))
+    P = kernel_parameters(pair, operating, scenario, k_mean)
+    t_mesh = P[K.T_MESH]
+    dt_max, mode = stability_limit(pair, k_max, P[K.C_MESH])
+    if dt is None:
+        w_max = float(np.abs(modes(pair, k_max, P[K.C_MESH]).eigenvalues).max())
+        dt = t_mesh / math.ceil(t_mesh * w_max / AUTO_OMEGA_DT)
+    else:
+        dt = _positive("dt", dt, 1.0, "s")
+        if dt > dt_max:
+            raise ValueError(
+                f"simulate dt = {dt:.4g} s is past the RK4 stability limit {dt_max:.4g} s of this "
+                f"model, set by its {mode} at the stiffest mesh instant ({k_max:.3g} N/m); "
+                f"use dt <= {dt_max:.4g} s, or dt=None to choose an accurate step")
+    if transient is None:
+        md = modes(pair, k_mean, P[K.C_MESH])
+        decay = float(np.min(-md.eigenvalues.real))
+        transient = 10.0 / decay if decay > 0 else 0.0
+        transient = min(max(transient, 20 * t_mesh), 1000 * t_mesh)
+    elif isinstance(transient, bool) or not isinstance(transient, (int, float)) \
+            or not (math.isfinite(transient) and 0 <= transient <= 1e4):
+        raise ValueError(f"simulate transient = {transient!r} s is out of range: must be in [0, 1e4] s")
+    n_tr = math.ceil(math.ceil(transient / t_mesh - 1e-9) * t_mesh / dt - 1e-9)  # whole mesh periods
+    stride = 1 if sample_rate is None else max(1, round(1 / (_positive("sample_rate", sample_rate, 1e9, "Hz") * dt)))
+    n_rec = math.ceil(duration / dt)
+    n_out = n_rec // stride + 1
+    if n_out > MAX_SAMPLES:
+        raise ValueError(f"simulate would store {n_out:,} samples (duration {duration:g} s at dt "
+                         f"{dt:.3g} s); the limit is {MAX_SAMPLES:,}: shorten duration or set sample_rate")
+
+    y0 = static_state(pair, operating, scenario, float(table.stiffness(0.0)[0]))
+    args = (P, table.breakpoints, table.coefficients, table.signs, np.zeros((0, 3)))
+    if n_tr:
+        y_tr, _, _ = _run(y0, 0.0, dt, n_tr, n_tr, *args)
+        y0 = y_tr[-1]
+    t0 = n_tr * dt
+    y, acc, force = _run(y0, t0, dt, n_rec, stride, *args)
+    t = t0 + dt * stride * np.arange(n_out)
+    rb = pair.base_radius
+    disp = y[:, :6]
+    te = scenario.te_mean + scenario.te_amplitude * np.sin(P[K.OMEGA_M] * t + scenario.te_phase)
+    return Response(
+        t=t, dt=dt, displacement=Coordinates(disp), velocity=Coordinates(y[:, 6:]),
+        acceleration=Coordinates(acc),
+        dte=disp[:, 1] - disp[:, 4] + rb.pinion * disp[:, 2] - rb.gear * disp[:, 5],
+        te=te, mesh_force=force, pair=pair, operating=operating, scenario=scenario, mesh=table,
+        transient=t0, stability_limit=dt_max, limiting_mode=mode, version=__version__)
+
+
+def _run(y0, t0, dt, n_steps, stride, P, bp, coef, sign, ext):
+    """Call the kernel and turn a non-finite state into a clear error."""
+    n_out = n_steps // stride + 1
+    out_y, out_acc, out_f = np.empty((n_out, 12)), np.empty((n_out, 6)), np.empty(n_out)
+    got = K.integrate(np.ascontiguousarray(y0, float), float(t0), float(dt), int(n_steps),
+                      int(stride), P, bp, coef, sign, ext, out_y, out_acc, out_f)
+    if got < 0:
+        raise FloatingPointError(f"the response became non-finite at t = {t0 + (-got - 1) * stride * dt:.6g} s; "
+                                 "the parameters drive the model out of its valid range")
+    return out_y, out_acc, out_f
+
+
+def warmup() -> None:
+    """Compile (or load from the cache) the kernel by running a tiny case."""
+    from .presets import seed_operating, seed_pair
+
+    simulate(seed_pair(), seed_operating(), duration=1e-3, transient=0.0)
