@@ -20,14 +20,14 @@ INV_M_P, INV_M_G, INV_I_P, INV_I_G, RB_P, RB_G = 0, 1, 2, 3, 4, 5
 KX_P, KY_P, KX_G, KY_G, CX_P, CY_P, CX_G, CY_G = 6, 7, 8, 9, 10, 11, 12, 13
 C_MESH, T_P, T_G, RHO_P0, RHO_G0, T_MESH = 14, 15, 16, 17, 18, 19
 S_START, P_BASE, E_MEAN, E_AMP, OMEGA_M, E_PHASE, MU0, SEPARATION = 20, 21, 22, 23, 24, 25, 26, 27
-W_P, W_G = 28, 29
-N_PARAMS = 30
+W_P, W_G, INV_T_MESH = 28, 29, 30
+N_PARAMS = 31
 
 # columns of the tabulated random excitation, sampled every half step
 EXT_E, EXT_MU, EXT_S = 0, 1, 2
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _clenshaw(c, piece, j, x):
     """Chebyshev series sum_k c[piece, j, k] T_k(x)."""
     b1 = 0.0
@@ -37,7 +37,7 @@ def _clenshaw(c, piece, j, x):
     return x * b1 - b2 + c[piece, j, 0]
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def rhs(t, y, dy, P, bp, coef, sign, piece, kper, ext, t0, half):
     """Right-hand side of the equations of motion; writes dy and returns (N, δ, e).
 
@@ -47,7 +47,6 @@ def rhs(t, y, dy, P, bp, coef, sign, piece, kper, ext, t0, half):
     """
     rbp = P[RB_P]
     rbg = P[RB_G]
-    tm = P[T_MESH]
     # random excitation (linear interpolation between half-step samples)
     e_noise = 0.0
     mu_noise = 0.0
@@ -73,7 +72,7 @@ def rhs(t, y, dy, P, bp, coef, sign, piece, kper, ext, t0, half):
     delta = q + e
 
     # mesh: stiffness of each pair slot on this piece, at this instant
-    phase = t / tm - kper
+    phase = t * P[INV_T_MESH] - kper
     a = bp[piece]
     b = bp[piece + 1]
     xc = (2.0 * phase - a - b) / (b - a)
@@ -112,7 +111,7 @@ def rhs(t, y, dy, P, bp, coef, sign, piece, kper, ext, t0, half):
     return n, delta, e
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _rk4(t, h, y, P, bp, coef, sign, piece, kper, ext, t0, half, k1, k2, k3, k4, tmp):
     """One classical RK4 step of length h from (t, y), in place; k1 must hold f(t, y)."""
     for i in range(12):
@@ -128,7 +127,7 @@ def _rk4(t, h, y, P, bp, coef, sign, piece, kper, ext, t0, half, k1, k2, k3, k4,
         y[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _locate(mid_phase, bp):
     """Mesh period index and table piece that contain ``mid_phase``."""
     kper = math.floor(mid_phase)
@@ -139,10 +138,10 @@ def _locate(mid_phase, bp):
     return kper, piece
 
 
-@njit(cache=True)
-def _next_break(ta, tb, tm, bp, nb):
+@njit(cache=True, error_model="numpy")
+def _next_break(ta, tb, tm, inv_tm, bp, nb):
     """The first mesh-table breakpoint after ta, or tb if none comes before it."""
-    kper = math.floor(ta / tm)
+    kper = math.floor(ta * inv_tm)
     nxt = tb
     for kk in range(2):
         for m in range(nb):
@@ -154,7 +153,7 @@ def _next_break(ta, tb, tm, bp, nb):
     return nxt
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def integrate(y0, t0, dt, n_steps, stride, P, bp, coef, sign, ext, out_y, out_acc, out_f):
     """Fixed-step RK4 from t0, storing every ``stride``-th step.
 
@@ -166,6 +165,7 @@ def integrate(y0, t0, dt, n_steps, stride, P, bp, coef, sign, ext, out_y, out_ac
     state was not finite.
     """
     tm = P[T_MESH]
+    inv_tm = P[INV_T_MESH]
     half = 0.5 * dt
     y = y0.copy()
     k1 = np.empty(12)
@@ -180,8 +180,8 @@ def integrate(y0, t0, dt, n_steps, stride, P, bp, coef, sign, ext, out_y, out_ac
         tb = t + dt
         # the first (sub)step ends at the next breakpoint after t, or at t + dt
         ta = t
-        nxt = _next_break(ta, tb, tm, bp, nb)
-        kp, piece = _locate(0.5 * (ta + nxt) / tm, bp)
+        nxt = _next_break(ta, tb, tm, inv_tm, bp, nb)
+        kp, piece = _locate(0.5 * (ta + nxt) * inv_tm, bp)
         fn, _, _ = rhs(ta, y, k1, P, bp, coef, sign, piece, kp, ext, t0, half)
         if n % stride == 0:
             for i in range(12):
@@ -199,7 +199,7 @@ def integrate(y0, t0, dt, n_steps, stride, P, bp, coef, sign, ext, out_y, out_ac
             if nxt >= tb:
                 break
             ta = nxt
-            nxt = _next_break(ta, tb, tm, bp, nb)
-            kp, piece = _locate(0.5 * (ta + nxt) / tm, bp)
+            nxt = _next_break(ta, tb, tm, inv_tm, bp, nb)
+            kp, piece = _locate(0.5 * (ta + nxt) * inv_tm, bp)
             rhs(ta, y, k1, P, bp, coef, sign, piece, kp, ext, t0, half)
     return stored

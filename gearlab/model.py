@@ -28,8 +28,10 @@ COORDINATES = ("pinion_x", "pinion_y", "pinion_theta", "gear_x", "gear_y", "gear
 #: RK4 reaches this |ω dt| on the imaginary axis: 2√2
 RK4_STABILITY = 2 * math.sqrt(2)
 
-#: |ω_max dt| the automatic step aims for (RK4 phase error ~ (ω dt)^4 / 120 per radian)
-AUTO_OMEGA_DT = 0.3
+#: |ω_max dt| the automatic step aims for. For the seed pair this gives 45 steps per mesh
+#: period and, against a reference at ω_max dt = 0.05, errors of 0.2 % in the accelerations
+#: and 0.02 % in the DTE (they fall as dt⁴; see benchmarks/bench_core.py)
+AUTO_OMEGA_DT = 0.5
 
 
 @dataclass(frozen=True)
@@ -79,20 +81,37 @@ def _contact_breakpoints(pair: GearPair) -> np.ndarray:
     return cuts[np.concatenate(([True], np.diff(cuts) > 1e-9))]
 
 
-def mesh_table(pair: GearPair, slot_stiffness: Callable | None = None,
-               degree: int = 6) -> MeshTable:
+def mesh_table(pair: GearPair, slot_stiffness: Callable | None = None, *,
+               total: Callable | None = None, degree: int | None = None) -> MeshTable:
     """Build the kernel's mesh table.
 
     Parameters
     ----------
     pair : GearPair
     slot_stiffness : callable, optional
-        ``f(s)`` giving the stiffness (N/m) of one tooth pair at LOA positions ``s``;
-        the potential-energy stiffness by default.
-    degree : int
-        Degree of the Chebyshev series on each piece.
+        ``f(s)`` giving the stiffness (N/m) of one tooth pair at LOA positions ``s``
+        (m from the pitch point); the potential-energy stiffness by default.
+    total : callable, optional
+        Instead of ``slot_stiffness``: ``k(phase)``, the total mesh stiffness (N/m) at
+        mesh phases in [0, 1). It is shared equally among the pairs in contact, which
+        is how friction sees it.
+    degree : int, optional
+        Degree of the Chebyshev series on each piece (6 per pair, 16 for a total shape).
+
+    Examples
+    --------
+    A constant mesh stiffness of 1 GN/m:
+
+    >>> from gearlab import presets
+    >>> t = mesh_table(presets.seed_pair(), total=lambda phase: 1e9 + 0 * phase)
+    >>> float(t.stiffness(0.3)[0])
+    1000000000.0
     """
-    f = slot_stiffness or (lambda s: tooth_pair_stiffness(pair, s))
+    if slot_stiffness is not None and total is not None:
+        raise TypeError("mesh_table takes slot_stiffness or total, not both")
+    if slot_stiffness is None and total is None:
+        slot_stiffness = lambda s: tooth_pair_stiffness(pair, s)  # noqa: E731
+    degree = (6 if total is None else 16) if degree is None else degree
     bp = _contact_breakpoints(pair)
     x = np.cos(np.pi * (np.arange(degree + 1) + 0.5) / (degree + 1))   # Chebyshev nodes
     n_slots = math.ceil(pair.contact_ratio - 1e-12)
@@ -100,9 +119,16 @@ def mesh_table(pair: GearPair, slot_stiffness: Callable | None = None,
     signs = np.zeros((len(bp) - 1, n_slots))
     for p, (a, b) in enumerate(zip(bp[:-1], bp[1:])):
         s_mid, active = slot_positions(pair, [(a + b) / 2])
-        s_nodes, _ = slot_positions(pair, a + (b - a) * (x + 1) / 2)
-        for j in np.flatnonzero(active[:, 0]):
-            coef[p, j] = np.polynomial.chebyshev.chebfit(x, f(s_nodes[j]), degree)
+        phase = a + (b - a) * (x + 1) / 2
+        s_nodes, _ = slot_positions(pair, phase)
+        on = np.flatnonzero(active[:, 0])
+        for j in on:
+            k = slot_stiffness(s_nodes[j]) if total is None else total(phase) / len(on)
+            k = np.asarray(k, float)
+            if k.shape != x.shape or not np.all(np.isfinite(k)) or np.any(k <= 0):
+                raise ValueError("mesh stiffness must be positive and finite everywhere in contact; "
+                                 f"got {k.min() if k.size else k!r} N/m on phases [{a:.4f}, {b:.4f}]")
+            coef[p, j] = np.polynomial.chebyshev.chebfit(x, k, degree)
             signs[p, j] = 1.0 if s_mid[j, 0] > 0 else -1.0
     return MeshTable(breakpoints=bp, coefficients=coef, signs=signs)
 
@@ -230,7 +256,7 @@ def kernel_parameters(pair: GearPair, operating: Operating, scenario: Scenario,
     P[K.T_P] = operating.torque
     P[K.T_G] = operating.torque * rb.gear / rb.pinion
     P[K.RHO_P0], P[K.RHO_G0] = float(rho.pinion), float(rho.gear)
-    P[K.T_MESH] = 1.0 / f_m
+    P[K.T_MESH], P[K.INV_T_MESH] = 1.0 / f_m, f_m
     P[K.S_START] = pair.path_of_contact[0]
     P[K.P_BASE] = pair.base_pitch
     P[K.E_MEAN], P[K.E_AMP] = scenario.te_mean, scenario.te_amplitude

@@ -120,7 +120,8 @@ def _positive(name: str, value, hi: float, unit: str) -> float:
 
 def simulate(pair: GearPair, operating: Operating, scenario: Scenario | None = None,
              duration: float = 0.25, dt: float | None = None, *,
-             transient: float | None = None, sample_rate: float | None = None) -> Response:
+             transient: float | None = None, sample_rate: float | None = None,
+             mesh: MeshTable | None = None) -> Response:
     """Integrate the six-coordinate spur-pair model by fixed-step RK4.
 
     Parameters
@@ -133,7 +134,7 @@ def simulate(pair: GearPair, operating: Operating, scenario: Scenario | None = N
         Length of the recorded response after the transient, s.
     dt : float, optional
         Integration step, s. By default it is chosen so that the highest natural
-        frequency ω_max of the model gives ω_max dt ≤ 0.3 with a whole number of steps
+        frequency ω_max of the model gives ω_max dt ≤ 0.5 with a whole number of steps
         per mesh period. A step past the RK4 stability limit raises ``ValueError``.
     transient : float, optional
         Start to discard, s. By default ten time constants of the least damped mode,
@@ -141,6 +142,9 @@ def simulate(pair: GearPair, operating: Operating, scenario: Scenario | None = N
     sample_rate : float, optional
         Store only about this many samples per second (every k-th step), Hz; every
         step by default.
+    mesh : MeshTable, optional
+        Mesh stiffness to use (see :func:`gearlab.mesh_table`); the potential-energy
+        stiffness of ``pair`` by default.
 
     Returns
     -------
@@ -169,7 +173,9 @@ def simulate(pair: GearPair, operating: Operating, scenario: Scenario | None = N
         raise TypeError(f"simulate scenario must be a gearlab.Scenario, got {type(scenario).__name__}")
     duration = _positive("duration", duration, 1e4, "s")
 
-    table = mesh_table(pair)
+    if mesh is not None and not isinstance(mesh, MeshTable):
+        raise TypeError(f"simulate mesh must be a gearlab.MeshTable, got {type(mesh).__name__}")
+    table = mesh_table(pair) if mesh is None else mesh
     k_min, k_max = table.extremes
     k_mean = float(np.mean(table.stiffness(np.linspace(0, 1, 2001)[:-1])))
     P = kernel_parameters(pair, operating, scenario, k_mean)

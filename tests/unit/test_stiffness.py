@@ -1,0 +1,127 @@
+"""Mesh stiffness: each energy term against a hand-computable beam, and the whole against ISO 6336."""
+
+import math
+
+import numpy as np
+import pytest
+
+from gearlab import iso6336_stiffness, mesh_stiffness, mesh_table, presets, tooth_pair_stiffness
+from gearlab.stiffness import (cantilever_compliance, fillet_foundation_compliance,
+                               hertz_compliance, tooth_pair_compliances)
+
+E, NU, L = 206e9, 0.3, 0.02
+G = E / (2 * (1 + NU))
+
+
+def uniform_beam(d, h0, alpha1):
+    x, w = np.polynomial.legendre.leggauss(20)
+    X = d * (x + 1) / 2
+    return cantilever_compliance(X[None], np.full((1, 20), h0), (d / 2 * w)[None], np.array([d]),
+                                 np.array([h0]), np.array([alpha1]), E, NU, L)
+
+
+def test_bending_of_a_uniform_cantilever_is_d3_over_3EI():
+    d, h0 = 0.01, 0.003
+    inertia, area = (2 * h0) ** 3 * L / 12, 2 * h0 * L
+    b, s, a = uniform_beam(d, h0, 0.0)
+    assert b[0] == pytest.approx(d**3 / (3 * E * inertia), rel=1e-12)
+    assert s[0] == pytest.approx(1.2 * d / (G * area), rel=1e-12)
+    assert a[0] == 0.0
+
+
+def test_axial_load_compresses_and_bends_through_its_offset():
+    d, h0 = 0.01, 0.003
+    inertia, area = (2 * h0) ** 3 * L / 12, 2 * h0 * L
+    b, s, a = uniform_beam(d, h0, math.pi / 2)
+    assert a[0] == pytest.approx(d / (E * area), rel=1e-12)
+    assert b[0] == pytest.approx(h0**2 * d / (E * inertia), rel=1e-12)   # moment F h0 along the beam
+    assert s[0] == pytest.approx(0.0, abs=1e-30)
+
+
+def test_inclined_load_bending_energy():
+    d, h0, a1 = 0.01, 0.003, 0.3
+    inertia = (2 * h0) ** 3 * L / 12
+    c, s_ = math.cos(a1), math.sin(a1)
+    expected = (c**2 * d**3 / 3 - c * s_ * h0 * d**2 + s_**2 * h0**2 * d) / (E * inertia)
+    assert uniform_beam(d, h0, a1)[0][0] == pytest.approx(expected, rel=1e-12)
+
+
+def test_hertz_compliance():
+    assert hertz_compliance(E, NU, L) == pytest.approx(4 * (1 - 0.09) / (math.pi * 206e9 * 0.02))
+
+
+def test_fillet_foundation_by_hand():
+    # Sainsot et al. (2004) polynomials evaluated by hand at θf = 0.1 rad, hfi = 3, u/S = 0.5, α1 = 0
+    th, h = 0.1, 3.0
+    terms = [1 / th**2, h**2, h / th, 1 / th, h, 1]
+    Ls = sum(c * t for c, t in zip([-5.574e-5, -1.9986e-3, -2.3015e-4, 4.7702e-3, 0.0271, 6.8045], terms))
+    Ms = sum(c * t for c, t in zip([60.111e-5, 28.100e-3, -83.431e-4, -9.9256e-3, 0.1624, 0.9086], terms))
+    Ps = sum(c * t for c, t in zip([-50.952e-5, 185.50e-3, 0.0538e-4, 53.300e-3, 0.2895, 0.9236], terms))
+    expected = (Ls * 0.25 + Ms * 0.5 + Ps) / (E * L)
+    got = fillet_foundation_compliance(0.5 * 0.004, 0.004, th, h, 0.0, E, L)
+    assert float(got) == pytest.approx(expected, rel=1e-12)
+    # a load line cutting the centre line higher up bends the body more
+    assert fillet_foundation_compliance(0.006, 0.004, th, h, 0.0, E, L) > got
+
+
+def test_every_term_is_positive_and_tooth_is_stiffest_mid_path(seed):
+    pair, _ = seed
+    s0, s1 = pair.path_of_contact
+    s = np.array([s0, 0.0, s1])
+    for name, c in tooth_pair_compliances(pair, s).items():
+        assert np.all(c > 0), name
+    k = tooth_pair_stiffness(pair, s)
+    assert k[1] > k[0] and k[1] > k[2]
+    # loaded near its own root a tooth is stiff in bending, near its tip compliant:
+    # contact starts at the pinion root (gear tip) and ends at the pinion tip
+    c = tooth_pair_compliances(pair, s)
+    assert c["pinion_bending"][0] < c["pinion_bending"][2]
+    assert c["gear_bending"][0] > c["gear_bending"][2]
+
+
+def test_double_contact_is_stiffer_than_single(seed):
+    pair, _ = seed
+    k = mesh_stiffness(pair, n=400)
+    double = k.phase < pair.contact_ratio - 1
+    assert np.all((k.pairs > 0).sum(axis=0)[double] == 2)
+    assert np.all((k.pairs > 0).sum(axis=0)[~double] == 1)
+    assert k.stiffness[double].min() > 1.4 * k.stiffness[~double].max()
+
+
+def test_mean_mesh_stiffness_is_of_the_iso_order(seed):
+    pair, op = seed
+    iso = iso6336_stiffness(pair, op)
+    ratio = mesh_stiffness(pair).mean / iso.mesh_total
+    assert 0.7 < ratio < 1.3
+    single = mesh_stiffness(pair).pairs.max()
+    assert 0.7 < single / iso.single_total < 1.3
+
+
+def test_iso6336_by_hand(seed):
+    pair, _ = seed
+    q = 0.04723 + 0.15551 / 33 + 0.25791 / 26
+    c1 = 1 / q * 0.8 * (1 + 0.5 * (1.2 - 1.25))       # N/(mm·µm)
+    iso = iso6336_stiffness(pair)
+    assert iso.single == pytest.approx(c1 * 1e9)
+    assert iso.mesh == pytest.approx(c1 * 1e9 * (0.75 * pair.contact_ratio + 0.25))
+    assert iso.mesh_total == pytest.approx(iso.mesh * 0.069)
+
+
+def test_iso6336_light_load_correction():
+    u = presets.unity_pair()
+    light = iso6336_stiffness(u, presets.unity_operating(22.6))
+    line_load = 22.6 / u.pitch_radius.pinion / 6.35                 # N/mm
+    assert light.single == pytest.approx(iso6336_stiffness(u).single * (line_load / 100) ** 0.25)
+
+
+def test_kernel_table_reproduces_the_stiffness(seed):
+    pair, _ = seed
+    k = mesh_stiffness(pair, n=997)
+    table = mesh_table(pair)
+    assert np.max(np.abs(table.stiffness(k.phase) - k.stiffness)) < 1e-6 * k.stiffness.max()
+
+
+@pytest.mark.parametrize("n", [0, 3, 2.5, True])
+def test_mesh_stiffness_rejects_bad_n(seed, n):
+    with pytest.raises(ValueError, match="mesh_stiffness n"):
+        mesh_stiffness(seed[0], n=n)
