@@ -9,12 +9,18 @@ Three lines for a demo::
 
 __version__ = "0.1.0"
 
-from . import presets
+from . import analysis, presets
+from .analysis import (compare, phase_portrait, poincare_section, psd, random_error_effect,
+                       random_friction_effect, std_table)
+from .excitation import iso1328_tolerances
 from .model import MeshTable, mesh_table, modes
+from .montecarlo import monte_carlo
 from .params import Gear, GearPair, Operating, PinionGear, Scenario
 from .simulate import Response, simulate, warmup
 from .stiffness import iso6336_stiffness, mesh_stiffness, tooth_pair_stiffness
 
 __all__ = ["Gear", "GearPair", "Operating", "PinionGear", "Scenario", "Response", "MeshTable",
            "simulate", "warmup", "mesh_stiffness", "tooth_pair_stiffness", "iso6336_stiffness",
-           "mesh_table", "modes", "presets"]
+           "mesh_table", "modes", "presets", "analysis", "std_table", "compare", "psd",
+           "phase_portrait", "poincare_section", "random_error_effect", "random_friction_effect",
+           "monte_carlo", "iso1328_tolerances"]

@@ -53,15 +53,19 @@ class MeshTable:
     coefficients: np.ndarray
     signs: np.ndarray
 
-    def stiffness(self, phase) -> np.ndarray:
-        """Total mesh stiffness at the given phases (taken modulo 1), N/m."""
+    def slot_stiffness(self, phase) -> np.ndarray:
+        """Stiffness of each pair slot at the given phases (taken modulo 1), N/m, shape (n, S)."""
         f = np.mod(np.atleast_1d(np.asarray(phase, float)), 1.0)
         piece = np.clip(np.searchsorted(self.breakpoints, f, side="right") - 1,
                         0, len(self.breakpoints) - 2)
         a, b = self.breakpoints[piece], self.breakpoints[piece + 1]
         x = (2 * f - a - b) / (b - a)
         c = np.moveaxis(self.coefficients[piece], -1, 0)     # (D+1, n, S)
-        return np.polynomial.chebyshev.chebval(x[:, None], c, tensor=False).sum(axis=-1)
+        return np.polynomial.chebyshev.chebval(x[:, None], c, tensor=False)
+
+    def stiffness(self, phase) -> np.ndarray:
+        """Total mesh stiffness at the given phases (taken modulo 1), N/m."""
+        return self.slot_stiffness(phase).sum(axis=-1)
 
     @property
     def extremes(self) -> tuple[float, float]:

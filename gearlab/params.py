@@ -261,6 +261,9 @@ class Operating:
         _validate(self)
 
 
+NOISE_MODELS = ("band-limited", "step", "per-tooth")
+
+
 @dataclass(frozen=True)
 class Scenario:
     """What excites the pair, and how the mesh contact behaves.
@@ -276,10 +279,42 @@ class Scenario:
     te_phase : float
         Phase φ of the harmonic error, rad.
     mu_mean : float
-        Coulomb coefficient of sliding friction μ0 (seed value 0.109). 0 turns friction off.
+        Mean Coulomb coefficient of sliding friction μ0 (seed value 0.109). 0 turns friction off.
     tooth_separation : bool
         When true the mesh force cannot pull: the teeth lose contact when the mesh
         deflection reaches zero (Kahraman & Singh 1990). When false the mesh is linear.
+    random_error : bool
+        Add a random part ξ_e(t) to the transmission error, by ``noise_model``.
+    random_friction : bool
+        Make the friction coefficient μ(t) = max(μ0 + σ_μ ξ_μ(t), 0) and the contact
+        position s(t) = s0(t) + σ_s ξ_s(t) random; otherwise they sit at their means.
+    te_noise_std : float
+        Standard deviation σ_e of the random TE for the ``"band-limited"`` and ``"step"``
+        models, m. (The seeds' "variance 5e-4" carries no unit; read as mm² it is 22 µm.)
+    noise_model : str
+        ``"band-limited"`` (default): ξ(t) a stationary Gaussian (Ornstein–Uhlenbeck)
+        process with corner frequency ``noise_bandwidth``; its statistics do not depend
+        on the step. ``"step"``: a fresh Gaussian value every RK4 step, as the seeds
+        print it; its spectrum, and the response, **change with dt**. ``"per-tooth"``:
+        every tooth of each gear gets its own pitch and profile-slope deviation drawn
+        within its ISO 1328-1 grade (``accuracy_grade``), repeating every revolution,
+        which puts shaft-order sidebands about the mesh harmonics (``te_noise_std`` is
+        not used; friction noise is then band-limited).
+    noise_bandwidth : float
+        Corner frequency of the band-limited processes, Hz.
+    mu_std : float
+        Standard deviation σ_μ of the friction coefficient (seed value 0.05).
+    contact_noise_std : float
+        Standard deviation σ_s of the contact position, which moves the friction moment
+        arms, m.
+    friction_correlation : float
+        Correlation coefficient between the friction noises ξ_μ, ξ_s and the TE noise ξ_e
+        (the seeds tie surface roughness to the error); 0 makes them independent.
+    accuracy_grade : int
+        ISO 1328-1 accuracy grade of both gears for ``"per-tooth"`` errors (seed: 6).
+    seed : int
+        Seed of every random draw: the same seed and parameters give the same result
+        bit for bit.
     """
 
     te_mean: float = spec(-1e-3, 1e-3, "m", default=0.0)
@@ -287,10 +322,27 @@ class Scenario:
     te_phase: float = spec(-10 * math.pi, 10 * math.pi, "rad", default=0.0)
     mu_mean: float = spec(0, 1, default=0.109)
     tooth_separation: bool = True
+    random_error: bool = False
+    random_friction: bool = False
+    te_noise_std: float = spec(0, 1e-3, "m", default=5e-6)
+    noise_model: str = "band-limited"
+    noise_bandwidth: float = spec(1, 1e6, "Hz", default=5000.0)
+    mu_std: float = spec(0, 1, default=0.05)
+    contact_noise_std: float = spec(0, 0.01, "m", default=1e-3)
+    friction_correlation: float = spec(-1, 1, default=0.0)
+    accuracy_grade: int = spec(1, 12, integer=True, default=6)
+    seed: int = spec(0, 2**63 - 1, integer=True, default=0)
 
     def __post_init__(self) -> None:
         _validate(self)
-        if not isinstance(self.tooth_separation, (bool, np.bool_)):
-            raise TypeError(f"Scenario.tooth_separation must be True or False, got "
-                            f"{self.tooth_separation!r}")
+        for name in ("tooth_separation", "random_error", "random_friction"):
+            if not isinstance(getattr(self, name), (bool, np.bool_)):
+                raise TypeError(f"Scenario.{name} must be True or False, got {getattr(self, name)!r}")
+        if self.noise_model not in NOISE_MODELS:
+            raise ValueError(f"Scenario.noise_model = {self.noise_model!r} is not one of "
+                             f"{', '.join(map(repr, NOISE_MODELS))}")
 
+    @property
+    def is_random(self) -> bool:
+        """Whether any random process is switched on."""
+        return self.random_error or self.random_friction

@@ -9,6 +9,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from . import _kernels as K
+from .excitation import random_excitation
 from .model import (AUTO_OMEGA_DT, COORDINATES, MeshTable, kernel_parameters, mesh_table, modes,
                     stability_limit, static_state)
 from .params import GearPair, Operating, Scenario
@@ -63,7 +64,10 @@ class Response:
         Dynamic transmission error along the line of action,
         y_p − y_g + r_bp θ_p − r_bg θ_g, m.
     te : ndarray
-        Composite transmission error e(t) that excited the run, m.
+        Composite transmission error e(t) that excited the run (harmonic and random), m.
+    mu : ndarray
+        Friction coefficient μ(t) of the run (random and clipped at 0 with
+        ``random_friction``), at the sample times.
     mesh_force : ndarray
         Normal mesh force (sum over the pairs in contact), N.
     pair, operating, scenario
@@ -83,6 +87,7 @@ class Response:
     acceleration: Coordinates
     dte: np.ndarray
     te: np.ndarray
+    mu: np.ndarray
     mesh_force: np.ndarray
     pair: GearPair
     operating: Operating
@@ -208,21 +213,26 @@ def simulate(pair: GearPair, operating: Operating, scenario: Scenario | None = N
                          f"{dt:.3g} s); the limit is {MAX_SAMPLES:,}: shorten duration or set sample_rate")
 
     y0 = static_state(pair, operating, scenario, float(table.stiffness(0.0)[0]))
-    args = (P, table.breakpoints, table.coefficients, table.signs, np.zeros((0, 3)))
+    ext = random_excitation(pair, operating, scenario, table, dt, n_tr + n_rec)
+    mesh_args = (P, table.breakpoints, table.coefficients, table.signs)
     if n_tr:
-        y_tr, _, _ = _run(y0, 0.0, dt, n_tr, n_tr, *args)
+        y_tr, _, _ = _run(y0, 0.0, dt, n_tr, n_tr, *mesh_args, ext[: 2 * n_tr + 1])
         y0 = y_tr[-1]
     t0 = n_tr * dt
-    y, acc, force = _run(y0, t0, dt, n_rec, stride, *args)
+    recorded = ext[2 * n_tr:]
+    y, acc, force = _run(y0, t0, dt, n_rec, stride, *mesh_args, recorded)
     t = t0 + dt * stride * np.arange(n_out)
+    at_samples = recorded[: 2 * stride * (n_out - 1) + 1: 2 * stride]
     rb = pair.base_radius
     disp = y[:, :6]
-    te = scenario.te_mean + scenario.te_amplitude * np.sin(P[K.OMEGA_M] * t + scenario.te_phase)
+    te = (scenario.te_mean + scenario.te_amplitude * np.sin(P[K.OMEGA_M] * t + scenario.te_phase)
+          + at_samples[:, K.EXT_E])
     return Response(
         t=t, dt=dt, displacement=Coordinates(disp), velocity=Coordinates(y[:, 6:]),
         acceleration=Coordinates(acc),
         dte=disp[:, 1] - disp[:, 4] + rb.pinion * disp[:, 2] - rb.gear * disp[:, 5],
-        te=te, mesh_force=force, pair=pair, operating=operating, scenario=scenario, mesh=table,
+        te=te, mu=np.maximum(scenario.mu_mean + at_samples[:, K.EXT_MU], 0.0), mesh_force=force,
+        pair=pair, operating=operating, scenario=scenario, mesh=table,
         transient=t0, stability_limit=dt_max, limiting_mode=mode, version=__version__)
 
 

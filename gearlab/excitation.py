@@ -1,0 +1,176 @@
+"""Random excitation: transmission-error noise, per-tooth manufacturing errors, random friction.
+
+Everything is sampled on the kernel's half-step grid t0 + k dt/2 (k = 0 … 2 n_steps) as
+the columns of one array (TE noise in m, friction-coefficient noise, contact-position
+noise in m); the kernel interpolates between samples. Three independent random streams
+are spawned from ``Scenario.seed`` (TE, friction coefficient, contact position), so
+turning friction randomness on or off leaves the TE realisation unchanged: that is how
+the seeds' "with versus without" comparisons are made.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, replace
+
+import numpy as np
+from scipy.signal import lfilter
+
+from .model import MeshTable
+from .params import GearPair, Operating, Scenario
+
+__all__ = ["Iso1328Tolerances", "iso1328_tolerances", "random_excitation", "tooth_errors"]
+
+
+@dataclass(frozen=True)
+class Iso1328Tolerances:
+    """ISO 1328-1:1995 tolerances of one gear, m (GB/T 10095.1-2008 is identical).
+
+    Attributes
+    ----------
+    single_pitch : float
+        Single pitch deviation f_pt.
+    cumulative_pitch : float
+        Total cumulative pitch deviation F_p.
+    profile_total : float
+        Total profile deviation F_α.
+    profile_form : float
+        Profile form deviation f_fα.
+    profile_slope : float
+        Profile slope deviation f_Hα.
+    """
+
+    single_pitch: float
+    cumulative_pitch: float
+    profile_total: float
+    profile_form: float
+    profile_slope: float
+
+
+def iso1328_tolerances(module: float, diameter: float, grade: int) -> Iso1328Tolerances:
+    """Tolerances of ISO 1328-1:1995 for a gear of ``module`` and reference ``diameter`` (m).
+
+    The standard's grade-5 formulas (m and d in mm, results in µm),
+
+        f_pt = 0.3 (m + 0.4 √d) + 4        F_p  = 0.3 m + 1.25 √d + 7
+        F_α  = 3.2 √m + 0.22 √d + 0.7      f_fα = 2.5 √m + 0.17 √d + 0.5
+        f_Hα = 2 √m + 0.14 √d + 0.5
+
+    scaled by 2^((Q − 5)/2) for grade Q. They are evaluated at the gear's own m and d,
+    not at the geometric means of the standard's size bands, and are not rounded.
+    """
+    if isinstance(grade, bool) or not isinstance(grade, (int, np.integer)) or not 1 <= grade <= 12:
+        raise ValueError(f"ISO 1328 grade = {grade!r} is out of range: must be an integer in [1, 12]")
+    m, d = module * 1e3, diameter * 1e3
+    scale = 2.0 ** ((grade - 5) / 2) * 1e-6
+    return Iso1328Tolerances(
+        single_pitch=(0.3 * (m + 0.4 * math.sqrt(d)) + 4) * scale,
+        cumulative_pitch=(0.3 * m + 1.25 * math.sqrt(d) + 7) * scale,
+        profile_total=(3.2 * math.sqrt(m) + 0.22 * math.sqrt(d) + 0.7) * scale,
+        profile_form=(2.5 * math.sqrt(m) + 0.17 * math.sqrt(d) + 0.5) * scale,
+        profile_slope=(2 * math.sqrt(m) + 0.14 * math.sqrt(d) + 0.5) * scale)
+
+
+def _ou(rng: np.random.Generator, n: int, h: float, bandwidth: float) -> np.ndarray:
+    """Unit-variance stationary Ornstein–Uhlenbeck samples every h seconds.
+
+    Exact discretisation x_{k+1} = a x_k + sqrt(1 − a²) w_k, a = exp(−2π B h): the
+    statistics are those of the continuous process whatever h is.
+    """
+    a = math.exp(-2 * math.pi * bandwidth * h)
+    b = math.sqrt(1 - a * a)
+    w = rng.standard_normal(n)
+    w[0] /= b                                   # start in the stationary distribution
+    return lfilter([b], [1.0, -a], w)
+
+
+def _unit_noise(rng: np.random.Generator, n_steps: int, dt: float, scenario: Scenario) -> np.ndarray:
+    """Unit-variance noise on the half-step grid for the step or band-limited model."""
+    if scenario.noise_model == "step":
+        xi = rng.standard_normal(n_steps + 1)
+        return np.repeat(xi, 2)[: 2 * n_steps + 1]      # held through each step
+    return _ou(rng, 2 * n_steps + 1, dt / 2, scenario.noise_bandwidth)
+
+
+@dataclass(frozen=True)
+class ToothErrors:
+    """Per-tooth manufacturing errors drawn within an ISO 1328 grade, m.
+
+    ``position`` is each tooth's cumulative pitch error (zero mean over the gear),
+    ``slope`` its profile slope deviation across the active profile.
+    """
+
+    pinion_position: np.ndarray
+    pinion_slope: np.ndarray
+    gear_position: np.ndarray
+    gear_slope: np.ndarray
+
+
+def tooth_errors(pair: GearPair, grade: int, rng: np.random.Generator) -> ToothErrors:
+    """Draw single pitch and profile slope deviations per tooth, Gaussian with 3σ at the
+    tolerance and truncated there, so every tooth passes its grade."""
+    out = {}
+    for member in ("pinion", "gear"):
+        z = getattr(pair, member).teeth
+        tol = iso1328_tolerances(pair.module, 2 * getattr(pair.pitch_radius, member), grade)
+        f_pt = np.clip(rng.normal(0, tol.single_pitch / 3, z), -tol.single_pitch, tol.single_pitch)
+        f_pt -= f_pt.mean()                    # the pitches of a whole gear close
+        position = np.cumsum(f_pt)
+        out[f"{member}_position"] = position - position.mean()
+        out[f"{member}_slope"] = np.clip(rng.normal(0, tol.profile_slope / 3, z),
+                                         -tol.profile_slope, tol.profile_slope)
+    return ToothErrors(**out)
+
+
+def _per_tooth_te(pair: GearPair, operating: Operating, table: MeshTable, t: np.ndarray,
+                  errors: ToothErrors) -> np.ndarray:
+    """Composite TE of the per-tooth errors at times t: the stiffness-weighted mean of the
+    errors of the pairs in contact (exact for the total normal force of pairs in parallel)."""
+    f_m = pair.mesh_frequency(operating)
+    periods = t * f_m
+    phase = periods - np.floor(periods)
+    k = table.slot_stiffness(phase)                                   # (n, S)
+    s0, s1 = pair.path_of_contact
+    slots = np.arange(k.shape[1])
+    s = s0 + (phase[:, None] + slots) * pair.base_pitch              # LOA position of each slot
+    u = (s - (s0 + s1) / 2) / (s1 - s0)                               # −½ … ½, pinion root → tip
+    mesh_index = np.floor(periods).astype(np.int64)[:, None] - slots  # which engagement
+    ip = np.mod(mesh_index, pair.pinion.teeth)
+    ig = np.mod(mesh_index, pair.gear.teeth)
+    e_pair = (errors.pinion_position[ip] + errors.gear_position[ig]
+              + errors.pinion_slope[ip] * u - errors.gear_slope[ig] * u)
+    return np.sum(k * e_pair, axis=1) / np.sum(k, axis=1)
+
+
+def random_excitation(pair: GearPair, operating: Operating, scenario: Scenario, table: MeshTable,
+                      dt: float, n_steps: int) -> np.ndarray:
+    """The random excitation of a run from t = 0, sampled every dt/2, shape (2 n_steps + 1, 3).
+
+    Columns: TE noise (m), friction-coefficient noise (added to μ0; the kernel keeps
+    μ ≥ 0 by clipping), contact-position noise (m). All zero when the scenario is
+    deterministic.
+    """
+    n = 2 * n_steps + 1
+    ext = np.zeros((n, 3))
+    if not scenario.is_random:
+        return ext
+    rng_e, rng_mu, rng_s, rng_teeth = (np.random.default_rng(s)
+                                       for s in np.random.SeedSequence(scenario.seed).spawn(4))
+    # per-tooth errors are deterministic in time once drawn; friction noise is then band-limited
+    friction_scenario = (replace(scenario, noise_model="band-limited")
+                         if scenario.noise_model == "per-tooth" else scenario)
+    xi_e = _unit_noise(rng_e, n_steps, dt, friction_scenario)
+    if scenario.random_error:
+        if scenario.noise_model == "per-tooth":
+            t = np.arange(n) * (dt / 2)
+            ext[:, 0] = _per_tooth_te(pair, operating, table, t,
+                                      tooth_errors(pair, scenario.accuracy_grade, rng_teeth))
+        else:
+            ext[:, 0] = scenario.te_noise_std * xi_e
+    if scenario.random_friction:
+        rho = scenario.friction_correlation
+        own = math.sqrt(1 - rho * rho)
+        ext[:, 1] = scenario.mu_std * (rho * xi_e + own * _unit_noise(rng_mu, n_steps, dt, friction_scenario))
+        ext[:, 2] = scenario.contact_noise_std * (rho * xi_e + own * _unit_noise(rng_s, n_steps, dt,
+                                                                                 friction_scenario))
+    return ext

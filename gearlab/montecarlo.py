@@ -1,0 +1,158 @@
+"""Monte Carlo ensembles: many realisations, each statistic with a 95 % confidence interval.
+
+Realisation i runs with ``Scenario.seed`` replaced by the i-th seed spawned from the
+scenario's own seed (``numpy.random.SeedSequence.spawn``), so the ensemble is reproducible
+and its members independent, whichever process runs them. Only the six acceleration
+standard deviations of each realisation are kept.
+"""
+
+from __future__ import annotations
+
+import os
+import sys
+from concurrent.futures import ProcessPoolExecutor
+from dataclasses import dataclass, replace
+from typing import Callable, Sequence
+
+import numpy as np
+from scipy import stats
+
+from .model import COORDINATES
+from .params import GearPair, Operating, Scenario
+
+__all__ = ["Estimate", "MonteCarloResult", "spawn_seeds", "monte_carlo"]
+
+
+def spawn_seeds(seed: int, n: int) -> list[int]:
+    """``n`` independent integer seeds spawned from ``seed``."""
+    return [int(s.generate_state(1, np.uint64)[0] >> np.uint64(1))
+            for s in np.random.SeedSequence(seed).spawn(n)]
+
+
+@dataclass(frozen=True)
+class Estimate:
+    """Mean of an ensemble statistic with its 95 % confidence interval (Student t)."""
+
+    mean: float
+    low: float
+    high: float
+
+    def __str__(self) -> str:
+        return f"{self.mean:.4g} [{self.low:.4g}, {self.high:.4g}]"
+
+
+def _estimate(samples: np.ndarray) -> Estimate:
+    m = float(np.mean(samples))
+    if len(samples) < 2:
+        return Estimate(m, float("nan"), float("nan"))
+    half = stats.t.ppf(0.975, len(samples) - 1) * np.std(samples, ddof=1) / np.sqrt(len(samples))
+    return Estimate(m, m - half, m + half)
+
+
+@dataclass(frozen=True)
+class MonteCarloResult:
+    """Acceleration standard deviations of every realisation of every scenario.
+
+    Attributes
+    ----------
+    samples : ndarray, shape (n_scenarios, n, 6)
+        m/s² (rad/s² for rotations), in :data:`gearlab.model.COORDINATES` order.
+    scenarios : tuple of Scenario
+    seeds : tuple of int
+        The spawned seed of each realisation.
+    """
+
+    samples: np.ndarray
+    scenarios: tuple
+    seeds: tuple
+
+    def std(self, coordinate: str, scenario: int = 0) -> Estimate:
+        """Ensemble mean of the acceleration std of ``coordinate``, with its 95 % interval."""
+        return _estimate(self.samples[scenario, :, COORDINATES.index(coordinate)])
+
+    def percent_change(self, coordinate: str, reference: int = 0, changed: int = 1) -> Estimate:
+        """Mean percentage change of the std from scenario ``reference`` to ``changed``.
+
+        The realisations are paired (the same seed in both), so the interval reflects the
+        spread of the change itself.
+        """
+        i = COORDINATES.index(coordinate)
+        return _estimate(100 * (self.samples[changed, :, i] / self.samples[reference, :, i] - 1))
+
+
+def _one(args):
+    from .analysis import std_table
+    from .simulate import simulate
+
+    pair, operating, scenarios, seed, duration = args
+    return [[std_table(simulate(pair, operating, replace(sc, seed=seed), duration=duration))[c]
+             for c in COORDINATES] for sc in scenarios]
+
+
+def _text_progress(done: int, total: int) -> None:
+    width = 30
+    filled = width * done // total
+    sys.stderr.write(f"\r  [{'#' * filled}{'.' * (width - filled)}] {done}/{total} realisations")
+    if done == total:
+        sys.stderr.write("\n")
+    sys.stderr.flush()
+
+
+def monte_carlo(pair: GearPair, operating: Operating, scenarios: Scenario | Sequence[Scenario],
+                n: int = 100, duration: float = 0.5, *, workers: int | None = None,
+                progress: bool | Callable[[int, int], None] = False) -> MonteCarloResult:
+    """Run ``n`` realisations of each scenario (paired: realisation i uses the same seed in all).
+
+    Parameters
+    ----------
+    pair, operating : GearPair, Operating
+    scenarios : Scenario or sequence of Scenario
+        One scenario, or several to compare (e.g. without and with random error).
+    n : int
+        Realisations, at least 2.
+    duration : float
+        Recorded length of each run, s.
+    workers : int, optional
+        Processes; all cores by default; 1 runs in this process.
+    progress : bool or callable
+        ``True`` draws a text bar on stderr; a callable receives ``(done, total)``.
+
+    Returns
+    -------
+    MonteCarloResult
+
+    Examples
+    --------
+    >>> from gearlab import presets, Scenario
+    >>> mc = monte_carlo(presets.seed_pair(), presets.seed_operating(),
+    ...                  [Scenario(), Scenario(random_error=True)], n=4, duration=0.02, workers=1)
+    >>> mc.percent_change("pinion_y").mean > 0
+    True
+    """
+    scenarios = (scenarios,) if isinstance(scenarios, Scenario) else tuple(scenarios)
+    if not scenarios or not all(isinstance(s, Scenario) for s in scenarios):
+        raise TypeError("monte_carlo scenarios must be a gearlab.Scenario or a sequence of them")
+    if isinstance(n, bool) or not isinstance(n, (int, np.integer)) or not 2 <= n <= 10**6:
+        raise ValueError(f"monte_carlo n = {n!r} is out of range: must be an integer in [2, 1e6]")
+    workers = (os.cpu_count() or 1) if workers is None else workers
+    if isinstance(workers, bool) or not isinstance(workers, int) or workers < 1:
+        raise ValueError(f"monte_carlo workers = {workers!r} is out of range: must be an integer >= 1")
+    report = _text_progress if progress is True else (progress or None)
+    seeds = spawn_seeds(scenarios[0].seed, n)
+    jobs = [(pair, operating, scenarios, s, duration) for s in seeds]
+    out = np.empty((len(scenarios), n, len(COORDINATES)))
+    if workers == 1:
+        results = map(_one, jobs)
+        executor = None
+    else:
+        executor = ProcessPoolExecutor(max_workers=workers)
+        results = executor.map(_one, jobs, chunksize=max(1, n // (8 * workers)))
+    try:
+        for i, row in enumerate(results):
+            out[:, i] = row
+            if report:
+                report(i + 1, n)
+    finally:
+        if executor is not None:
+            executor.shutdown()
+    return MonteCarloResult(samples=out, scenarios=scenarios, seeds=tuple(seeds))

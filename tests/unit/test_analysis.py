@@ -1,0 +1,111 @@
+"""Analysis: statistics, comparisons, spectra, phase portraits, Monte Carlo."""
+
+import numpy as np
+import pytest
+
+from gearlab import (Scenario, compare, monte_carlo, phase_portrait, poincare_section, psd,
+                     random_error_effect, random_friction_effect, simulate, std_table)
+from gearlab.analysis import signal
+from gearlab.model import COORDINATES
+
+
+@pytest.fixture(scope="module")
+def runs(seed):
+    pair, op = seed
+    return (simulate(pair, op, duration=0.3),
+            simulate(pair, op, Scenario(random_error=True), duration=0.3))
+
+
+def test_std_table(runs):
+    det, _ = runs
+    tab = std_table(det)
+    assert tab["gear_y"] == pytest.approx(np.std(det.acceleration["gear_y"]))
+    text = tab.to_text()
+    assert "pinion" in text and "gear" in text and "rad/s²" in text
+
+
+def test_comparison_percent_change(runs):
+    det, rnd = runs
+    c = compare(det, rnd, "without", "with")
+    for k in COORDINATES:
+        assert c.percent_change[k] == pytest.approx(100 * (np.std(rnd.acceleration[k]) / np.std(det.acceleration[k]) - 1))
+    assert "with" in c.to_text() and "%" in c.to_text()
+
+
+def test_seed_comparisons_point_the_seeds_way(seed):
+    pair, op = seed
+    err = random_error_effect(pair, op, duration=0.3)
+    assert all(v > 5 for v in err.percent_change.values())
+    fr = random_friction_effect(pair, op, duration=0.3)
+    assert all(v >= 0 for v in fr.percent_change.values())
+    assert fr.percent_change["pinion_x"] > 5
+
+
+def test_deterministic_psd_peaks_at_fm_and_2fm(runs):
+    det, _ = runs
+    from scipy.signal import find_peaks
+    for quantity in ("dte", "pinion_y", "gear_y"):
+        s = psd(det, quantity, "displacement")
+        idx, _ = find_peaks(s.density)
+        top = s.frequency[idx[np.argsort(s.density[idx])[-2:]]]
+        assert set(np.round(top)) == {1100.0, 2200.0}
+        assert [p.label for p in s.peaks()] == ["f_m", "2f_m"]
+
+
+def test_psd_integrates_to_the_variance(runs):
+    _, rnd = runs
+    s = psd(rnd, "pinion_y")
+    assert np.sum(s.density) * s.resolution == pytest.approx(np.var(rnd.acceleration["pinion_y"]), rel=0.03)
+    assert s.unit == "m/s²" and psd(rnd, "gear_theta").unit == "rad/s²"
+
+
+def test_phase_portrait_velocity_is_the_derivative(seed, runs):
+    det, _ = runs
+    # a fine step: the velocity has kinks where pairs enter contact, which central
+    # differences straddle (13 % at the automatic step, 1.4 % at an eighth of it)
+    fine = simulate(*seed, duration=0.05, dt=det.dt / 8)
+    x, v = phase_portrait(fine, "dte")
+    dxdt = np.gradient(x, fine.t)
+    assert np.max(np.abs(dxdt[5:-5] - v[5:-5])) < 0.03 * np.abs(v).max()
+
+
+def test_poincare_deterministic_is_a_point_random_is_a_cloud(runs):
+    det, rnd = runs
+    for name in ("dte", "gear_theta"):
+        x, v = poincare_section(det, name)
+        xr, vr = poincare_section(rnd, name)
+        assert len(x) > 300
+        assert np.ptp(x) < 1e-4 * np.ptp(phase_portrait(det, name)[0])
+        assert np.ptp(xr) > 0.1 * np.ptp(phase_portrait(rnd, name)[0])
+
+
+def test_bad_quantities_are_refused(runs):
+    det, _ = runs
+    with pytest.raises(ValueError, match="quantity 'pinion_z'"):
+        psd(det, "pinion_z")
+    with pytest.raises(ValueError, match="kind 'jerk'"):
+        signal(det, "dte", "jerk")
+    with pytest.raises(ValueError, match="resolution"):
+        psd(det, "dte", resolution=-1.0)
+
+
+def test_monte_carlo_is_the_same_on_one_or_two_processes(seed):
+    pair, op = seed
+    scen = [Scenario(), Scenario(random_error=True)]
+    calls = []
+    one = monte_carlo(pair, op, scen, n=6, duration=0.02, workers=1, progress=lambda d, n: calls.append(d))
+    two = monte_carlo(pair, op, scen, n=6, duration=0.02, workers=2)
+    assert np.array_equal(one.samples, two.samples)
+    assert calls == [1, 2, 3, 4, 5, 6]
+    est = one.percent_change("pinion_y")
+    assert est.low < est.mean < est.high and est.mean > 0
+    # realisations differ, and the deterministic scenario does not
+    assert np.ptp(one.samples[1, :, 1]) > 0 and np.ptp(one.samples[0, :, 1]) == 0
+
+
+def test_monte_carlo_rejects(seed):
+    pair, op = seed
+    with pytest.raises(ValueError, match="monte_carlo n"):
+        monte_carlo(pair, op, Scenario(), n=1)
+    with pytest.raises(TypeError, match="scenarios"):
+        monte_carlo(pair, op, ["random"], n=3)

@@ -1,0 +1,176 @@
+"""Random transmission error and friction: reproducibility, step independence, physics direction."""
+
+import dataclasses
+import math
+
+import numpy as np
+import pytest
+
+from gearlab import Scenario, iso1328_tolerances, mesh_table, psd, simulate
+from gearlab.excitation import _ou, _per_tooth_te, random_excitation, tooth_errors
+from gearlab.montecarlo import spawn_seeds
+
+MODELS = ("band-limited", "step", "per-tooth")
+
+
+@pytest.mark.parametrize("model", MODELS)
+def test_same_seed_same_result_other_seed_other_realisation(seed, model):
+    pair, op = seed
+    sc = Scenario(random_error=True, random_friction=True, noise_model=model, seed=7)
+    a, b = simulate(pair, op, sc, duration=0.01), simulate(pair, op, sc, duration=0.01)
+    assert np.array_equal(a.acceleration.array, b.acceleration.array)
+    c = simulate(pair, op, dataclasses.replace(sc, seed=8), duration=0.01)
+    assert not np.array_equal(a.acceleration.array, c.acceleration.array)
+
+
+def test_spawned_seeds_are_distinct_and_their_noises_uncorrelated(seed):
+    pair, op = seed
+    seeds = spawn_seeds(1, 20)
+    assert len(set(seeds)) == 20 and spawn_seeds(1, 20) == seeds
+    table = mesh_table(pair)
+    x = [random_excitation(pair, op, Scenario(random_error=True, noise_bandwidth=2e4, seed=s),
+                           table, 1e-5, 20000)[:, 0] for s in seeds[:2]]
+    assert abs(np.corrcoef(x)[0, 1]) < 0.05
+
+
+def test_band_limited_noise_has_its_stated_std_and_correlation_time():
+    rng = np.random.default_rng(0)
+    bw = 1000.0
+    for h in (1e-5, 2.5e-6):
+        x = _ou(rng, 2_000_000, h, bw)
+        assert np.std(x) == pytest.approx(1.0, abs=0.02)
+        lag = round(1 / (2 * math.pi * bw) / h)                  # one correlation time
+        assert np.corrcoef(x[:-lag], x[lag:])[0, 1] == pytest.approx(math.exp(-1), abs=0.02)
+
+
+def test_band_limited_response_statistics_do_not_depend_on_dt(seed):
+    pair, op = seed
+    sc = Scenario(random_error=True)
+    a = simulate(pair, op, sc, duration=0.5)
+    b = simulate(pair, op, sc, duration=0.5, dt=a.dt / 2)
+    ratio = b.acceleration["pinion_y"].std() / a.acceleration["pinion_y"].std()
+    assert abs(ratio - 1) < 0.05                                  # measured 0.7 %
+
+
+def test_step_noise_response_depends_on_dt(seed):
+    """The seeds' per-step white noise: halving dt halves its spectral density."""
+    pair, op = seed
+    sc = Scenario(random_error=True, noise_model="step")
+    a = simulate(pair, op, sc, duration=0.5)
+    b = simulate(pair, op, sc, duration=0.5, dt=a.dt / 2)
+    ratio = b.acceleration["pinion_y"].std() / a.acceleration["pinion_y"].std()
+    assert ratio < 0.92                                           # measured 0.87
+
+
+def test_te_noise_size(seed):
+    pair, op = seed
+    det = simulate(pair, op, duration=0.2)
+    r = simulate(pair, op, Scenario(random_error=True, te_noise_std=3e-6), duration=0.2)
+    assert np.std(r.te - det.te) == pytest.approx(3e-6, rel=0.05)
+
+
+def test_random_error_raises_every_acceleration_and_random_friction_raises_further(seed):
+    """Seeds' Tables 3 and 5, in direction."""
+    pair, op = seed
+    det = simulate(pair, op, duration=0.5)
+    err = simulate(pair, op, Scenario(random_error=True), duration=0.5)
+    both = simulate(pair, op, Scenario(random_error=True, random_friction=True), duration=0.5)
+    for c in det.acceleration:
+        assert err.acceleration[c].std() > 1.05 * det.acceleration[c].std(), c
+        assert both.acceleration[c].std() >= err.acceleration[c].std(), c
+    for c in ("pinion_x", "gear_x"):                              # friction acts off the LOA
+        assert both.acceleration[c].std() > 1.05 * err.acceleration[c].std()
+
+
+def test_friction_coefficient_is_never_negative(seed):
+    pair, op = seed
+    r = simulate(pair, op, Scenario(random_friction=True, mu_std=0.2), duration=0.05)
+    assert r.mu.min() == 0.0 and np.mean(r.mu == 0) > 0.1         # clipped, not negative
+    r = simulate(pair, op, Scenario(random_friction=True), duration=0.2)
+    assert r.mu.min() >= 0 and r.mu.std() == pytest.approx(0.05, rel=0.1)
+    assert np.all(simulate(pair, op, duration=0.01).mu == 0.109)
+
+
+def test_contact_noise_acts_only_through_friction_arms(seed):
+    pair, op = seed
+    base = dict(random_friction=True, mu_std=0.0, mu_mean=0.0)
+    a = simulate(pair, op, Scenario(contact_noise_std=0.0, **base), duration=0.01)
+    b = simulate(pair, op, Scenario(contact_noise_std=2e-3, **base), duration=0.01)
+    assert np.array_equal(a.acceleration.array, b.acceleration.array)
+    c = simulate(pair, op, Scenario(random_friction=True, mu_std=0.0, contact_noise_std=2e-3), duration=0.01)
+    assert not np.array_equal(a.acceleration.array, c.acceleration.array)
+
+
+def test_friction_noise_can_follow_the_te_noise(seed):
+    pair, op = seed
+    det = simulate(pair, op, duration=0.1)
+    r = simulate(pair, op, Scenario(random_error=True, random_friction=True, friction_correlation=1.0,
+                                    mu_std=0.01), duration=0.1)
+    assert np.corrcoef(r.mu, r.te - det.te)[0, 1] > 0.999
+
+
+def test_toggling_friction_randomness_keeps_the_te_realisation(seed):
+    pair, op = seed
+    a = simulate(pair, op, Scenario(random_error=True), duration=0.02)
+    b = simulate(pair, op, Scenario(random_error=True, random_friction=True), duration=0.02)
+    assert np.array_equal(a.te, b.te)
+
+
+def test_iso1328_grade6_seed_pinion_by_hand():
+    m, d = 7.0, 231.0
+    tol = iso1328_tolerances(0.007, 0.231, 6)
+    assert tol.single_pitch == pytest.approx(math.sqrt(2) * (0.3 * (m + 0.4 * math.sqrt(d)) + 4) * 1e-6)
+    assert tol.single_pitch == pytest.approx(11.2e-6, abs=0.1e-6)
+    assert 16e-6 < tol.profile_total < 18e-6
+    assert iso1328_tolerances(0.007, 0.231, 7).single_pitch == pytest.approx(math.sqrt(2) * tol.single_pitch)
+    with pytest.raises(ValueError, match="grade"):
+        iso1328_tolerances(0.007, 0.231, 13)
+
+
+def test_tooth_errors_lie_within_their_grade_and_close_around_the_gear(seed):
+    pair, _ = seed
+    e = tooth_errors(pair, 6, np.random.default_rng(3))
+    tol = iso1328_tolerances(pair.module, 2 * pair.pitch_radius.pinion, 6)
+    pitches = np.diff(np.r_[e.pinion_position, e.pinion_position[0]])
+    assert np.all(np.abs(pitches) <= 2 * tol.single_pitch + 1e-12)
+    assert np.all(np.abs(e.pinion_slope) <= tol.profile_slope)
+    assert abs(e.pinion_position.mean()) < 1e-15 and len(e.gear_position) == 26
+
+
+def test_per_tooth_te_repeats_when_the_same_teeth_meet_again(seed):
+    pair, op = seed
+    errors = tooth_errors(pair, 6, np.random.default_rng(0))
+    t_m = 1 / pair.mesh_frequency(op)
+    t = np.linspace(0, 5 * t_m, 200) + 0.3 * t_m
+    hunt = math.lcm(pair.pinion.teeth, pair.gear.teeth) * t_m
+    table = mesh_table(pair)
+    e0, e1 = (_per_tooth_te(pair, op, table, t + s, errors) for s in (0.0, hunt))
+    assert np.allclose(e0, e1, atol=1e-12)
+    assert not np.allclose(e0, _per_tooth_te(pair, op, table, t + pair.pinion.teeth * t_m, errors))
+
+
+def _shaft_sidebands(response, quantity, kind):
+    return {p.label.split(" ", 1)[1] for p in psd(response, quantity, kind).peaks(harmonics=(1,))
+            if "f_pinion" in p.label or "f_gear" in p.label}
+
+
+def test_per_tooth_errors_put_shaft_order_sidebands_about_the_mesh_frequency(seed):
+    pair, op = seed
+    det = simulate(pair, op, duration=1.0)
+    teeth = simulate(pair, op, Scenario(random_error=True, noise_model="per-tooth"), duration=1.0)
+    first = {"− 1×f_pinion", "− 1×f_gear", "+ 1×f_pinion", "+ 1×f_gear"}   # 1100 ± 33.3, ± 42.3 Hz
+    for quantity, kind in (("dte", "displacement"), ("pinion_theta", "acceleration")):
+        assert _shaft_sidebands(det, quantity, kind) == set()
+        assert first <= _shaft_sidebands(teeth, quantity, kind)
+
+
+@pytest.mark.parametrize("kwargs,field", [
+    ({"noise_model": "pink"}, "noise_model"), ({"seed": -1}, "seed"), ({"seed": 1.5}, "seed"),
+    ({"friction_correlation": 2.0}, "friction_correlation"), ({"noise_bandwidth": 0.0}, "noise_bandwidth"),
+    ({"random_error": "yes"}, "random_error"), ({"mu_std": -0.01}, "mu_std"),
+    ({"contact_noise_std": 1.0}, "contact_noise_std"), ({"te_noise_std": float("nan")}, "te_noise_std"),
+    ({"accuracy_grade": 0}, "accuracy_grade"),
+])
+def test_scenario_rejects(kwargs, field):
+    with pytest.raises((ValueError, TypeError), match=rf"Scenario\.{field}"):
+        Scenario(**kwargs)
