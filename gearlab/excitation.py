@@ -147,13 +147,13 @@ def random_excitation(pair: GearPair, operating: Operating, scenario: Scenario, 
     """The random excitation of a run from t = 0, sampled every dt/2, shape (2 n_steps + 1, 3).
 
     Columns: TE noise (m), friction-coefficient noise (added to μ0; the kernel keeps
-    μ ≥ 0 by clipping), contact-position noise (m). All zero when the scenario is
-    deterministic.
+    μ ≥ 0 by clipping), contact-position noise (m). A deterministic scenario gets an
+    empty (0, 3) array, which the kernel skips.
     """
+    if not scenario.is_random:
+        return np.zeros((0, 3))
     n = 2 * n_steps + 1
     ext = np.zeros((n, 3))
-    if not scenario.is_random:
-        return ext
     rng_e, rng_mu, rng_s, rng_teeth = (np.random.default_rng(s)
                                        for s in np.random.SeedSequence(scenario.seed).spawn(4))
     # per-tooth errors are deterministic in time once drawn; friction noise is then band-limited

@@ -85,8 +85,9 @@ def _one(args):
     from .simulate import simulate
 
     pair, operating, scenarios, seed, duration = args
-    return [[std_table(simulate(pair, operating, replace(sc, seed=seed), duration=duration))[c]
-             for c in COORDINATES] for sc in scenarios]
+    tables = [std_table(simulate(pair, operating, replace(sc, seed=seed), duration=duration))
+              for sc in scenarios]
+    return [[tab[c] for c in COORDINATES] for tab in tables]
 
 
 def _text_progress(done: int, total: int) -> None:

@@ -222,7 +222,8 @@ def simulate(pair: GearPair, operating: Operating, scenario: Scenario | None = N
     recorded = ext[2 * n_tr:]
     y, acc, force = _run(y0, t0, dt, n_rec, stride, *mesh_args, recorded)
     t = t0 + dt * stride * np.arange(n_out)
-    at_samples = recorded[: 2 * stride * (n_out - 1) + 1: 2 * stride]
+    at_samples = (recorded[: 2 * stride * (n_out - 1) + 1: 2 * stride] if len(recorded)
+                  else np.zeros((n_out, 3)))
     rb = pair.base_radius
     disp = y[:, :6]
     te = (scenario.te_mean + scenario.te_amplitude * np.sin(P[K.OMEGA_M] * t + scenario.te_phase)

@@ -1,0 +1,56 @@
+"""Cost of randomness, and Monte Carlo parallel speed-up.
+
+Run: ``.venv/bin/python benchmarks/bench_random.py``. Prints the wall time of a 0.5 s run
+of the seed pair for each noise model against the deterministic run (target: at most
+1.5x), and a Monte Carlo of 200 realisations of 0.5 s on one and on two processes
+(target speed-up >= 1.7x on 2 cores).
+"""
+
+from __future__ import annotations
+
+import time
+
+import gearlab
+from gearlab import Scenario
+
+PAIR, OP = gearlab.presets.seed_pair(), gearlab.presets.seed_operating()
+
+
+def best_of(fn, repeat=5):
+    best = float("inf")
+    for _ in range(repeat):
+        t0 = time.perf_counter()
+        fn()
+        best = min(best, time.perf_counter() - t0)
+    return best
+
+
+def main():
+    gearlab.warmup()
+    print("cost of a 0.5 s run of the seed pair (best of 5)")
+    base = best_of(lambda: gearlab.simulate(PAIR, OP, duration=0.5))
+    print(f"  {'deterministic':44s} {base * 1e3:7.1f} ms   1.00x")
+    for label, sc in (("random error, band-limited", Scenario(random_error=True)),
+                      ("random error + friction, band-limited", Scenario(random_error=True, random_friction=True)),
+                      ("random error + friction, per step", Scenario(random_error=True, random_friction=True,
+                                                                      noise_model="step")),
+                      ("random error (per tooth) + friction", Scenario(random_error=True, random_friction=True,
+                                                                        noise_model="per-tooth"))):
+        w = best_of(lambda sc=sc: gearlab.simulate(PAIR, OP, sc, duration=0.5))
+        print(f"  {label:44s} {w * 1e3:7.1f} ms   {w / base:.2f}x")
+
+    sc = Scenario(random_error=True, random_friction=True)
+    print("\nMonte Carlo: 200 realisations of 0.5 s (random error + friction)")
+    times = {}
+    for workers in (1, 2):
+        t0 = time.perf_counter()
+        mc = gearlab.monte_carlo(PAIR, OP, sc, n=200, duration=0.5, workers=workers)
+        times[workers] = time.perf_counter() - t0
+        print(f"  {workers} process{'es' if workers > 1 else '  '}: {times[workers]:6.2f} s "
+              f"({times[workers] / 200 * 1e3:.1f} ms per realisation)")
+    print(f"  parallel speed-up on 2 cores: {times[1] / times[2]:.2f}x")
+    print(f"  pinion y acceleration std: {mc.std('pinion_y')} m/s² (mean [95 % CI])")
+
+
+if __name__ == "__main__":
+    main()
