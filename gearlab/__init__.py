@@ -13,6 +13,9 @@ from . import analysis, presets
 from .analysis import (compare, phase_portrait, poincare_section, psd, random_error_effect,
                        random_friction_effect, std_table)
 from .excitation import iso1328_tolerances
+from .meshdata import (TransmissionErrorTable, constant_stiffness, load_stiffness_csv, load_te_csv,
+                       rectangular_stiffness, save_stiffness_csv, sinusoidal_stiffness,
+                       stiffness_from_arrays)
 from .model import MeshTable, mesh_table, modes
 from .montecarlo import monte_carlo
 from .params import Gear, GearPair, Operating, PinionGear, Scenario
@@ -23,4 +26,6 @@ __all__ = ["Gear", "GearPair", "Operating", "PinionGear", "Scenario", "Response"
            "simulate", "warmup", "mesh_stiffness", "tooth_pair_stiffness", "iso6336_stiffness",
            "mesh_table", "modes", "presets", "analysis", "std_table", "compare", "psd",
            "phase_portrait", "poincare_section", "random_error_effect", "random_friction_effect",
-           "monte_carlo", "iso1328_tolerances"]
+           "monte_carlo", "iso1328_tolerances", "constant_stiffness", "sinusoidal_stiffness",
+           "rectangular_stiffness", "stiffness_from_arrays", "load_stiffness_csv",
+           "save_stiffness_csv", "TransmissionErrorTable", "load_te_csv"]

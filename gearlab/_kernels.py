@@ -129,25 +129,25 @@ def _rk4(t, h, y, P, bp, coef, sign, piece, kper, ext, t0, half, k1, k2, k3, k4,
 
 @njit(cache=True, error_model="numpy")
 def _locate(mid_phase, bp):
-    """Mesh period index and table piece that contain ``mid_phase``."""
+    """Mesh period index and table piece that contain ``mid_phase`` (binary search)."""
     kper = math.floor(mid_phase)
     f = mid_phase - kper
-    piece = 0
-    while piece < bp.shape[0] - 2 and f >= bp[piece + 1]:
-        piece += 1
-    return kper, piece
+    lo = 0
+    hi = bp.shape[0] - 2
+    while lo < hi:
+        m = (lo + hi + 1) // 2
+        if f >= bp[m]:
+            lo = m
+        else:
+            hi = m - 1
+    return kper, lo
 
 
 @njit(cache=True, error_model="numpy")
-def _next_break(ta, tb, tm, inv_tm, bp, nb):
-    """The first mesh-table breakpoint after ta, or tb if none comes before it."""
-    kper = math.floor(ta * inv_tm)
-    nxt = tb
-    for kk in range(2):
-        for m in range(nb):
-            t_b = (kper + kk + bp[m]) * tm
-            if t_b > ta + 1e-12 * tm and t_b < nxt:
-                nxt = t_b
+def _next_break(ta, tb, tm, inv_tm, bp):
+    """The first mesh-table breakpoint after ta (the end of ta's piece), or tb if that comes first."""
+    kper, piece = _locate(ta * inv_tm + 1e-12, bp)
+    nxt = (kper + bp[piece + 1]) * tm
     if nxt > tb - 1e-12 * tm:
         nxt = tb
     return nxt
@@ -173,14 +173,13 @@ def integrate(y0, t0, dt, n_steps, stride, P, bp, coef, sign, ext, out_y, out_ac
     k3 = np.empty(12)
     k4 = np.empty(12)
     tmp = np.empty(12)
-    nb = bp.shape[0] - 1
     stored = 0
     for n in range(n_steps + 1):
         t = t0 + n * dt
         tb = t + dt
         # the first (sub)step ends at the next breakpoint after t, or at t + dt
         ta = t
-        nxt = _next_break(ta, tb, tm, inv_tm, bp, nb)
+        nxt = _next_break(ta, tb, tm, inv_tm, bp)
         kp, piece = _locate(0.5 * (ta + nxt) * inv_tm, bp)
         fn, _, _ = rhs(ta, y, k1, P, bp, coef, sign, piece, kp, ext, t0, half)
         if n % stride == 0:
@@ -199,7 +198,7 @@ def integrate(y0, t0, dt, n_steps, stride, P, bp, coef, sign, ext, out_y, out_ac
             if nxt >= tb:
                 break
             ta = nxt
-            nxt = _next_break(ta, tb, tm, inv_tm, bp, nb)
+            nxt = _next_break(ta, tb, tm, inv_tm, bp)
             kp, piece = _locate(0.5 * (ta + nxt) * inv_tm, bp)
             rhs(ta, y, k1, P, bp, coef, sign, piece, kp, ext, t0, half)
     return stored

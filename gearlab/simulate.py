@@ -10,6 +10,7 @@ import numpy as np
 
 from . import _kernels as K
 from .excitation import random_excitation
+from .meshdata import TransmissionErrorTable
 from .model import (AUTO_OMEGA_DT, COORDINATES, MeshTable, kernel_parameters, mesh_table, modes,
                     stability_limit, static_state)
 from .params import GearPair, Operating, Scenario
@@ -126,7 +127,7 @@ def _positive(name: str, value, hi: float, unit: str) -> float:
 def simulate(pair: GearPair, operating: Operating, scenario: Scenario | None = None,
              duration: float = 0.25, dt: float | None = None, *,
              transient: float | None = None, sample_rate: float | None = None,
-             mesh: MeshTable | None = None) -> Response:
+             mesh: MeshTable | None = None, te: TransmissionErrorTable | None = None) -> Response:
     """Integrate the six-coordinate spur-pair model by fixed-step RK4.
 
     Parameters
@@ -148,8 +149,11 @@ def simulate(pair: GearPair, operating: Operating, scenario: Scenario | None = N
         Store only about this many samples per second (every k-th step), Hz; every
         step by default.
     mesh : MeshTable, optional
-        Mesh stiffness to use (see :func:`gearlab.mesh_table`); the potential-energy
+        Mesh stiffness to use (see :mod:`gearlab.meshdata`); the potential-energy
         stiffness of ``pair`` by default.
+    te : TransmissionErrorTable, optional
+        A measured static transmission error, added to the scenario's harmonic and
+        random parts.
 
     Returns
     -------
@@ -180,6 +184,8 @@ def simulate(pair: GearPair, operating: Operating, scenario: Scenario | None = N
 
     if mesh is not None and not isinstance(mesh, MeshTable):
         raise TypeError(f"simulate mesh must be a gearlab.MeshTable, got {type(mesh).__name__}")
+    if te is not None and not isinstance(te, TransmissionErrorTable):
+        raise TypeError(f"simulate te must be a gearlab.TransmissionErrorTable, got {type(te).__name__}")
     table = mesh_table(pair) if mesh is None else mesh
     k_min, k_max = table.extremes
     k_mean = float(np.mean(table.stiffness(np.linspace(0, 1, 2001)[:-1])))
@@ -214,6 +220,10 @@ def simulate(pair: GearPair, operating: Operating, scenario: Scenario | None = N
 
     y0 = static_state(pair, operating, scenario, float(table.stiffness(0.0)[0]))
     ext = random_excitation(pair, operating, scenario, table, dt, n_tr + n_rec)
+    if te is not None:
+        if not len(ext):
+            ext = np.zeros((2 * (n_tr + n_rec) + 1, 3))
+        ext[:, K.EXT_E] += te(np.arange(len(ext)) * (dt / 2), pair, operating)
     mesh_args = (P, table.breakpoints, table.coefficients, table.signs)
     if n_tr:
         y_tr, _, _ = _run(y0, 0.0, dt, n_tr, n_tr, *mesh_args, ext[: 2 * n_tr + 1])
