@@ -85,11 +85,11 @@ def _check_table(x, y, xname: str, yname: str, lo: float, hi: float, periodic: b
     for name, v in ((xname, x), (yname, y)):
         bad = np.flatnonzero(~np.isfinite(v))
         if bad.size:
-            raise ValueError(f"{where}: {name} is not finite in row {bad[0] + 1} ({v[bad[0]]!r})")
+            raise ValueError(f"{where}: {name} is not finite in row {bad[0] + 1} ({v[bad[0]]:g})")
     step = np.flatnonzero(np.diff(x) <= 0)
     if step.size:
         raise ValueError(f"{where}: {xname} must increase strictly; row {step[0] + 2} "
-                         f"({x[step[0] + 1]!r}) does not exceed row {step[0] + 1} ({x[step[0]]!r})")
+                         f"({x[step[0] + 1]:g}) does not exceed row {step[0] + 1} ({x[step[0]]:g})")
     span = hi - lo
     if periodic:   # one period: start at lo, end by hi, no hole wider than twice the largest spacing
         covered = (abs(x[0] - lo) <= 1e-9 * span and x[-1] <= hi + 1e-9 * span
@@ -98,9 +98,10 @@ def _check_table(x, y, xname: str, yname: str, lo: float, hi: float, periodic: b
         covered = x[0] <= lo + 1e-3 * span and x[-1] >= hi - 1e-3 * span
     if not covered:
         raise ValueError(f"{where}: {xname} must cover [{lo:g}, {hi:g}], got {x[0]:g} to {x[-1]:g}")
-    if periodic and abs(x[-1] - hi) < 1e-9 * span and not math.isclose(y[-1], y[0], rel_tol=1e-6, abs_tol=0):
+    if periodic and abs(x[-1] - hi) < 1e-9 * span and not math.isclose(
+            y[-1], y[0], rel_tol=1e-6, abs_tol=1e-9 * np.max(np.abs(y))):
         raise ValueError(f"{where}: the table is periodic, so {yname} at {xname} = {hi:g} "
-                         f"({y[-1]!r}) must equal its value at {lo:g} ({y[0]!r})")
+                         f"({y[-1]:g}) must equal its value at {lo:g} ({y[0]:g})")
     return x, y
 
 
@@ -157,7 +158,7 @@ def stiffness_from_arrays(pair: GearPair, position, stiffness, *, per_pair: bool
         x, k = _check_table(position, stiffness, "phase", "stiffness_N_per_m", 0.0, 1.0, True, what)
     bad = np.flatnonzero(k <= 0)
     if bad.size:
-        raise ValueError(f"{what}: stiffness_N_per_m must be positive; row {bad[0] + 1} is {k[bad[0]]!r}")
+        raise ValueError(f"{what}: stiffness_N_per_m must be positive; row {bad[0] + 1} is {k[bad[0]]:g}")
     if per_pair:
         return mesh_table(pair, CubicSpline(x, k), degree=10)
     return mesh_table(pair, total=_zonewise_spline(pair, x, k), degree=16)
@@ -180,13 +181,13 @@ def _read_csv(path, columns: dict, what: str):
         expected = " or ".join(f"'{k},{v}'" for k, v in columns.items())
         raise ValueError(f"{what} {name!r}: header must be {expected}, got {','.join(header)!r}")
     data = []
-    for i, row in enumerate(rows[1:], start=2):
+    for i, row in enumerate(rows[1:], start=1):          # rows counted as data rows, from 1
         if len(row) != 2:
-            raise ValueError(f"{what} {name!r}: data row {i} has {len(row)} columns, expected 2")
+            raise ValueError(f"{what} {name!r}: row {i} has {len(row)} columns, expected 2")
         try:
             data.append([float(v) for v in row])
         except ValueError:
-            raise ValueError(f"{what} {name!r}: data row {i} is not numeric: {','.join(row)!r}") from None
+            raise ValueError(f"{what} {name!r}: row {i} is not numeric: {','.join(row)!r}") from None
     arr = np.array(data, float).reshape(-1, 2)
     return header[0], arr[:, 0], arr[:, 1]
 
