@@ -4,7 +4,11 @@ VENV   := .venv
 PY     := $(VENV)/bin/python
 STAMP  := $(VENV)/.installed
 
-.PHONY: app test test-all bench clean
+PORT   ?= 8866
+CHROMIUM := /usr/bin/chromium
+VOILA_FLAGS := --no-browser --Voila.ip=127.0.0.1 --show_tracebacks=False --strip_sources=True
+
+.PHONY: app demo test test-all bench clean
 
 $(STAMP): pyproject.toml
 	test -x $(PY) || $(PYTHON) -m venv $(VENV)
@@ -13,17 +17,27 @@ $(STAMP): pyproject.toml
 	$(PY) -c "import gearlab; gearlab.warmup()"
 	touch $(STAMP)
 
+# the browser tests drive Debian's Chromium (Playwright cannot download its own here)
+$(CHROMIUM):
+	apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq chromium
+
 app: $(STAMP)
+	@echo "gearlab explorer: open http://127.0.0.1:$(PORT)/ (Ctrl-C stops it)"
+	$(VENV)/bin/voila apps/explorer.ipynb --port=$(PORT) $(VOILA_FLAGS)
+
+demo: $(STAMP)
 	$(PY) -m gearlab.demo
 
-test: $(STAMP)
+test: $(STAMP) $(CHROMIUM)
 	$(PY) -m pytest
 
-test-all: $(STAMP)
+test-all: $(STAMP) $(CHROMIUM)
 	$(PY) -m pytest -m ''
 
-bench: $(STAMP)
+bench: $(STAMP) $(CHROMIUM)
 	$(PY) benchmarks/bench_core.py
+	$(PY) benchmarks/bench_random.py
+	$(PY) benchmarks/bench_dashboard.py
 
 clean:
 	rm -rf $(VENV) build *.egg-info

@@ -153,7 +153,7 @@ def _next_break(ta, tb, tm, inv_tm, bp):
     return nxt
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", nogil=True)
 def integrate(y0, t0, dt, n_steps, stride, P, bp, coef, sign, ext, out_y, out_acc, out_f):
     """Fixed-step RK4 from t0, storing every ``stride``-th step.
 
@@ -202,3 +202,33 @@ def integrate(y0, t0, dt, n_steps, stride, P, bp, coef, sign, ext, out_y, out_ac
             kp, piece = _locate(0.5 * (ta + nxt) * inv_tm, bp)
             rhs(ta, y, k1, P, bp, coef, sign, piece, kp, ext, t0, half)
     return stored
+
+
+@njit(cache=True, error_model="numpy")
+def minmax_envelope(y, n_bins, out_idx):
+    """Indices of the minimum and maximum of y in each of n_bins equal bins, in time order.
+
+    Writes up to 2 n_bins indices into out_idx and returns how many; drawing the points
+    at these indices shows every excursion a screen of n_bins columns can show.
+    """
+    n = y.shape[0]
+    k = 0
+    for b in range(n_bins):
+        lo = b * n // n_bins
+        hi = (b + 1) * n // n_bins
+        if hi <= lo:
+            continue
+        imin = lo
+        imax = lo
+        for i in range(lo + 1, hi):
+            if y[i] < y[imin]:
+                imin = i
+            if y[i] > y[imax]:
+                imax = i
+        first, second = (imin, imax) if imin <= imax else (imax, imin)
+        out_idx[k] = first
+        k += 1
+        if second != first:
+            out_idx[k] = second
+            k += 1
+    return k

@@ -15,7 +15,7 @@ from scipy.signal import find_peaks, welch
 from .model import COORDINATES
 from .params import GearPair, Operating, Scenario
 
-__all__ = ["StdTable", "Comparison", "Spectrum", "Peak", "std_table", "compare",
+__all__ = ["envelope", "StdTable", "Comparison", "Spectrum", "Peak", "std_table", "compare",
            "random_error_effect", "random_friction_effect", "psd", "phase_portrait",
            "poincare_section", "signal", "QUANTITIES"]
 
@@ -54,6 +54,19 @@ def signal(response, quantity: str, kind: str = "acceleration") -> tuple[np.ndar
                   "acceleration": response.acceleration}[kind]
         return series.array @ g, _unit("dte", kind)
     return getattr(response, kind)[quantity], _unit(quantity, kind)
+
+
+def envelope(x: np.ndarray, y: np.ndarray, n_bins: int = 400) -> tuple[np.ndarray, np.ndarray]:
+    """Reduce a long series to at most 2 n_bins points that keep every minimum and maximum
+    a plot n_bins pixels wide can show (the min/max envelope)."""
+    from ._kernels import minmax_envelope
+
+    y = np.ascontiguousarray(y, dtype=float)
+    if len(y) <= 2 * n_bins:
+        return np.asarray(x, float), y
+    idx = np.empty(2 * n_bins, dtype=np.int64)
+    k = minmax_envelope(y, int(n_bins), idx)
+    return np.asarray(x, float)[idx[:k]], y[idx[:k]]
 
 
 # -- standard deviations and the seeds' comparisons --------------------------------------
