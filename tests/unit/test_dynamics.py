@@ -5,7 +5,7 @@ import math
 import numpy as np
 import pytest
 
-from conftest import constant_table, free_run, mesh_period, with_supports
+from helpers import constant_table, free_run, mesh_period, with_supports
 from gearlab import Operating, Scenario, mesh_stiffness, modes, simulate
 from gearlab.model import COORDINATES, equivalent_mass
 

@@ -6,7 +6,7 @@ import math
 import numpy as np
 import pytest
 
-from conftest import free_run, with_supports
+from helpers import free_run, with_supports
 from gearlab import (Operating, Scenario, TransmissionErrorTable, constant_stiffness, load_stiffness_csv,
                      load_te_csv, mesh_stiffness, modes, rectangular_stiffness, save_stiffness_csv,
                      simulate, sinusoidal_stiffness, stiffness_from_arrays)

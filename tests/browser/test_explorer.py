@@ -1,0 +1,92 @@
+"""The explorer in a real browser, served by Voila."""
+
+import asyncio
+import json
+import re
+import threading
+import time
+import urllib.request
+import uuid
+
+from tornado import gen, websocket
+
+from helpers import OUTPUT as _OUT
+
+OUTPUT = _OUT / "browser"
+
+# the drawn data of figure i: the longest line path among its marks (0 trace, 1 spectrum, 2 phase)
+LONGEST = """i => { const f = document.querySelectorAll('.bqplot.figure')[i];
+  if (!f) return '';
+  return Array.from(f.querySelectorAll('g.curve path.line')).map(p => p.getAttribute('d') || '')
+         .reduce((a, b) => b.length > a.length ? b : a, ''); }"""
+
+
+def drawn(page, i):
+    return page.evaluate(LONGEST, i)
+
+
+def test_explorer_renders_and_follows_random_error(voila, browser):
+    url, _ = voila
+    page = browser.new_page(viewport={"width": 1400, "height": 1100})
+    page.goto(url)
+    page.wait_for_selector("text=f_m = 1100 Hz", timeout=90_000)
+    page.wait_for_function(f"({LONGEST})(2).length > 1000", timeout=30_000)
+    trace, spectrum, phase = (drawn(page, i) for i in range(3))
+    assert len(trace) > 1000 and len(spectrum) > 1000
+    page.get_by_role("checkbox", name="random transmission error").click()
+    deadline = time.time() + 30
+    while (drawn(page, 0) == trace or drawn(page, 1) == spectrum or drawn(page, 2) == phase) \
+            and time.time() < deadline:
+        time.sleep(0.05)
+    assert drawn(page, 0) != trace and drawn(page, 1) != spectrum and drawn(page, 2) != phase
+    text = page.inner_text("body")
+    assert "Traceback" not in text and "⚠" not in text and "Error" not in text
+    OUTPUT.mkdir(parents=True, exist_ok=True)
+    page.screenshot(path=str(OUTPUT / "explorer.png"), full_page=True)
+    page.close()
+
+
+def test_preset_from_the_query_string(voila, browser):
+    url, _ = voila
+    page = browser.new_page()
+    page.goto(url + "?preset=unity")
+    page.wait_for_selector("text=unity pair", timeout=90_000)
+    assert "f_m = 1867 Hz" in page.inner_text("body")
+    page.close()
+
+
+def test_voila_refuses_execute_requests_from_a_crafted_client(voila, tmp_path):
+    url, log = voila
+    html = urllib.request.urlopen(url).read().decode()
+    kernel_id = re.findall(r"""kernelId": ["']([0-9a-zA-Z-]+)["']""", html)[0]
+    marker = tmp_path / "executed"
+    ws_url = url.replace("http://", "ws://") + f"api/kernels/{kernel_id}/channels?session_id={uuid.uuid4()}"
+    msg = {"header": {"msg_id": uuid.uuid4().hex, "username": "x", "session": uuid.uuid4().hex,
+                      "msg_type": "execute_request", "version": "5.3"},
+           "metadata": {}, "parent_header": {}, "buffers": [], "channel": "shell",
+           "content": {"code": f"open({str(marker)!r}, 'w').write('pwned')", "silent": False,
+                       "store_history": False, "user_expressions": {}, "allow_stdin": False,
+                       "stop_on_error": True}}
+
+    async def attack():
+        conn = await websocket.websocket_connect(ws_url)
+        await conn.write_message(json.dumps(msg))
+        replies = []
+        try:
+            while True:
+                reply = await gen.with_timeout(time.time() + 3, conn.read_message())
+                if reply is None:
+                    break
+                replies.append(json.loads(reply) if isinstance(reply, str) else reply)
+        except gen.TimeoutError:
+            pass
+        conn.close()
+        return replies
+
+    replies = []                    # Playwright owns this thread's event loop: attack from another
+    worker = threading.Thread(target=lambda: replies.extend(asyncio.run(attack())))
+    worker.start()
+    worker.join(30)
+    assert not marker.exists()
+    assert not [r for r in replies if isinstance(r, dict) and r.get("msg_type") == "execute_reply"]
+    assert 'Received message of type "execute_request", which is not allowed' in log.read_text()

@@ -1,0 +1,48 @@
+"""Helpers shared by the tests (imported as `helpers`; tests/ is on pytest's pythonpath)."""
+
+import dataclasses
+
+import pathlib
+
+import numpy as np
+
+from gearlab import Scenario, mesh_table, presets
+from gearlab import _kernels as K
+from gearlab.model import kernel_parameters
+from gearlab.simulate import _run
+
+
+#: where tests leave what a person should look at (screenshots, logs)
+OUTPUT = pathlib.Path(__file__).resolve().parents[1] / "test-output"
+
+
+def with_supports(pair, stiffness, damping=0.0, mesh_damping_ratio=None):
+    """The pair with the given support stiffness/damping on both members."""
+    def member(g):
+        return dataclasses.replace(g, stiffness_x=stiffness, stiffness_y=stiffness,
+                                   damping_x=damping, damping_y=damping)
+    pair = dataclasses.replace(pair, pinion=member(pair.pinion), gear=member(pair.gear))
+    if mesh_damping_ratio is not None:
+        pair = dataclasses.replace(pair, mesh_damping_ratio=mesh_damping_ratio)
+    return pair
+
+
+def free_run(pair, operating, y0, dt, n_steps, *, table=None, scenario=None, stride=1):
+    """Integrate from an arbitrary initial state with the real kernel (no transient)."""
+    scenario = scenario or Scenario(te_amplitude=0.0, mu_mean=0.0, tooth_separation=False)
+    table = table or mesh_table(pair)
+    k_mean = float(np.mean(table.stiffness(np.linspace(0, 1, 512, endpoint=False))))
+    P = kernel_parameters(pair, operating, scenario, k_mean)
+    return _run(np.asarray(y0, float), 0.0, dt, n_steps, stride, P, table.breakpoints,
+                table.coefficients, table.signs, np.zeros((0, 3)))
+
+
+def constant_table(pair, k):
+    return mesh_table(pair, total=lambda phase: np.full_like(phase, k))
+
+
+def mesh_period(pair, operating):
+    return 1.0 / pair.mesh_frequency(operating)
+
+
+__all__ = ["with_supports", "free_run", "constant_table", "mesh_period", "K", "OUTPUT"]

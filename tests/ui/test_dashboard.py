@@ -1,0 +1,139 @@
+"""The dashboard without a browser: controls drive the marks, bad values keep the last result."""
+
+import threading
+import time
+
+import numpy as np
+import pytest
+from ipywidgets.widgets.widget import _remove_buffers
+
+import gearlab.ui.dashboard as dashmod
+from gearlab.ui import TRACE_POINTS, Dashboard, Settings
+from gearlab.ui.dashboard import _Latest
+
+
+@pytest.fixture
+def dash():
+    return Dashboard(background=False, duration=0.1)
+
+
+def marks(d):
+    return [*d._trace.values(), d._psd, d._phase, d._poincare]
+
+
+def test_first_run_fills_every_panel(dash):
+    for m in marks(dash):
+        assert len(m.x) > 0 and len(m.x) == len(m.y)
+    assert "f_m = 1100 Hz" in dash.message.value
+    assert "pinion" in dash.stats.value and "rad/s²" in dash.stats.value
+
+
+def test_toggling_random_error_changes_the_trace_and_the_spectrum(dash):
+    before = {id(m): np.array(m.y) for m in (dash._trace["pinion"], dash._psd)}
+    dash.controls["random_error"].value = True
+    assert dash.response.scenario.random_error
+    for m in (dash._trace["pinion"], dash._psd):
+        assert not np.array_equal(before[id(m)], m.y)
+
+
+def test_every_control_reaches_the_parameters(dash):
+    dash.set(speed_rpm=3000.0, torque=1000.0, random_friction=True, mu_std=0.08, seed=5,
+             noise_model="step", te_noise_std=2e-6, contact_noise_std=2e-3, mu_mean=0.05)
+    r = dash.response
+    assert (r.operating.speed_rpm, r.operating.torque) == (3000.0, 1000.0)
+    sc = r.scenario
+    assert (sc.random_friction, sc.mu_std, sc.seed, sc.noise_model, sc.te_noise_std,
+            sc.contact_noise_std, sc.mu_mean) == (True, 0.08, 5, "step", 2e-6, 2e-3, 0.05)
+    assert r.mesh_frequency == pytest.approx(33 * 3000 / 60)
+
+
+def test_traces_never_carry_more_than_the_cap():
+    d = Dashboard(background=False, duration=1.0, window="whole run")
+    assert len(d.response.t) > 10 * TRACE_POINTS
+    for m in marks(d):
+        assert len(m.x) <= TRACE_POINTS
+    # the envelope keeps the extremes of the whole run
+    a = d.response.acceleration["pinion_y"]
+    assert d._trace["pinion"].y.max() == a.max() and d._trace["pinion"].y.min() == a.min()
+
+
+def test_arrays_travel_as_binary_buffers(dash):
+    _, paths, buffers = _remove_buffers(dash._trace["pinion"].get_state())
+    assert ["x", "value"] in paths and ["y", "value"] in paths
+    assert all(isinstance(b, memoryview) for b in buffers)
+
+
+def test_values_from_the_page_are_clamped_or_refused(dash):
+    dash.controls["speed_rpm"].value = -500.0          # clamped by the slider to its minimum
+    assert dash.response.operating.speed_rpm == dash.controls["speed_rpm"].min
+    good = dash.response
+    with pytest.raises(Exception):
+        dash.controls["noise_model"].value = "rm -rf"   # not an option: refused by the widget
+    with pytest.raises(Exception):
+        dash.controls["seed"].value = "not a number"
+    assert dash.response is good
+
+
+def test_a_refused_combination_shows_a_message_and_keeps_the_last_plots(dash):
+    good, trace = dash.response, np.array(dash._trace["pinion"].y)
+    dash._show(dash._compute(Settings(speed_rpm=float("nan"))))
+    assert "Operating.speed_rpm" in dash.message.value and "last good run" in dash.message.value
+    assert dash.response is good and np.array_equal(dash._trace["pinion"].y, trace)
+
+
+def test_an_unexpected_failure_shows_no_traceback(dash, monkeypatch):
+    def boom(*a, **k):
+        raise RuntimeError("internal detail")
+    monkeypatch.setattr(dashmod, "simulate", boom)
+    dash.set(torque=100.0)
+    assert "unexpected error (RuntimeError)" in dash.message.value
+    assert "Traceback" not in dash.message.value and "internal detail" not in dash.message.value
+
+
+def test_baseline_overlays_in_grey_and_compares(dash):
+    dash._keep_baseline()
+    dash.controls["random_error"].value = True
+    assert len(dash._trace_base["pinion"].y) > 0 and len(dash._psd_base.y) > 0 and len(dash._phase_base.y) > 0
+    assert "% vs baseline" in dash.stats.value
+    dash._clear_baseline()
+    assert len(dash._trace_base["pinion"].y) == 0 and "% vs baseline" not in dash.stats.value
+
+
+def test_reset_and_preset(dash):
+    dash.set(preset="unity")
+    assert dash.response.pair.pinion.teeth == 28 and dash.controls["torque"].value == 22.6
+    dash.set(random_error=True)
+    dash.reset.click()
+    assert dash.settings == dash.defaults
+
+
+def test_query_string_chooses_the_start_and_ignores_bad_values():
+    d = Dashboard.from_query_string("preset=unity&random_error=true&speed_rpm=abc&evil=1", background=False)
+    assert d.response.pair.pinion.teeth == 28 and d.response.scenario.random_error
+    assert "ignored from the URL: speed_rpm, evil" in d.message.value
+
+
+def test_one_line_with_chosen_defaults_and_clear_errors():
+    d = Dashboard(preset="unity", torque=45.2, background=False)
+    assert d.response.operating.torque == 45.2
+    with pytest.raises(TypeError, match="unknown settings"):
+        Dashboard(speeed=1)
+    with pytest.raises(ValueError, match="preset 'moon'"):
+        Dashboard(preset="moon")
+
+
+def test_background_runner_drops_stale_results():
+    applied = []
+    runner = _Latest(lambda job: (time.sleep(0.05), job)[1], applied.append)
+    for i in range(10):
+        runner.submit(i)
+    assert runner.wait(10)
+    assert applied[-1] == 9 and len(applied) < 10
+
+
+def test_background_dashboard_follows_the_latest_setting():
+    d = Dashboard(duration=0.05)
+    for torque in (500.0, 1000.0, 1500.0):
+        d.controls["torque"].value = torque
+    assert d.wait(60)
+    assert d.response.operating.torque == 1500.0
