@@ -216,7 +216,7 @@ class Spectrum:
         near = np.abs(self.frequency - frequency) <= 1.01 * self.resolution
         return float(self.density[near].max())
 
-    def peaks(self, harmonics=(1, 2), window: float | None = None, prominence_db: float = 6.0,
+    def peaks(self, harmonics=(1, 2), window: float | None = None, prominence_db: float = 15.0,
               floor_db: float = 100.0, max_sidebands: int = 20, orders: int = 5) -> list[Peak]:
         """The mesh harmonics and the sidebands around them, labelled by shaft order.
 
@@ -229,7 +229,9 @@ class Spectrum:
             (orders + ½) times the faster shaft frequency, so that resonances further
             away are not taken for sidebands.
         prominence_db : float
-            A sideband must stand this far above its surroundings, dB.
+            A sideband must stand this far above its surroundings, dB. The default,
+            15 dB, keeps chance peaks of a Welch estimate of broadband noise from being
+            labelled (at 6 dB a second of band-limited noise gives about ten).
         floor_db : float
             Ignore anything more than this far below the harmonic, dB (the leakage of a
             deterministic run lies some 200 dB down).
