@@ -6,6 +6,7 @@ STAMP  := $(VENV)/.installed
 
 PORT   ?= 8866
 CHROMIUM := /usr/bin/chromium
+# the same flags as gearlab.ui.serve.VOILA_FLAGS
 VOILA_FLAGS := --no-browser --Voila.ip=127.0.0.1 --show_tracebacks=False --strip_sources=True
 
 .PHONY: app demo test test-all bench clean

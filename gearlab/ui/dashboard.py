@@ -93,14 +93,28 @@ _CONTROLS = {
 _WINDOW_PERIODS = 10
 
 
+def _kernel_loop():
+    """The running IPython kernel's event loop, or None outside a kernel."""
+    try:
+        from IPython import get_ipython
+        return getattr(getattr(get_ipython(), "kernel", None), "io_loop", None)
+    except ImportError:
+        return None
+
+
 class _Latest:
-    """Run the newest submitted job in a worker thread; results of superseded jobs are dropped."""
+    """Run the newest submitted job in a worker thread; results of superseded jobs are dropped.
+
+    Inside a kernel the result is applied on the kernel's own event loop (where widget
+    messages are normally sent from); elsewhere in the worker thread.
+    """
 
     def __init__(self, work, apply):
         self._work, self._apply = work, apply
+        self._loop_of_kernel = _kernel_loop()
         self._cv = threading.Condition()
         self._job = None
-        self._busy = False
+        self._busy = 0                                  # jobs taken but not yet finished
         self._generation = 0
         threading.Thread(target=self._loop, daemon=True).start()
 
@@ -112,20 +126,27 @@ class _Latest:
 
     def wait(self, timeout: float = 60.0) -> bool:
         with self._cv:
-            return self._cv.wait_for(lambda: self._job is None and not self._busy, timeout)
+            return self._cv.wait_for(lambda: self._job is None and self._busy == 0, timeout)
 
     def _loop(self) -> None:
         while True:
             with self._cv:
                 self._cv.wait_for(lambda: self._job is not None)
                 generation, job = self._job
-                self._job, self._busy = None, True
+                self._job = None
+                self._busy += 1
             result = self._work(job)
-            with self._cv:
-                if generation == self._generation:      # nothing newer was asked for meanwhile
-                    self._apply(result)
-                self._busy = False
-                self._cv.notify_all()
+            if self._loop_of_kernel is not None:
+                self._loop_of_kernel.add_callback(self._finish, generation, result)
+            else:
+                self._finish(generation, result)
+
+    def _finish(self, generation, result) -> None:
+        with self._cv:
+            if generation == self._generation:          # nothing newer was asked for meanwhile
+                self._apply(result)
+            self._busy -= 1
+            self._cv.notify_all()
 
 
 def _axes(fig_title, xlabel, ylabel, log_y=False):
@@ -320,55 +341,55 @@ class Dashboard:
         self._draw()
 
     # -- drawing -------------------------------------------------------------------------
-    def _draw(self) -> None:
+    def _updates(self) -> list:
+        """Every trait value the panels need for the current run and baseline: a list of
+        (widget, {trait: value}), computed before anything is sent."""
         r, b = self.response, self.baseline
-        if r is None:
-            return
         c = self.controls["coordinate"].value
         unit = "rad/s²" if c == "theta" else "m/s²"
-        with self.trace_fig.hold_sync():
-            for member in ("pinion", "gear"):
-                for mark, resp in ((self._trace[member], r), (self._trace_base[member], b)):
-                    x, y = (self._trace_data(resp, f"{member}_{c}") if resp is not None
-                            else (np.zeros(0), np.zeros(0)))
-                    with mark.hold_sync():
-                        mark.x, mark.y = x, y
-            self._trace_y_axis.label = f"{c} acceleration ({unit})"
+        none = (np.zeros(0), np.zeros(0))
+        out = []
+        for member in ("pinion", "gear"):
+            for mark, resp in ((self._trace[member], r), (self._trace_base[member], b)):
+                x, y = self._trace_data(resp, f"{member}_{c}") if resp is not None else none
+                out.append((mark, {"x": x, "y": y}))
+        out.append((self._trace_y_axis, {"label": f"{c} acceleration ({unit})"}))
+
         spec = psd(r, f"pinion_{c}")
-        f_max = 3.5 * r.mesh_frequency
-        with self.psd_fig.hold_sync():
-            for mark, resp in ((self._psd, r), (self._psd_base, b)):
-                s = spec if resp is r else (psd(resp, f"pinion_{c}") if resp is not None else None)
-                x, y = _log_envelope(s, f_max) if s is not None else (np.zeros(0), np.zeros(0))
-                with mark.hold_sync():
-                    mark.x, mark.y = x, y
-            top = float(self._psd.y.max())
-            bottom = max(float(self._psd.y.min()), top * 1e-10)     # ten decades, not the numerical floor
-            self._psd_scale.min, self._psd_scale.max = bottom, top * 30
-            self._psd_x_scale.min, self._psd_x_scale.max = 0.0, f_max
-            fm = r.mesh_frequency
-            with self._harmonics.hold_sync():
-                self._harmonics.x = np.array([[fm, fm], [2 * fm, 2 * fm]])
-                self._harmonics.y = np.array([[bottom, top], [bottom, top]])
-            self._peaks = [p for p in spec.peaks() if "×f_" in p.label]
-            with self._sidebands.hold_sync():
-                self._sidebands.x = np.array([p.frequency for p in self._peaks])
-                self._sidebands.y = np.array([p.density * 3 for p in self._peaks])
-            with self._labels.hold_sync():
-                self._labels.x = np.array([fm, 2 * fm])
-                self._labels.y = np.array([top * 10, top * 10])
-                self._labels.text = ["f_m", "2f_m"]
-            self._psd_y_axis.label = f"PSD (({unit})²/Hz)"
-        with self.phase_fig.hold_sync():
-            for mark, resp in ((self._phase, r), (self._phase_base, b)):
-                # the last TRACE_POINTS samples at full resolution: the limit cycle, or the cloud
-                x, v = phase_portrait(resp, "dte") if resp is not None else (np.zeros(0), np.zeros(0))
-                with mark.hold_sync():
-                    mark.x, mark.y = x[-TRACE_POINTS:], v[-TRACE_POINTS:]
-            px, pv = poincare_section(r, "dte")
-            with self._poincare.hold_sync():
-                self._poincare.x, self._poincare.y = px[-TRACE_POINTS:], pv[-TRACE_POINTS:]
-        self.stats.value = _stats_html(r, b) + _sideband_html(self._peaks)
+        f_max, fm = 3.5 * r.mesh_frequency, r.mesh_frequency
+        x, y = _log_envelope(spec, f_max)
+        xb, yb = _log_envelope(psd(b, f"pinion_{c}"), f_max) if b is not None else none
+        top = float(y.max())
+        bottom = max(float(y.min()), top * 1e-10)              # ten decades, not the numerical floor
+        self._peaks = [p for p in spec.peaks() if "×f_" in p.label]
+        out += [(self._psd, {"x": x, "y": y}), (self._psd_base, {"x": xb, "y": yb}),
+                (self._psd_scale, {"min": bottom, "max": top * 30}),
+                (self._psd_x_scale, {"min": 0.0, "max": f_max}),
+                (self._harmonics, {"x": np.array([[fm, fm], [2 * fm, 2 * fm]]),
+                                   "y": np.array([[bottom, top], [bottom, top]])}),
+                (self._sidebands, {"x": np.array([p.frequency for p in self._peaks]),
+                                   "y": np.array([p.density * 3 for p in self._peaks])}),
+                (self._labels, {"x": np.array([fm, 2 * fm]), "y": np.array([top * 10, top * 10]),
+                                "text": ["f_m", "2f_m"]}),
+                (self._psd_y_axis, {"label": f"PSD (({unit})²/Hz)"})]
+
+        for mark, resp in ((self._phase, r), (self._phase_base, b)):
+            # the last TRACE_POINTS samples at full resolution: the limit cycle, or the cloud
+            x, v = phase_portrait(resp, "dte") if resp is not None else none
+            out.append((mark, {"x": x[-TRACE_POINTS:], "y": v[-TRACE_POINTS:]}))
+        px, pv = poincare_section(r, "dte")
+        out.append((self._poincare, {"x": px[-TRACE_POINTS:], "y": pv[-TRACE_POINTS:]}))
+        out.append((self.stats, {"value": _stats_html(r, b) + _sideband_html(self._peaks)}))
+        return out
+
+    def _draw(self) -> None:
+        """Put the current run (and baseline) on the panels, all in one burst of messages."""
+        if self.response is None:
+            return
+        for widget, values in self._updates():
+            with widget.hold_sync():
+                for name, value in values.items():
+                    setattr(widget, name, value)
 
     def _trace_data(self, response, name):
         """The last few mesh periods as computed, or the whole run as a min/max envelope."""
