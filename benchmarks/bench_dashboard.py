@@ -20,15 +20,9 @@ import time
 
 from playwright.sync_api import sync_playwright
 
-from gearlab.ui.serve import start_voila, stop
+from gearlab.ui.serve import CHROMIUM, CHROMIUM_FLAGS, DRAWN_JS, start_voila, stop
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
-FLAGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-background-networking",
-         "--disable-component-update", "--disable-sync", "--no-first-run"]
-LONGEST = """i => { const f = document.querySelectorAll('.bqplot.figure')[i];
-  if (!f) return '';
-  return Array.from(f.querySelectorAll('g.curve path.line')).map(p => p.getAttribute('d') || '')
-         .reduce((a, b) => b.length > a.length ? b : a, ''); }"""
 CHANGE = """async (label) => {
   const longest = %s;
   const before = [0, 1, 2].map(longest);
@@ -41,7 +35,7 @@ CHANGE = """async (label) => {
         ? done(performance.now() - t0) : requestAnimationFrame(check);
     check();
   });
-}""" % LONGEST
+}""" % DRAWN_JS
 
 
 def open_dashboard(browser, url):
@@ -49,7 +43,7 @@ def open_dashboard(browser, url):
     t0 = time.perf_counter()
     page.goto(url)
     page.wait_for_selector("text=f_m = 1100 Hz", timeout=180_000)
-    page.wait_for_function(f"[0, 1, 2].every(i => ({LONGEST})(i).length > 1000)", timeout=60_000)
+    page.wait_for_function(f"[0, 1, 2].every(i => ({DRAWN_JS})(i).length > 1000)", timeout=60_000)
     return page, time.perf_counter() - t0
 
 
@@ -60,7 +54,7 @@ def main(changes: int = 24):
         proc, url = start_voila(ROOT / "apps" / "explorer.ipynb", out / "voila.log",
                                 env={"NUMBA_CACHE_DIR": cache})
         try:
-            browser = p.chromium.launch(executable_path="/usr/bin/chromium", args=FLAGS)
+            browser = p.chromium.launch(executable_path=CHROMIUM, args=CHROMIUM_FLAGS)
             page, cold = open_dashboard(browser, url)
             page.close()
             page, warm = open_dashboard(browser, url)

@@ -4,12 +4,12 @@ Three lines for a demo::
 
     import gearlab
     r = gearlab.simulate(gearlab.presets.seed_pair(), gearlab.presets.seed_operating())
-    print(r.acceleration["pinion_y"].std())
+    print(gearlab.std_table(r).to_text())
 """
 
 __version__ = "0.1.0"
 
-from . import analysis, presets
+from . import analysis, presets, ui
 from .analysis import (compare, phase_portrait, poincare_section, psd, random_error_effect,
                        random_friction_effect, std_table)
 from .excitation import iso1328_tolerances
@@ -28,4 +28,4 @@ __all__ = ["Gear", "GearPair", "Operating", "PinionGear", "Scenario", "Response"
            "phase_portrait", "poincare_section", "random_error_effect", "random_friction_effect",
            "monte_carlo", "iso1328_tolerances", "constant_stiffness", "sinusoidal_stiffness",
            "rectangular_stiffness", "stiffness_from_arrays", "load_stiffness_csv",
-           "save_stiffness_csv", "TransmissionErrorTable", "load_te_csv"]
+           "save_stiffness_csv", "TransmissionErrorTable", "load_te_csv", "ui"]

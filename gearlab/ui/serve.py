@@ -1,4 +1,5 @@
-"""Start Voila on a loopback port for an app notebook (tests, benchmarks, classroom serving)."""
+"""Start Voila on a loopback port for an app notebook, and what a headless browser needs to
+watch it (shared by the browser tests, the benchmarks and classroom serving)."""
 
 from __future__ import annotations
 
@@ -11,10 +12,22 @@ import time
 import urllib.error
 import urllib.request
 
-__all__ = ["VOILA_FLAGS", "free_port", "start_voila", "stop"]
+__all__ = ["VOILA_FLAGS", "CHROMIUM", "CHROMIUM_FLAGS", "DRAWN_JS", "free_port", "start_voila", "stop"]
 
 #: what every gearlab Voila server runs with: loopback only, no tracebacks or sources shown
 VOILA_FLAGS = ("--no-browser", "--Voila.ip=127.0.0.1", "--show_tracebacks=False", "--strip_sources=True")
+
+#: Debian's Chromium, and the flags it needs headless on a closed network
+CHROMIUM = "/usr/bin/chromium"
+CHROMIUM_FLAGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-background-networking",
+                  "--disable-component-update", "--disable-sync", "--no-first-run"]
+
+#: JavaScript ``i => d``: the drawn data of the i-th bqplot figure on the page (the longest
+#: line path among its marks), to tell when a panel has been redrawn
+DRAWN_JS = """i => { const f = document.querySelectorAll('.bqplot.figure')[i];
+  if (!f) return '';
+  return Array.from(f.querySelectorAll('g.curve path.line')).map(p => p.getAttribute('d') || '')
+         .reduce((a, b) => b.length > a.length ? b : a, ''); }"""
 
 
 def free_port() -> int:

@@ -4,14 +4,11 @@ import pathlib
 
 import pytest
 
-from gearlab.ui.serve import start_voila, stop
+from gearlab.ui.serve import CHROMIUM, CHROMIUM_FLAGS, start_voila, stop
 from helpers import OUTPUT as _OUT
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 OUTPUT = _OUT / "browser"
-CHROMIUM = "/usr/bin/chromium"
-FLAGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-background-networking",
-         "--disable-component-update", "--disable-sync", "--no-first-run"]
 
 
 @pytest.fixture(scope="session")
@@ -28,6 +25,6 @@ def voila():
 def browser():
     from playwright.sync_api import sync_playwright
     with sync_playwright() as p:
-        b = p.chromium.launch(executable_path=CHROMIUM, args=FLAGS)
+        b = p.chromium.launch(executable_path=CHROMIUM, args=CHROMIUM_FLAGS)
         yield b
         b.close()

@@ -14,15 +14,12 @@ from helpers import OUTPUT as _OUT
 
 OUTPUT = _OUT / "browser"
 
-# the drawn data of figure i: the longest line path among its marks (0 trace, 1 spectrum, 2 phase)
-LONGEST = """i => { const f = document.querySelectorAll('.bqplot.figure')[i];
-  if (!f) return '';
-  return Array.from(f.querySelectorAll('g.curve path.line')).map(p => p.getAttribute('d') || '')
-         .reduce((a, b) => b.length > a.length ? b : a, ''); }"""
+from gearlab.ui.serve import DRAWN_JS
 
 
 def drawn(page, i):
-    return page.evaluate(LONGEST, i)
+    """What figure i (0 trace, 1 spectrum, 2 phase portrait) currently draws."""
+    return page.evaluate(DRAWN_JS, i)
 
 
 def test_explorer_renders_and_follows_random_error(voila, browser):
@@ -30,7 +27,7 @@ def test_explorer_renders_and_follows_random_error(voila, browser):
     page = browser.new_page(viewport={"width": 1400, "height": 1100})
     page.goto(url)
     page.wait_for_selector("text=f_m = 1100 Hz", timeout=90_000)
-    page.wait_for_function(f"({LONGEST})(2).length > 1000", timeout=30_000)
+    page.wait_for_function(f"({DRAWN_JS})(2).length > 1000", timeout=30_000)
     trace, spectrum, phase = (drawn(page, i) for i in range(3))
     assert len(trace) > 1000 and len(spectrum) > 1000
     page.get_by_role("checkbox", name="random transmission error").click()

@@ -155,7 +155,7 @@ def _series_edges(eps):
 def test_first_mathieu_tongue(seed):
     """Inside b1(q) < a < a1(q) the undamped response grows; outside it stays bounded.
 
-    Edges found by bisection agree with the series to within 0.3 % in a (the growth
+    Edges found by bisection agree with the series to within 0.001 in a (measured 0.00025; the growth
     criterion, x100 over 1000 mesh periods, sets a slightly narrower tongue).
     """
     pair = with_supports(seed[0], 1e12, damping=0.0, mesh_damping_ratio=0.0)
@@ -173,5 +173,5 @@ def test_first_mathieu_tongue(seed):
             mid = (inside + outside) / 2
             inside, outside = (mid, outside) if _grows(pair, k0, w_n, mid) else (inside, mid)
         edges.append((inside + outside) / 2)
-    assert edges[0] == pytest.approx(lower, abs=0.003)
-    assert edges[1] == pytest.approx(upper, abs=0.003)
+    assert edges[0] == pytest.approx(lower, abs=0.001)
+    assert edges[1] == pytest.approx(upper, abs=0.001)
