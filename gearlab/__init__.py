@@ -9,7 +9,7 @@ Three lines for a demo::
 
 __version__ = "0.1.0"
 
-from . import analysis, presets, ui
+from . import analysis, presets
 from .analysis import (compare, phase_portrait, poincare_section, psd, random_error_effect,
                        random_friction_effect, std_table)
 from .excitation import iso1328_tolerances
@@ -29,3 +29,11 @@ __all__ = ["Gear", "GearPair", "Operating", "PinionGear", "Scenario", "Response"
            "monte_carlo", "iso1328_tolerances", "constant_stiffness", "sinusoidal_stiffness",
            "rectangular_stiffness", "stiffness_from_arrays", "load_stiffness_csv",
            "save_stiffness_csv", "TransmissionErrorTable", "load_te_csv", "ui"]
+
+
+def __getattr__(name):
+    """``gearlab.ui`` is imported on first use: scripts and workers need not load the widgets."""
+    if name == "ui":
+        import importlib
+        return importlib.import_module(".ui", __name__)
+    raise AttributeError(f"module 'gearlab' has no attribute {name!r}")
