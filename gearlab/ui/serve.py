@@ -41,13 +41,18 @@ def start_voila(notebook, log_path, port: int | None = None, env: dict | None = 
                 timeout: float = 60.0) -> tuple[subprocess.Popen, str]:
     """Serve ``notebook`` with Voila; return the process and its base URL once it answers.
 
+    ``notebook`` may be a directory: Voila then serves every notebook in it, each at
+    ``voila/render/NAME.ipynb``, as ``make lessons`` does.
+
     Voila's output goes to ``log_path``; ``env`` adds environment variables (for example
     ``NUMBA_CACHE_DIR``) to the server and so to its kernels.
     """
     port = free_port() if port is None else port
     voila = pathlib.Path(sys.executable).with_name("voila")
-    proc = subprocess.Popen([str(voila), str(notebook), f"--port={port}", *VOILA_FLAGS],
-                            stdout=open(log_path, "w"), stderr=subprocess.STDOUT,
+    notebook = pathlib.Path(notebook)
+    target, cwd = ([], notebook) if notebook.is_dir() else ([str(notebook)], None)
+    proc = subprocess.Popen([str(voila), *target, f"--port={port}", *VOILA_FLAGS],
+                            stdout=open(log_path, "w"), stderr=subprocess.STDOUT, cwd=cwd,
                             env={**os.environ, **(env or {})})
     url = f"http://127.0.0.1:{port}/"
     deadline = time.time() + timeout

@@ -22,6 +22,15 @@ def voila():
 
 
 @pytest.fixture(scope="session")
+def lessons_server():
+    """Base URL of a server running every lesson, as `make lessons` does."""
+    OUTPUT.mkdir(parents=True, exist_ok=True)
+    proc, url = start_voila(ROOT / "lessons", OUTPUT / "voila-lessons.log")
+    yield url
+    stop(proc)
+
+
+@pytest.fixture(scope="session")
 def browser():
     from playwright.sync_api import sync_playwright
     with sync_playwright() as p:
