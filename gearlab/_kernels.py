@@ -145,10 +145,15 @@ def _locate(mid_phase, bp):
 
 @njit(cache=True, error_model="numpy")
 def _next_break(ta, tb, tm, inv_tm, bp):
-    """The first mesh-table breakpoint after ta (the end of ta's piece), or tb if that comes first."""
-    kper, piece = _locate(ta * inv_tm + 1e-12, bp)
+    """The first mesh-table breakpoint after ta (the end of ta's piece), or tb if that comes first.
+
+    Phases are nudged by 1e-9 of a mesh period: far above the rounding of t / T_m at any
+    phase a run reaches (a step just on a breakpoint belongs to the piece after it), far
+    below anything physical. The result is always later than ta, so every loop advances.
+    """
+    kper, piece = _locate(ta * inv_tm + 1e-9, bp)
     nxt = (kper + bp[piece + 1]) * tm
-    if nxt > tb - 1e-12 * tm:
+    if nxt > tb - 1e-9 * tm or nxt <= ta:
         nxt = tb
     return nxt
 
