@@ -70,6 +70,7 @@ def rectangular_stiffness(pair: GearPair, single: float, double: float) -> MeshT
         raise ValueError(f"rectangular_stiffness needs a contact ratio between 1 and 2, "
                          f"got {pair.contact_ratio:.3f}")
     duty = pair.contact_ratio - 1
+    # mesh_table asks for one contact zone at a time, so its mean phase tells which zone it is
     return mesh_table(pair, total=lambda phase: np.where(np.mean(phase) < duty, kd, ks) + 0.0 * phase,
                       degree=0)
 

@@ -225,8 +225,8 @@ def rk4_step_limit(lam: complex) -> float:
     return float(lo)
 
 
-def stability_limit(pair: GearPair, k_max: float, c_mesh: float) -> tuple[float, str]:
-    """RK4 step-size limit of the linear model at the stiffest instant, and the mode setting it.
+def stability_limit(md: Modes) -> tuple[float, str]:
+    """RK4 step-size limit of a linear model (its modes at the stiffest instant), and the mode setting it.
 
     Returns
     -------
@@ -235,7 +235,6 @@ def stability_limit(pair: GearPair, k_max: float, c_mesh: float) -> tuple[float,
     mode : str
         Description of the mode that sets it.
     """
-    md = modes(pair, k_max, c_mesh)
     limits = np.array([rk4_step_limit(l) for l in md.eigenvalues])
     i = int(np.argmin(limits))
     return float(limits[i]), md.describe(i)

@@ -191,9 +191,10 @@ def simulate(pair: GearPair, operating: Operating, scenario: Scenario | None = N
     k_mean = float(np.mean(table.stiffness(np.linspace(0, 1, 2001)[:-1])))
     P = kernel_parameters(pair, operating, scenario, k_mean)
     t_mesh = P[K.T_MESH]
-    dt_max, mode = stability_limit(pair, k_max, P[K.C_MESH])
+    stiffest = modes(pair, k_max, P[K.C_MESH])
+    dt_max, mode = stability_limit(stiffest)
     if dt is None:
-        w_max = float(np.abs(modes(pair, k_max, P[K.C_MESH]).eigenvalues).max())
+        w_max = float(np.abs(stiffest.eigenvalues).max())
         dt = t_mesh / math.ceil(t_mesh * w_max / AUTO_OMEGA_DT)
     else:
         dt = _positive("dt", dt, 1.0, "s")
