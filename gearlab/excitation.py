@@ -125,21 +125,26 @@ def tooth_errors(pair: GearPair, grade: int, rng: np.random.Generator) -> ToothE
 def _per_tooth_te(pair: GearPair, operating: Operating, table: MeshTable, t: np.ndarray,
                   errors: ToothErrors) -> np.ndarray:
     """Composite TE of the per-tooth errors at times t: the stiffness-weighted mean of the
-    errors of the pairs in contact (exact for the total normal force of pairs in parallel)."""
+    errors of the pairs in contact (exact for the total normal force of pairs in parallel).
+    A pair's error is the two teeth's position errors plus their profile slope deviations
+    across the active profile (u from −½ at the pinion root to ½ at its tip)."""
     f_m = pair.mesh_frequency(operating)
     periods = t * f_m
     phase = periods - np.floor(periods)
-    k = table.slot_stiffness(phase)                                   # (n, S)
+    # everything but the tooth indices depends on the phase alone, which repeats every mesh
+    # period (exactly, at the automatic step): work per distinct phase, then gather
+    unique, where = np.unique(np.round(phase, 12), return_inverse=True)
+    k = table.slot_stiffness(unique)                                  # (U, S)
+    weight = k / k.sum(axis=1, keepdims=True)                         # load share of each slot
     s0, s1 = pair.path_of_contact
     slots = np.arange(k.shape[1])
-    s = s0 + (phase[:, None] + slots) * pair.base_pitch              # LOA position of each slot
-    u = (s - (s0 + s1) / 2) / (s1 - s0)                               # −½ … ½, pinion root → tip
+    u = (s0 + (unique[:, None] + slots) * pair.base_pitch - (s0 + s1) / 2) / (s1 - s0)  # −½ … ½
     mesh_index = np.floor(periods).astype(np.int64)[:, None] - slots  # which engagement
     ip = np.mod(mesh_index, pair.pinion.teeth)
     ig = np.mod(mesh_index, pair.gear.teeth)
-    e_pair = (errors.pinion_position[ip] + errors.gear_position[ig]
-              + errors.pinion_slope[ip] * u - errors.gear_slope[ig] * u)
-    return np.sum(k * e_pair, axis=1) / np.sum(k, axis=1)
+    position = errors.pinion_position[ip] + errors.gear_position[ig]
+    slope = errors.pinion_slope[ip] - errors.gear_slope[ig]
+    return np.sum(weight[where] * position + (weight * u)[where] * slope, axis=1)
 
 
 def random_excitation(pair: GearPair, operating: Operating, scenario: Scenario, table: MeshTable,
