@@ -13,6 +13,7 @@ from . import analysis, presets
 from .analysis import (compare, phase_portrait, poincare_section, psd, random_error_effect,
                        random_friction_effect, std_table)
 from .excitation import iso1328_tolerances
+from .io import load_response
 from .meshdata import (TransmissionErrorTable, constant_stiffness, load_stiffness_csv, load_te_csv,
                        rectangular_stiffness, save_stiffness_csv, sinusoidal_stiffness,
                        stiffness_from_arrays)
@@ -28,7 +29,7 @@ __all__ = ["Gear", "GearPair", "Operating", "PinionGear", "Scenario", "Response"
            "phase_portrait", "poincare_section", "random_error_effect", "random_friction_effect",
            "monte_carlo", "iso1328_tolerances", "constant_stiffness", "sinusoidal_stiffness",
            "rectangular_stiffness", "stiffness_from_arrays", "load_stiffness_csv",
-           "save_stiffness_csv", "TransmissionErrorTable", "load_te_csv", "ui"]
+           "save_stiffness_csv", "TransmissionErrorTable", "load_te_csv", "load_response", "ui"]
 
 
 def __getattr__(name):

@@ -109,6 +109,12 @@ class Response:
         """Samples per second of the stored series, Hz."""
         return 1.0 / (self.t[1] - self.t[0])
 
+    def save(self, path) -> None:
+        """Write this response, its mesh and its configuration to an NPZ file (atomically);
+        read it back with :func:`gearlab.load_response`."""
+        from .io import save_response
+        save_response(self, path)
+
     @property
     def mesh_deflection(self) -> np.ndarray:
         """Mesh deflection δ = dte + e(t), m; the teeth are out of contact where δ ≤ 0."""

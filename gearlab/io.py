@@ -1,0 +1,82 @@
+"""Saving and loading responses: one NPZ file with every array, the mesh used and the run's
+configuration (parameters, seed, step, gearlab version), so any figure can be regenerated.
+
+Files are written atomically (to a temporary file beside the target, then renamed), so an
+interrupted save never leaves a truncated file in place of a good one.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+import os
+import tempfile
+
+import numpy as np
+
+from .model import MeshTable
+from .params import Gear, GearPair, Operating, Scenario
+
+__all__ = ["save_response", "load_response", "config_of", "parameters_from_config"]
+
+
+def config_of(response) -> dict:
+    """The configuration of a run as plain JSON-able data."""
+    return {"gearlab_version": response.version, "pair": dataclasses.asdict(response.pair),
+            "operating": dataclasses.asdict(response.operating),
+            "scenario": dataclasses.asdict(response.scenario), "dt": response.dt,
+            "transient": response.transient, "duration": float(response.t[-1] - response.t[0]),
+            "stability_limit": response.stability_limit, "limiting_mode": response.limiting_mode}
+
+
+def parameters_from_config(config: dict) -> tuple[GearPair, Operating, Scenario]:
+    """Rebuild (and so re-validate) the parameter objects of a saved configuration."""
+    try:
+        pair = dict(config["pair"])
+        pair["pinion"], pair["gear"] = Gear(**pair["pinion"]), Gear(**pair["gear"])
+        return GearPair(**pair), Operating(**config["operating"]), Scenario(**config["scenario"])
+    except (KeyError, TypeError) as exc:
+        raise ValueError(f"configuration is incomplete or has unknown fields ({exc})") from None
+
+
+def _atomic_write(path, write) -> None:
+    directory = os.path.dirname(os.path.abspath(path))
+    fd, tmp = tempfile.mkstemp(dir=directory, suffix=".part")
+    try:
+        with os.fdopen(fd, "wb") as fh:
+            write(fh)
+        os.replace(tmp, path)
+    except BaseException:
+        os.unlink(tmp)
+        raise
+
+
+def save_response(response, path) -> None:
+    """Write ``response`` to ``path`` (NPZ), atomically."""
+    arrays = {"t": response.t, "displacement": response.displacement.array,
+              "velocity": response.velocity.array, "acceleration": response.acceleration.array,
+              "dte": response.dte, "te": response.te, "mu": response.mu, "mesh_force": response.mesh_force,
+              "mesh_breakpoints": response.mesh.breakpoints, "mesh_coefficients": response.mesh.coefficients,
+              "mesh_signs": response.mesh.signs, "config": np.array(json.dumps(config_of(response)))}
+    _atomic_write(path, lambda fh: np.savez_compressed(fh, **arrays))
+
+
+def load_response(path):
+    """Read a response written by :func:`save_response`; parameters are re-validated."""
+    from .simulate import Coordinates, Response
+
+    try:
+        with np.load(path, allow_pickle=False) as z:
+            data = {k: z[k] for k in z.files}
+        config = json.loads(str(data["config"]))
+    except (OSError, ValueError, KeyError, EOFError) as exc:
+        raise ValueError(f"{os.fspath(path)!r} is not a gearlab response file ({exc})") from None
+    pair, operating, scenario = parameters_from_config(config)
+    return Response(
+        t=data["t"], dt=config["dt"], displacement=Coordinates(data["displacement"]),
+        velocity=Coordinates(data["velocity"]), acceleration=Coordinates(data["acceleration"]),
+        dte=data["dte"], te=data["te"], mu=data["mu"], mesh_force=data["mesh_force"],
+        pair=pair, operating=operating, scenario=scenario,
+        mesh=MeshTable(data["mesh_breakpoints"], data["mesh_coefficients"], data["mesh_signs"]),
+        transient=config["transient"], stability_limit=config["stability_limit"],
+        limiting_mode=config["limiting_mode"], version=config["gearlab_version"])

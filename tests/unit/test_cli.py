@@ -1,0 +1,80 @@
+"""The command line: round trips, tables in, readable errors with reliable exit codes."""
+
+import csv
+import json
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+import gearlab
+from gearlab import Scenario, presets, simulate
+from gearlab.cli import main
+
+
+def run(*args):
+    return subprocess.run([sys.executable, "-m", "gearlab.cli", *args], capture_output=True, text=True,
+                          timeout=120)
+
+
+def test_simulate_to_npz_round_trips(tmp_path):
+    out = tmp_path / "r.npz"
+    assert main(["simulate", "--duration", "0.02", "--random-error", "--seed", "4", "--out", str(out)]) == 0
+    r = gearlab.load_response(out)
+    ref = simulate(presets.seed_pair(), presets.seed_operating(), Scenario(random_error=True, seed=4), duration=0.02)
+    assert np.array_equal(r.acceleration.array, ref.acceleration.array)
+    assert r.scenario == ref.scenario and r.pair == ref.pair and r.version == gearlab.__version__
+
+
+def test_simulate_to_csv_and_json(tmp_path, capsys):
+    out = tmp_path / "r.csv"
+    assert main(["simulate", "--preset", "unity", "--duration", "0.01", "--out", str(out), "--json"]) == 0
+    summary = json.loads(capsys.readouterr().out)
+    assert summary["mesh_frequency_Hz"] == pytest.approx(28 * 4000 / 60)
+    assert summary["config"]["operating"]["torque"] == 22.6
+    with open(out) as fh:
+        comment = fh.readline()
+        rows = list(csv.reader(fh))
+    assert comment.startswith("# gearlab response") and '"preset"' not in comment
+    assert rows[0][:2] == ["t_s", "pinion_x_acc"] and len(rows) - 1 == summary["samples"]
+
+
+def test_stiffness_and_te_tables_from_the_command_line(tmp_path):
+    pair = presets.seed_pair()
+    k = tmp_path / "k.csv"
+    gearlab.save_stiffness_csv(k, pair)
+    te = tmp_path / "te.csv"
+    phase = np.linspace(0, 1, 201)
+    te.write_text("position,te_m\n" + "\n".join(f"{p!r},{float(2e-6 * np.sin(2 * np.pi * p))!r}" for p in phase.tolist()))
+    out = tmp_path / "r.npz"
+    assert main(["simulate", "--duration", "0.01", "--stiffness", str(k), "--te", str(te), "--te-amplitude", "0",
+                 "--out", str(out)]) == 0
+    r = gearlab.load_response(out)
+    assert np.std(r.te) > 1e-6 and r.mesh.coefficients.shape[-1] == 11     # the spline table was used
+
+
+@pytest.mark.parametrize("args,words", [
+    (["simulate", "--torque", "-5"], "Operating.torque = -5.0"),
+    (["simulate", "--dt", "1.5e-4"], "stability limit"),
+    (["simulate", "--stiffness", "/no/such.csv"], "cannot read it"),
+    (["simulate", "--out", "r.txt"], "must end in .npz or .csv"),
+    (["simulate", "--mu-mean", "3"], "Scenario.mu_mean = 3.0"),
+])
+def test_bad_input_exits_2_with_one_line(args, words):
+    res = run(*args)
+    assert res.returncode == 2
+    lines = res.stderr.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith("gearlab: error:") and words in lines[0]
+
+
+def test_bad_flags_exit_2():
+    res = run("simulate", "--speeed", "3")
+    assert res.returncode == 2 and "unrecognized arguments" in res.stderr
+
+
+def test_corrupt_response_file_is_refused(tmp_path):
+    bad = tmp_path / "bad.npz"
+    bad.write_bytes(b"not a zip file")
+    with pytest.raises(ValueError, match="not a gearlab response file"):
+        gearlab.load_response(bad)
