@@ -165,11 +165,19 @@ def stiffness_from_arrays(pair: GearPair, position, stiffness, *, per_pair: bool
     return mesh_table(pair, total=_zonewise_spline(pair, x, k), degree=16)
 
 
+def _source_name(path) -> str:
+    """How to name a table's source in an error: its file name, or 'upload'."""
+    return getattr(path, "name", None) or (os.fspath(path) if not hasattr(path, "read") else "upload")
+
+
 def _read_csv(path, columns: dict, what: str):
-    """Read a two-column numeric CSV whose header is one of ``columns`` (first name → second)."""
-    name = os.fspath(path)
+    """Read a two-column numeric CSV whose header is one of ``columns`` (first name → second).
+
+    ``path`` is a file name or an open text file (for an upload in the dashboard).
+    """
+    name = _source_name(path)
     try:
-        with open(path, newline="") as fh:
+        with (open(path, newline="") if not hasattr(path, "read") else path) as fh:
             rows = [r for r in csv.reader(line for line in fh if not line.lstrip().startswith("#")) if r]
     except OSError as exc:
         raise ValueError(f"{what} {name!r}: cannot read it ({exc.strerror})") from None
@@ -195,13 +203,14 @@ def _read_csv(path, columns: dict, what: str):
 
 def load_stiffness_csv(path, pair: GearPair) -> MeshTable:
     """Read a mesh stiffness table (see the module doc): header ``phase,stiffness_N_per_m``
-    for the total over one mesh period, or ``position_m,stiffness_N_per_m`` for one tooth pair."""
+    for the total over one mesh period, or ``position_m,stiffness_N_per_m`` for one tooth pair.
+    ``path`` is a file name or an open text file."""
     cols = {"phase": "stiffness_N_per_m", "position_m": "stiffness_N_per_m"}
     key, x, y = _read_csv(path, cols, "mesh stiffness file")
     try:
         return stiffness_from_arrays(pair, x, y, per_pair=(key == "position_m"))
     except ValueError as exc:
-        raise ValueError(f"mesh stiffness file {os.fspath(path)!r}: {exc}") from None
+        raise ValueError(f"mesh stiffness file {_source_name(path)!r}: {exc}") from None
 
 
 def save_stiffness_csv(path, pair: GearPair, n: int = 400, *, per_pair: bool = True) -> None:

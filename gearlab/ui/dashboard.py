@@ -6,6 +6,7 @@ The widget layer holds no physics: it turns control values into parameter object
 
 from __future__ import annotations
 
+import io
 import logging
 import math
 import threading
@@ -18,11 +19,16 @@ import numpy as np
 
 from .. import presets
 from ..analysis import envelope, phase_portrait, poincare_section, psd, std_table
+from ..meshdata import constant_stiffness, load_stiffness_csv, rectangular_stiffness, sinusoidal_stiffness
 from ..model import COORDINATES
 from ..params import NOISE_MODELS, Operating, Scenario
 from ..simulate import simulate
+from ..stiffness import mesh_stiffness
 
-__all__ = ["Dashboard", "Settings", "TRACE_POINTS"]
+__all__ = ["Dashboard", "Settings", "TRACE_POINTS", "STIFFNESS_CHOICES"]
+
+#: where the mesh stiffness comes from; the shapes take the pair's own potential-energy values
+STIFFNESS_CHOICES = ("potential energy", "constant", "sinusoidal", "rectangular", "custom file")
 
 log = logging.getLogger(__name__)
 
@@ -51,6 +57,7 @@ class Settings:
     duration: float = 0.2
     coordinate: str = "y"
     window: str = "10 mesh periods"
+    stiffness: str = "potential energy"
 
     def parameters(self):
         """(pair, operating, scenario, duration) for the library; raises on a bad value."""
@@ -62,6 +69,27 @@ class Settings:
                             mu_mean=self.mu_mean, mu_std=self.mu_std,
                             contact_noise_std=self.contact_noise_std, seed=self.seed)
         return pair, Operating(self.speed_rpm, self.torque), scenario, self.duration
+
+    def mesh(self, pair, custom: bytes | None):
+        """The mesh stiffness to run with (None: potential energy). The shapes keep the
+        potential-energy stiffness's mean (constant), mean and swing (sinusoidal), or
+        single- and double-contact values (rectangular); ``custom`` is an uploaded CSV."""
+        if self.stiffness not in STIFFNESS_CHOICES:
+            raise ValueError(f"stiffness {self.stiffness!r} is not one of {', '.join(STIFFNESS_CHOICES)}")
+        if self.stiffness == "potential energy":
+            return None
+        if self.stiffness == "custom file":
+            if not custom:
+                raise ValueError("choose a stiffness CSV file to upload first "
+                                 "(header phase,stiffness_N_per_m or position_m,stiffness_N_per_m)")
+            return load_stiffness_csv(io.StringIO(custom.decode("utf-8", errors="replace")), pair)
+        k = mesh_stiffness(pair).stiffness
+        lo, hi = float(k.min()), float(k.max())
+        if self.stiffness == "constant":
+            return constant_stiffness(pair, float(k.mean()))
+        if self.stiffness == "sinusoidal":
+            return sinusoidal_stiffness(pair, (hi + lo) / 2, (hi - lo) / (hi + lo))
+        return rectangular_stiffness(pair, lo, hi)
 
 
 def _preset_defaults(name: str) -> dict:
@@ -89,6 +117,7 @@ _CONTROLS = {
                                              ("y (along the line of action)", "y"), ("θ (torsion)", "theta")],
                                     description="coordinate")),
     "window": (W.Dropdown, dict(options=["10 mesh periods", "whole run"], description="trace shows")),
+    "stiffness": (W.Dropdown, dict(options=list(STIFFNESS_CHOICES), description="mesh stiffness")),
 }
 _WINDOW_PERIODS = 10
 
@@ -210,6 +239,9 @@ class Dashboard:
                              tooltip="overlay this run in grey on every panel")
         self.clear = W.Button(description="clear baseline")
         self.reset = W.Button(description="reset to defaults", icon="undo")
+        self.upload = W.FileUpload(accept=".csv", multiple=False, description="stiffness CSV")
+        self.upload.observe(self._uploaded, names="value")
+        self._custom = None                                  # bytes of the uploaded stiffness table
         self.keep.on_click(lambda _: self._keep_baseline())
         self.clear.on_click(lambda _: self._clear_baseline())
         self.reset.on_click(lambda _: self.set(**vars(self.defaults)))
@@ -219,7 +251,7 @@ class Dashboard:
             W.HTML("<h3 style='margin:4px 0'>gearlab explorer: vibration of a spur gear pair</h3>"),
             self.message,
             W.HBox([W.VBox([self.controls[n] for n in ("preset", "speed_rpm", "torque", "duration", "coordinate",
-                                                       "window")]),
+                                                       "window", "stiffness")] + [self.upload]),
                     W.VBox([self.controls[n] for n in ("random_error", "te_noise_std", "noise_model", "seed")]),
                     W.VBox([self.controls[n] for n in ("random_friction", "mu_mean", "mu_std", "contact_noise_std")])],
                    layout=W.Layout(flex_flow="row wrap")),
@@ -245,7 +277,7 @@ class Dashboard:
         self.trace_fig.legend_location = "top-right"
 
         sx, sy, ax = _axes("", "f (Hz)", "PSD ((m/s²)²/Hz)", log_y=True)
-        self._psd_y_axis, self._psd_scale, self._psd_x_scale = ax[1], sy, sx
+        self._psd_x_axis, self._psd_y_axis, self._psd_scale, self._psd_x_scale = ax[0], ax[1], sy, sx
         self._psd = bq.Lines(x=np.zeros(0), y=np.zeros(0), scales={"x": sx, "y": sy}, colors=["#2ca02c"],
                              stroke_width=1.2)
         self._psd_base = bq.Lines(x=np.zeros(0), y=np.zeros(0), scales={"x": sx, "y": sy}, colors=[_GREY],
@@ -290,6 +322,13 @@ class Dashboard:
             self._building = False
         self._request()
 
+    def _uploaded(self, change) -> None:
+        files = change["new"]
+        if not files:
+            return
+        self._custom = bytes(files[0]["content"])[:10_000_000]   # a stiffness table is small
+        self.set(stiffness="custom file")
+
     def _changed(self, change) -> None:
         if self._building:
             return
@@ -300,19 +339,22 @@ class Dashboard:
 
     # -- running -----------------------------------------------------------------------------
     def _request(self) -> None:
+        job = (self.settings, self._custom)
         if self._runner is None:
-            self._show(self._compute(self.settings))
+            self._show(self._compute(job))
         else:
-            self._runner.submit(self.settings)
+            self._runner.submit(job)
 
     def wait(self, timeout: float = 60.0) -> bool:
         """Block until the latest requested run is on the panels (background mode)."""
         return True if self._runner is None else self._runner.wait(timeout)
 
-    def _compute(self, settings: Settings):
+    def _compute(self, job):
+        settings, custom = job
         try:
             pair, op, scenario, duration = settings.parameters()
-            return settings, simulate(pair, op, scenario, duration=duration), None
+            mesh = settings.mesh(pair, custom)
+            return settings, simulate(pair, op, scenario, duration=duration, mesh=mesh), None
         except (ValueError, TypeError, FloatingPointError) as exc:
             return settings, None, str(exc)
         except Exception as exc:                              # never a traceback in the page
@@ -326,7 +368,8 @@ class Dashboard:
                                   + (" — the plots show the last good run." if self.response else ""))
             return
         self.response = response
-        self.message.value = (f"{settings.preset} pair, {settings.speed_rpm:g} rpm, {settings.torque:g} N·m: "
+        self.message.value = (f"{settings.preset} pair, {settings.speed_rpm:g} rpm, {settings.torque:g} N·m, "
+                              f"{settings.stiffness} stiffness: "
                               f"f_m = {response.mesh_frequency:.0f} Hz, dt = {response.dt * 1e6:.2f} µs, "
                               f"{len(response.t)} samples")
         self._draw()
@@ -365,6 +408,7 @@ class Dashboard:
         out += [(self._psd, {"x": x, "y": y}), (self._psd_base, {"x": xb, "y": yb}),
                 (self._psd_scale, {"min": bottom, "max": top * 30}),
                 (self._psd_x_scale, {"min": 0.0, "max": f_max}),
+                (self._psd_x_axis, {"tick_values": np.arange(4) * fm}),      # ticks on the harmonics
                 (self._harmonics, {"x": np.array([[fm, fm], [2 * fm, 2 * fm]]),
                                    "y": np.array([[bottom, top], [bottom, top]])}),
                 (self._sidebands, {"x": np.array([p.frequency for p in self._peaks]),

@@ -76,7 +76,7 @@ def test_values_from_the_page_are_clamped_or_refused(dash):
 
 def test_a_refused_combination_shows_a_message_and_keeps_the_last_plots(dash):
     good, trace = dash.response, np.array(dash._trace["pinion"].y)
-    dash._show(dash._compute(Settings(speed_rpm=float("nan"))))
+    dash._show(dash._compute((Settings(speed_rpm=float("nan")), None)))
     assert "Operating.speed_rpm" in dash.message.value and "last good run" in dash.message.value
     assert dash.response is good and np.array_equal(dash._trace["pinion"].y, trace)
 
@@ -137,3 +137,33 @@ def test_background_dashboard_follows_the_latest_setting():
         d.controls["torque"].value = torque
     assert d.wait(60)
     assert d.response.operating.torque == 1500.0
+
+
+def test_stiffness_choices_reach_the_run(dash):
+    pe = dash.response.mesh
+    phase = np.linspace(0, 1, 200, endpoint=False)
+    k = pe.stiffness(phase)
+    dash.set(stiffness="constant")
+    assert np.allclose(dash.response.mesh.stiffness(phase), k.mean(), rtol=1e-3)
+    dash.set(stiffness="sinusoidal")
+    s = dash.response.mesh.stiffness(phase)
+    assert s.max() == pytest.approx(k.max(), rel=1e-3) and s.min() == pytest.approx(k.min(), rel=1e-3)
+    dash.set(stiffness="rectangular")
+    assert set(np.round(dash.response.mesh.stiffness(phase) / 1e6)) == {round(k.min() / 1e6), round(k.max() / 1e6)}
+    assert "rectangular stiffness" in dash.message.value
+
+
+def test_custom_stiffness_upload(dash, tmp_path):
+    import gearlab
+    path = tmp_path / "k.csv"
+    gearlab.save_stiffness_csv(path, dash.response.pair)
+    dash._uploaded({"new": ({"name": "k.csv", "content": memoryview(path.read_bytes())},)})
+    assert dash.settings.stiffness == "custom file" and "custom file stiffness" in dash.message.value
+    good = dash.response
+    dash._uploaded({"new": ({"name": "bad.csv", "content": memoryview(b"phase,stiffness_N_per_m\n0,-1\n")},)})
+    assert "mesh stiffness file 'upload'" in dash.message.value and dash.response is good
+
+
+def test_custom_choice_without_a_file_asks_for_one(dash):
+    dash.set(stiffness="custom file")
+    assert "choose a stiffness CSV file" in dash.message.value
