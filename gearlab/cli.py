@@ -2,7 +2,13 @@
 
     gearlab simulate --preset seed --random-error --duration 0.5 --out run.npz --json
     gearlab simulate --stiffness my_ldp_stiffness.csv --te measured_te.csv --out run.csv
+    gearlab simulate --config run.toml --seed 3 --save-config run3.toml
+    gearlab compare --which error --json
+    gearlab sweep --from 1000 --to 10000 --points 61 --out sweep.csv
     gearlab demo
+
+Every command starts from a preset (``--preset``) or a TOML configuration (``--config``); flags
+given explicitly override it.
 
 Exit codes: 0 success, 2 a bad argument, file or parameter (one line on stderr saying what and
 where), 1 anything else.
@@ -20,38 +26,65 @@ import sys
 import numpy as np
 
 from . import presets
-from .analysis import psd, std_table
+from .analysis import psd, random_error_effect, random_friction_effect, std_table
+from .config import RunConfig, load_config, save_config
 from .io import _atomic_write, config_of
 from .meshdata import load_stiffness_csv, load_te_csv
 from .model import COORDINATES
 from .params import NOISE_MODELS, Operating, Scenario
 from .simulate import simulate
+from .sweep import speed_sweep
 
 __all__ = ["main"]
 
 
-def _scenario_flags(parser: argparse.ArgumentParser) -> None:
-    """One flag per Scenario field, named after it, defaulting to the Scenario default."""
+def _base_flags(parser: argparse.ArgumentParser) -> None:
+    """Where the run starts (preset or configuration), the operating point, and one flag per
+    Scenario field; a flag left out keeps the configuration's (or the default) value."""
+    parser.add_argument("--preset", choices=list(presets.PRESETS), default="seed")
+    parser.add_argument("--config", help="TOML run configuration to start from (see gearlab.config)")
+    parser.add_argument("--save-config", help="write the configuration actually run to this TOML file")
+    parser.add_argument("--speed", type=float, help="pinion speed, rpm")
+    parser.add_argument("--torque", type=float, help="pinion torque, N·m")
+    parser.add_argument("--duration", type=float, help="recorded length of each run, s")
     group = parser.add_argument_group("scenario (SI units; defaults as gearlab.Scenario)")
     for f in dataclasses.fields(Scenario):
         flag = "--" + f.name.replace("_", "-")
         if f.type in ("bool", bool):
-            group.add_argument(flag, action=argparse.BooleanOptionalAction, default=f.default)
+            group.add_argument(flag, action=argparse.BooleanOptionalAction, default=None)
         elif f.name == "noise_model":
-            group.add_argument(flag, choices=NOISE_MODELS, default=f.default)
+            group.add_argument(flag, choices=NOISE_MODELS, default=None)
         else:
-            group.add_argument(flag, type=int if f.type in ("int", int) else float, default=f.default,
+            group.add_argument(flag, type=int if f.type in ("int", int) else float, default=None,
                                help=f"{f.metadata.get('unit', '')}".strip() or None)
+
+
+def _run_config(args) -> RunConfig:
+    """The configuration the flags describe: preset or --config, then the explicit flags."""
+    if args.config:
+        base = load_config(args.config)
+    else:
+        pair_factory, op_factory = presets.PRESETS[args.preset]
+        base = RunConfig(pair_factory(), op_factory(), Scenario())
+    op = Operating(base.operating.speed_rpm if args.speed is None else args.speed,
+                   base.operating.torque if args.torque is None else args.torque)
+    changes = {f.name: getattr(args, f.name) for f in dataclasses.fields(Scenario)
+               if getattr(args, f.name) is not None}
+    run = dataclasses.replace(base, operating=op, scenario=dataclasses.replace(base.scenario, **changes))
+    if args.duration is not None:
+        run = dataclasses.replace(run, duration=args.duration)
+    if getattr(args, "dt", None) is not None:
+        run = dataclasses.replace(run, dt=args.dt)
+    if args.save_config:
+        save_config(args.save_config, run)
+    return run
 
 
 def _parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog="gearlab", description="Vibration of spur gear pairs.")
     sub = p.add_subparsers(dest="command", required=True)
     sim = sub.add_parser("simulate", help="run one simulation and save or summarise it")
-    sim.add_argument("--preset", choices=list(presets.PRESETS), default="seed")
-    sim.add_argument("--speed", type=float, help="pinion speed, rpm (preset's by default)")
-    sim.add_argument("--torque", type=float, help="pinion torque, N·m (preset's by default)")
-    sim.add_argument("--duration", type=float, default=0.25, help="recorded length, s")
+    _base_flags(sim)
     sim.add_argument("--dt", type=float, help="RK4 step, s (automatic by default)")
     sim.add_argument("--stiffness", help="mesh stiffness CSV (phase or position_m, stiffness_N_per_m)")
     sim.add_argument("--te", help="measured transmission error CSV (position, te_m)")
@@ -59,7 +92,19 @@ def _parser() -> argparse.ArgumentParser:
                      help="what one period of the --te table spans")
     sim.add_argument("--out", help="write the response: .npz (everything) or .csv (time series)")
     sim.add_argument("--json", action="store_true", help="print a JSON summary on stdout")
-    _scenario_flags(sim)
+    cmp_ = sub.add_parser("compare", help="the seeds' with/without tables (random error, random friction)")
+    _base_flags(cmp_)
+    cmp_.add_argument("--which", choices=("error", "friction"), default="error",
+                      help="error: Table 3 (random error on/off); friction: Table 5 (friction random/constant)")
+    cmp_.add_argument("--json", action="store_true", help="print the tables as JSON")
+    sw = sub.add_parser("sweep", help="speed sweep: RMS DTE and accelerations against mesh frequency")
+    _base_flags(sw)
+    sw.add_argument("--from", dest="start", type=float, default=500.0, help="first pinion speed, rpm")
+    sw.add_argument("--to", dest="stop", type=float, default=8000.0, help="last pinion speed, rpm")
+    sw.add_argument("--points", type=int, default=41, help="number of speeds")
+    sw.add_argument("--workers", type=int, help="processes (all cores by default)")
+    sw.add_argument("--out", help="write the sweep as CSV")
+    sw.add_argument("--json", action="store_true", help="print the sweep as JSON")
     sub.add_parser("demo", help="print a one-screen demonstration")
     return p
 
@@ -88,16 +133,12 @@ def _write_csv(r, path) -> None:
 
 
 def _simulate(args) -> int:
-    pair_factory, op_factory = presets.PRESETS[args.preset]
-    pair, op = pair_factory(), op_factory()
-    op = Operating(op.speed_rpm if args.speed is None else args.speed,
-                   op.torque if args.torque is None else args.torque)
-    scenario = Scenario(**{f.name: getattr(args, f.name) for f in dataclasses.fields(Scenario)})
-    mesh = load_stiffness_csv(args.stiffness, pair) if args.stiffness else None
+    run = _run_config(args)
+    mesh = load_stiffness_csv(args.stiffness, run.pair) if args.stiffness else None
     te = load_te_csv(args.te, args.te_period) if args.te else None
     if args.out and not args.out.endswith((".npz", ".csv")):
         raise ValueError(f"--out {args.out!r}: the file name must end in .npz or .csv")
-    r = simulate(pair, op, scenario, duration=args.duration, dt=args.dt, mesh=mesh, te=te)
+    r = simulate(run.pair, run.operating, run.scenario, mesh=mesh, te=te, **run.run_options())
     if args.out:
         (r.save if args.out.endswith(".npz") else lambda p: _write_csv(r, p))(args.out)
     if args.json:
@@ -108,6 +149,47 @@ def _simulate(args) -> int:
     return 0
 
 
+def _compare(args) -> int:
+    run = _run_config(args)
+    effect = random_error_effect if args.which == "error" else random_friction_effect
+    c = effect(run.pair, run.operating, run.scenario, duration=run.duration)
+    if args.json:
+        json.dump({"reference": {"label": c.reference_label, "std": c.reference.values},
+                   "changed": {"label": c.changed_label, "std": c.changed.values},
+                   "percent_change": c.percent_change}, sys.stdout, indent=1)
+        sys.stdout.write("\n")
+    else:
+        print(c.to_text())
+    return 0
+
+
+def _sweep(args) -> int:
+    run = _run_config(args)
+    if args.points < 2:
+        raise ValueError(f"--points {args.points} is out of range: must be at least 2")
+    if args.out and not args.out.endswith(".csv"):
+        raise ValueError(f"--out {args.out!r}: the file name must end in .csv")
+    s = speed_sweep(run.pair, run.operating.torque, np.linspace(args.start, args.stop, args.points),
+                    run.scenario, duration=min(run.duration, 0.25), workers=args.workers,
+                    progress=not args.json)
+    rows = s.rows()
+    if args.out:
+        def write(fh):
+            text = open(fh.fileno(), "w", closefd=False, newline="")
+            w = csv.DictWriter(text, fieldnames=list(rows[0]))
+            w.writeheader()
+            w.writerows(rows)
+            text.flush()
+        _atomic_write(args.out, write)
+    f_peak, n_peak = s.peak()
+    if args.json:
+        json.dump({"peak": {"mesh_frequency_Hz": f_peak, "speed_rpm": n_peak}, "rows": rows}, sys.stdout, indent=1)
+        sys.stdout.write("\n")
+    else:
+        print(f"largest RMS DTE at f_m = {f_peak:.0f} Hz ({n_peak:.0f} rpm)")
+    return 0
+
+
 def main(argv=None) -> int:
     args = _parser().parse_args(argv)
     try:
@@ -115,7 +197,7 @@ def main(argv=None) -> int:
             from .demo import main as demo
             demo()
             return 0
-        return _simulate(args)
+        return {"simulate": _simulate, "compare": _compare, "sweep": _sweep}[args.command](args)
     except (ValueError, TypeError, FloatingPointError) as exc:
         print(f"gearlab: error: {exc}", file=sys.stderr)
         return 2

@@ -8,9 +8,6 @@ standard deviations of each realisation are kept.
 
 from __future__ import annotations
 
-import os
-import sys
-from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass, replace
 from typing import Callable, Sequence
 
@@ -18,6 +15,7 @@ import numpy as np
 from scipy import stats
 
 from .model import COORDINATES
+from .parallel import run_jobs
 from .params import GearPair, Operating, Scenario
 
 __all__ = ["Estimate", "MonteCarloResult", "spawn_seeds", "monte_carlo"]
@@ -90,15 +88,6 @@ def _one(args):
     return [[tab[c] for c in COORDINATES] for tab in tables]
 
 
-def _text_progress(done: int, total: int) -> None:
-    width = 30
-    filled = width * done // total
-    sys.stderr.write(f"\r  [{'#' * filled}{'.' * (width - filled)}] {done}/{total} realisations")
-    if done == total:
-        sys.stderr.write("\n")
-    sys.stderr.flush()
-
-
 def monte_carlo(pair: GearPair, operating: Operating, scenarios: Scenario | Sequence[Scenario],
                 n: int = 100, duration: float = 0.5, *, workers: int | None = None,
                 progress: bool | Callable[[int, int], None] = False) -> MonteCarloResult:
@@ -135,25 +124,9 @@ def monte_carlo(pair: GearPair, operating: Operating, scenarios: Scenario | Sequ
         raise TypeError("monte_carlo scenarios must be a gearlab.Scenario or a sequence of them")
     if isinstance(n, bool) or not isinstance(n, (int, np.integer)) or not 2 <= n <= 10**6:
         raise ValueError(f"monte_carlo n = {n!r} is out of range: must be an integer in [2, 1e6]")
-    workers = (os.cpu_count() or 1) if workers is None else workers
-    if isinstance(workers, bool) or not isinstance(workers, int) or workers < 1:
-        raise ValueError(f"monte_carlo workers = {workers!r} is out of range: must be an integer >= 1")
-    report = _text_progress if progress is True else (progress or None)
     seeds = spawn_seeds(scenarios[0].seed, n)
     jobs = [(pair, operating, scenarios, s, duration) for s in seeds]
     out = np.empty((len(scenarios), n, len(COORDINATES)))
-    if workers == 1:
-        results = map(_one, jobs)
-        executor = None
-    else:
-        executor = ProcessPoolExecutor(max_workers=workers)
-        results = executor.map(_one, jobs, chunksize=max(1, n // (8 * workers)))
-    try:
-        for i, row in enumerate(results):
-            out[:, i] = row
-            if report:
-                report(i + 1, n)
-    finally:
-        if executor is not None:
-            executor.shutdown()
+    for i, row in enumerate(run_jobs(_one, jobs, workers, progress)):
+        out[:, i] = row
     return MonteCarloResult(samples=out, scenarios=scenarios, seeds=tuple(seeds))
