@@ -4,7 +4,8 @@
     gearlab simulate --stiffness my_ldp_stiffness.csv --te measured_te.csv --out run.csv
     gearlab simulate --config run.toml --seed 3 --save-config run3.toml
     gearlab compare --which error --json
-    gearlab sweep --from 1000 --to 10000 --points 61 --out sweep.csv
+    gearlab sweep --from 1000 --to 10000 --points 61 --out sweep.csv --checkpoint sweep.jsonl
+    gearlab sweep --monte-carlo 200 --random-error --scheduler tcp://127.0.0.1:8786
     gearlab demo
 
 Every command starts from a preset (``--preset``) or a TOML configuration (``--config``); flags
@@ -29,6 +30,7 @@ from . import presets
 from .analysis import psd, random_error_effect, random_friction_effect, std_table
 from .config import RunConfig, load_config, save_config
 from .io import _atomic_write, config_of
+from .montecarlo import monte_carlo
 from .meshdata import load_stiffness_csv, load_te_csv
 from .model import COORDINATES
 from .params import NOISE_MODELS, Operating, Scenario
@@ -103,6 +105,10 @@ def _parser() -> argparse.ArgumentParser:
     sw.add_argument("--to", dest="stop", type=float, default=8000.0, help="last pinion speed, rpm")
     sw.add_argument("--points", type=int, default=41, help="number of speeds")
     sw.add_argument("--workers", type=int, help="processes (all cores by default)")
+    sw.add_argument("--scheduler", help="run on Dask: 'local' for an embedded LocalCluster, or a scheduler address")
+    sw.add_argument("--checkpoint", help="append each finished point to this file; resume from it if it exists")
+    sw.add_argument("--monte-carlo", type=int, metavar="N",
+                    help="instead of a speed sweep, N realisations of the scenario: means with 95 %% intervals")
     sw.add_argument("--out", help="write the sweep as CSV")
     sw.add_argument("--json", action="store_true", help="print the sweep as JSON")
     sub.add_parser("demo", help="print a one-screen demonstration")
@@ -163,15 +169,30 @@ def _compare(args) -> int:
     return 0
 
 
+def _ensemble(args, run) -> int:
+    mc = monte_carlo(run.pair, run.operating, run.scenario, n=args.monte_carlo, duration=run.duration,
+                     workers=args.workers, progress=not args.json, scheduler=args.scheduler)
+    stats = {c: vars(mc.std(c)) for c in COORDINATES}
+    if args.json:
+        json.dump({"n": args.monte_carlo, "acceleration_std": stats}, sys.stdout, indent=1)
+        sys.stdout.write("\n")
+    else:
+        for c in COORDINATES:
+            print(f"{c:13s} acceleration std {mc.std(c)} (mean [95 % interval])")
+    return 0
+
+
 def _sweep(args) -> int:
     run = _run_config(args)
+    if args.monte_carlo is not None:
+        return _ensemble(args, run)
     if args.points < 2:
         raise ValueError(f"--points {args.points} is out of range: must be at least 2")
     if args.out and not args.out.endswith(".csv"):
         raise ValueError(f"--out {args.out!r}: the file name must end in .csv")
     s = speed_sweep(run.pair, run.operating.torque, np.linspace(args.start, args.stop, args.points),
                     run.scenario, duration=min(run.duration, 0.25), workers=args.workers,
-                    progress=not args.json)
+                    progress=not args.json, scheduler=args.scheduler, checkpoint=args.checkpoint)
     rows = s.rows()
     if args.out:
         def write(fh):

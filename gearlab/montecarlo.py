@@ -90,7 +90,7 @@ def _one(args):
 
 def monte_carlo(pair: GearPair, operating: Operating, scenarios: Scenario | Sequence[Scenario],
                 n: int = 100, duration: float = 0.5, *, workers: int | None = None,
-                progress: bool | Callable[[int, int], None] = False) -> MonteCarloResult:
+                progress: bool | Callable[[int, int], None] = False, scheduler=None) -> MonteCarloResult:
     """Run ``n`` realisations of each scenario (paired: realisation i uses the same seed in all).
 
     Parameters
@@ -106,6 +106,9 @@ def monte_carlo(pair: GearPair, operating: Operating, scenarios: Scenario | Sequ
         Processes; all cores by default; 1 runs in this process.
     progress : bool or callable
         ``True`` draws a text bar on stderr; a callable receives ``(done, total)``.
+    scheduler : None, "local", str or distributed.Client
+        Run on a Dask cluster instead of local processes (see :mod:`gearlab.parallel`);
+        the results are the same.
 
     Returns
     -------
@@ -127,6 +130,6 @@ def monte_carlo(pair: GearPair, operating: Operating, scenarios: Scenario | Sequ
     seeds = spawn_seeds(scenarios[0].seed, n)
     jobs = [(pair, operating, scenarios, s, duration) for s in seeds]
     out = np.empty((len(scenarios), n, len(COORDINATES)))
-    for i, row in enumerate(run_jobs(_one, jobs, workers, progress)):
+    for i, row in run_jobs(_one, jobs, workers, progress, scheduler=scheduler):
         out[:, i] = row
     return MonteCarloResult(samples=out, scenarios=scenarios, seeds=tuple(seeds))

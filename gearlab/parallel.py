@@ -1,14 +1,28 @@
-"""Run independent jobs on local processes, in order, with optional progress.
+"""Run independent jobs on local processes or on a Dask cluster, with retries and progress.
 
-Each job must be deterministic given its arguments (seeds are spawned per job by the callers),
-so results are identical whichever process runs them.
+Each job must be deterministic given its arguments (the callers spawn seeds per job), so the
+results are identical, bit for bit, whichever process or machine runs them. Results are
+yielded as ``(index, result)`` in the order jobs finish, so callers can save each one as it
+arrives (and resume from what they saved).
+
+* ``scheduler=None``: a local process pool (``workers`` processes, all cores by default; 1 runs
+  in this process). A worker that dies (the pool breaks) is replaced and its unfinished jobs
+  are resubmitted.
+* ``scheduler="local"``: an embedded Dask ``LocalCluster`` with ``workers`` worker processes.
+* ``scheduler="tcp://host:8786"`` or a ``distributed.Client``: an existing Dask cluster.
+
+A job that fails or is lost is retried up to ``retries`` times, and each retry is reported
+with a ``RuntimeWarning``.
 """
 
 from __future__ import annotations
 
 import os
 import sys
-from concurrent.futures import ProcessPoolExecutor
+import warnings
+from collections import Counter
+from concurrent.futures import ProcessPoolExecutor, as_completed
+from concurrent.futures.process import BrokenProcessPool
 from typing import Callable, Iterator, Sequence
 
 __all__ = ["run_jobs", "text_progress"]
@@ -24,24 +38,98 @@ def text_progress(done: int, total: int, what: str = "runs") -> None:
     sys.stderr.flush()
 
 
+def _local(fn, jobs: dict, workers: int, retries: int) -> Iterator:
+    attempts = Counter()
+    while jobs:
+        pool = ProcessPoolExecutor(max_workers=workers)
+        futures = {pool.submit(fn, job): i for i, job in jobs.items()}
+        try:
+            for future in as_completed(futures):
+                i = futures[future]
+                try:
+                    result = future.result()
+                except BrokenProcessPool:
+                    raise
+                except Exception as exc:
+                    attempts[i] += 1
+                    if attempts[i] > retries:
+                        raise
+                    warnings.warn(f"job {i} failed ({type(exc).__name__}: {exc}); retrying", RuntimeWarning)
+                    continue
+                del jobs[i]
+                yield i, result
+        except BrokenProcessPool:
+            for i in jobs:
+                attempts[i] += 1
+                if attempts[i] > retries:
+                    raise RuntimeError(f"job {i} was lost with its worker {attempts[i]} times; giving up") from None
+            warnings.warn(f"a worker process died; resubmitting {len(jobs)} unfinished jobs", RuntimeWarning)
+        finally:
+            pool.shutdown(wait=True, cancel_futures=True)
+
+
+def _dask(fn, jobs: dict, scheduler, workers: int, retries: int) -> Iterator:
+    from distributed import Client, LocalCluster, as_completed as dask_completed
+
+    owned = []
+    if isinstance(scheduler, Client):
+        client = scheduler
+    elif scheduler == "local":
+        cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
+                               dashboard_address=None)
+        client = Client(cluster)
+        owned = [client, cluster]
+    else:
+        client = Client(scheduler)
+        owned = [client]
+    try:
+        indices = list(jobs)
+        futures = client.map(fn, [jobs[i] for i in indices], retries=retries, pure=False)
+        where = {f.key: i for f, i in zip(futures, indices)}
+        for future in dask_completed(futures):
+            yield where[future.key], future.result()
+    finally:
+        for thing in owned:
+            thing.close()
+
+
 def run_jobs(fn: Callable, jobs: Sequence, workers: int | None = None,
-             progress: bool | Callable[[int, int], None] = False) -> Iterator:
-    """Yield ``fn(job)`` for each job, in order, on ``workers`` processes (all cores by default;
-    1 runs here). ``progress`` is True for a text bar or a callable ``(done, total)``."""
+             progress: bool | Callable[[int, int], None] = False, *, scheduler=None,
+             retries: int = 2, skip=()) -> Iterator:
+    """Yield ``(index, fn(job))`` for each job as it finishes (see the module doc).
+
+    Parameters
+    ----------
+    fn : callable
+        A module-level function (it is sent to other processes).
+    jobs : sequence
+    workers : int, optional
+        Processes (local pool or embedded cluster); all cores by default.
+    progress : bool or callable
+        True for a text bar on stderr, or a callable ``(done, total)``.
+    scheduler : None, "local", str or distributed.Client
+        Where to run.
+    retries : int
+        How many times a failed or lost job is tried again.
+    skip : collection of int
+        Indices already done (for example read back from a checkpoint); not run again.
+    """
     workers = (os.cpu_count() or 1) if workers is None else workers
     if isinstance(workers, bool) or not isinstance(workers, int) or workers < 1:
         raise ValueError(f"workers = {workers!r} is out of range: must be an integer >= 1")
+    if isinstance(retries, bool) or not isinstance(retries, int) or retries < 0:
+        raise ValueError(f"retries = {retries!r} is out of range: must be an integer >= 0")
     report = text_progress if progress is True else (progress or None)
-    if workers == 1:
-        results, executor = map(fn, jobs), None
+    todo = {i: job for i, job in enumerate(jobs) if i not in set(skip)}
+    total, done = len(jobs), len(jobs) - len(todo)
+    if scheduler is not None:
+        results = _dask(fn, todo, scheduler, workers, retries)
+    elif workers == 1:
+        results = ((i, fn(job)) for i, job in todo.items())
     else:
-        executor = ProcessPoolExecutor(max_workers=workers)
-        results = executor.map(fn, jobs, chunksize=max(1, len(jobs) // (8 * workers)))
-    try:
-        for i, result in enumerate(results):
-            if report:
-                report(i + 1, len(jobs))
-            yield result
-    finally:
-        if executor is not None:
-            executor.shutdown(cancel_futures=True)
+        results = _local(fn, todo, workers, retries)
+    for i, result in results:
+        yield i, result                      # the caller keeps (saves) it first …
+        done += 1
+        if report:                           # … so progress counts only results in hand
+            report(done, total)

@@ -7,6 +7,8 @@ natural frequency, and the time-varying stiffness adds parametric peaks.
 
 from __future__ import annotations
 
+import json
+import os
 from dataclasses import dataclass
 
 import numpy as np
@@ -56,9 +58,31 @@ def _point(args):
     return float(np.std(r.dte)), [float(np.std(r.acceleration[c])) for c in COORDINATES]
 
 
+def _read_checkpoint(path, speeds) -> dict:
+    """Finished points of an interrupted sweep with the same speeds: {index: result}."""
+    done = {}
+    if path is None or not os.path.exists(path):
+        return done
+    with open(path) as fh:
+        for line in fh:
+            try:
+                row = json.loads(line)
+            except json.JSONDecodeError:          # a line cut short by the interruption
+                continue
+            i = row["index"]
+            if i < len(speeds) and row["speed_rpm"] == float(speeds[i]):
+                done[i] = (row["rms_dte"], row["acceleration_std"])
+    return done
+
+
 def speed_sweep(pair: GearPair, torque: float, speeds_rpm, scenario: Scenario | None = None,
-                duration: float = 0.05, *, workers: int | None = None, progress=False) -> SpeedSweep:
+                duration: float = 0.05, *, workers: int | None = None, progress=False,
+                scheduler=None, checkpoint=None) -> SpeedSweep:
     """Run one simulation per pinion speed (rpm) at ``torque`` (N·m), on all cores by default.
+
+    ``scheduler`` runs it on Dask instead (see :mod:`gearlab.parallel`). With ``checkpoint`` (a
+    file name) every finished point is appended to that file as it arrives, and a sweep
+    started again with the same file runs only the points it does not hold yet.
 
     Examples
     --------
@@ -72,7 +96,19 @@ def speed_sweep(pair: GearPair, torque: float, speeds_rpm, scenario: Scenario | 
         raise ValueError("speed_sweep speeds_rpm must be a non-empty sequence of speeds (rpm)")
     scenario = Scenario() if scenario is None else scenario
     jobs = [(pair, Operating(float(s), torque), scenario, duration) for s in speeds]
-    results = list(run_jobs(_point, jobs, workers, progress))
+    results = _read_checkpoint(checkpoint, speeds)
+    log = open(checkpoint, "a") if checkpoint is not None else None
+    try:
+        for i, result in run_jobs(_point, jobs, workers, progress, scheduler=scheduler, skip=results):
+            results[i] = result
+            if log is not None:
+                log.write(json.dumps({"index": i, "speed_rpm": float(speeds[i]), "rms_dte": result[0],
+                                      "acceleration_std": result[1]}) + "\n")
+                log.flush()
+                os.fsync(log.fileno())
+    finally:
+        if log is not None:
+            log.close()
     return SpeedSweep(speed_rpm=speeds, mesh_frequency=speeds * pair.pinion.teeth / 60,
-                      rms_dte=np.array([r[0] for r in results]),
-                      acceleration_std=np.array([r[1] for r in results]))
+                      rms_dte=np.array([results[i][0] for i in range(len(speeds))]),
+                      acceleration_std=np.array([results[i][1] for i in range(len(speeds))]))

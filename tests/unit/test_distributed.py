@@ -1,0 +1,99 @@
+"""Sweeps and ensembles on Dask match local processes bit for bit, survive lost workers, resume."""
+
+import json
+import multiprocessing
+import os
+import signal
+
+import numpy as np
+import pytest
+from distributed import Client, LocalCluster
+
+from gearlab import Scenario, monte_carlo, presets
+from gearlab.cli import main
+from gearlab.sweep import speed_sweep
+
+PAIR = presets.seed_pair()
+SPEEDS = np.linspace(1500.0, 6000.0, 8)
+SC = Scenario(random_error=True, seed=11)
+
+
+@pytest.fixture(scope="module")
+def client():
+    cluster = LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None)
+    c = Client(cluster)
+    yield c
+    c.close()
+    cluster.close()
+
+
+@pytest.fixture(scope="module")
+def reference():
+    return speed_sweep(PAIR, 2340.7, SPEEDS, SC, duration=0.02, workers=1)
+
+
+def test_sweep_on_dask_is_identical_to_local(client, reference):
+    d = speed_sweep(PAIR, 2340.7, SPEEDS, SC, duration=0.02, scheduler=client)
+    assert np.array_equal(d.rms_dte, reference.rms_dte)
+    assert np.array_equal(d.acceleration_std, reference.acceleration_std)
+
+
+def test_monte_carlo_on_dask_is_identical_to_local(client):
+    scen = [Scenario(), Scenario(random_error=True)]
+    a = monte_carlo(PAIR, presets.seed_operating(), scen, n=6, duration=0.02, workers=1)
+    b = monte_carlo(PAIR, presets.seed_operating(), scen, n=6, duration=0.02, scheduler=client)
+    assert np.array_equal(a.samples, b.samples)
+
+
+def test_a_killed_local_worker_loses_nothing(reference):
+    killed = []
+
+    def kill_one(done, total):
+        if done == 1 and not killed:
+            child = multiprocessing.active_children()[0]
+            os.kill(child.pid, signal.SIGKILL)
+            killed.append(child.pid)
+
+    with pytest.warns(RuntimeWarning, match="worker process died"):
+        s = speed_sweep(PAIR, 2340.7, SPEEDS, SC, duration=0.02, workers=2, progress=kill_one)
+    assert killed and np.array_equal(s.rms_dte, reference.rms_dte)
+
+
+def test_a_killed_dask_worker_loses_nothing(client, reference):
+    pids = list(client.run(os.getpid).values())
+    killed = []
+
+    def kill_one(done, total):
+        if done == 1 and not killed:
+            os.kill(pids[0], signal.SIGKILL)
+            killed.append(pids[0])
+
+    s = speed_sweep(PAIR, 2340.7, SPEEDS, SC, duration=0.02, scheduler=client, progress=kill_one)
+    assert killed and np.array_equal(s.rms_dte, reference.rms_dte)
+
+
+def test_an_interrupted_sweep_resumes_from_its_checkpoint(tmp_path, reference):
+    path = tmp_path / "sweep.jsonl"
+
+    def stop_after_three(done, total):
+        if done == 3:
+            raise KeyboardInterrupt
+
+    with pytest.raises(KeyboardInterrupt):
+        speed_sweep(PAIR, 2340.7, SPEEDS, SC, duration=0.02, workers=1, progress=stop_after_three, checkpoint=path)
+    with open(path, "a") as fh:
+        fh.write('{"index": 7, "speed_')                     # a line cut short by the interruption
+    assert len([json.loads(x) for x in path.read_text().splitlines()[:3]]) == 3
+    ran = []
+    s = speed_sweep(PAIR, 2340.7, SPEEDS, SC, duration=0.02, workers=1,
+                    progress=lambda done, total: ran.append(done), checkpoint=path)
+    assert ran == [4, 5, 6, 7, 8]                           # only the unfinished five ran
+    assert np.array_equal(s.rms_dte, reference.rms_dte)
+
+
+def test_cli_ensemble_on_the_embedded_cluster(capsys):
+    assert main(["sweep", "--monte-carlo", "4", "--random-error", "--duration", "0.02",
+                 "--scheduler", "local", "--workers", "2", "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    est = out["acceleration_std"]["pinion_y"]
+    assert out["n"] == 4 and est["low"] < est["mean"] < est["high"]
