@@ -43,6 +43,7 @@ bench: $(STAMP) $(CHROMIUM)
 	$(PY) benchmarks/bench_core.py
 	$(PY) benchmarks/bench_random.py
 	$(PY) benchmarks/bench_dashboard.py
+	$(PY) benchmarks/bench_sweep.py
 
 clean:
 	rm -rf $(VENV) build *.egg-info

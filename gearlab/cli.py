@@ -6,6 +6,7 @@
     gearlab compare --which error --json
     gearlab sweep --from 1000 --to 10000 --points 61 --out sweep.csv --checkpoint sweep.jsonl
     gearlab sweep --monte-carlo 200 --random-error --scheduler tcp://127.0.0.1:8786
+    gearlab report --random-error --out report.html
     gearlab demo
 
 Every command starts from a preset (``--preset``) or a TOML configuration (``--config``); flags
@@ -31,6 +32,7 @@ from .analysis import psd, random_error_effect, random_friction_effect, std_tabl
 from .config import RunConfig, load_config, save_config
 from .io import _atomic_write, config_of
 from .montecarlo import monte_carlo
+from .report import save_report
 from .meshdata import load_stiffness_csv, load_te_csv
 from .model import COORDINATES
 from .params import NOISE_MODELS, Operating, Scenario
@@ -111,6 +113,9 @@ def _parser() -> argparse.ArgumentParser:
                     help="instead of a speed sweep, N realisations of the scenario: means with 95 %% intervals")
     sw.add_argument("--out", help="write the sweep as CSV")
     sw.add_argument("--json", action="store_true", help="print the sweep as JSON")
+    rep = sub.add_parser("report", help="write a self-contained HTML report of one run")
+    _base_flags(rep)
+    rep.add_argument("--out", required=True, help="the .html file to write")
     sub.add_parser("demo", help="print a one-screen demonstration")
     return p
 
@@ -211,6 +216,15 @@ def _sweep(args) -> int:
     return 0
 
 
+def _report(args) -> int:
+    if not args.out.endswith((".html", ".htm")):
+        raise ValueError(f"--out {args.out!r}: the file name must end in .html")
+    run = _run_config(args)
+    save_report(simulate(run.pair, run.operating, run.scenario, **run.run_options()), args.out)
+    print(f"wrote {args.out}")
+    return 0
+
+
 def main(argv=None) -> int:
     args = _parser().parse_args(argv)
     try:
@@ -218,7 +232,8 @@ def main(argv=None) -> int:
             from .demo import main as demo
             demo()
             return 0
-        return {"simulate": _simulate, "compare": _compare, "sweep": _sweep}[args.command](args)
+        return {"simulate": _simulate, "compare": _compare, "sweep": _sweep,
+                "report": _report}[args.command](args)
     except (ValueError, TypeError, FloatingPointError) as exc:
         print(f"gearlab: error: {exc}", file=sys.stderr)
         return 2

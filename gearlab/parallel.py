@@ -25,7 +25,7 @@ from concurrent.futures import ProcessPoolExecutor, as_completed
 from concurrent.futures.process import BrokenProcessPool
 from typing import Callable, Iterator, Sequence
 
-__all__ = ["run_jobs", "text_progress"]
+__all__ = ["run_jobs", "text_progress", "default_progress"]
 
 
 def text_progress(done: int, total: int, what: str = "runs") -> None:
@@ -36,6 +36,30 @@ def text_progress(done: int, total: int, what: str = "runs") -> None:
     if done == total:
         sys.stderr.write("\n")
     sys.stderr.flush()
+
+
+def _in_notebook() -> bool:
+    """Whether this runs in a Jupyter kernel (where a widget can show)."""
+    shell = sys.modules.get("IPython") and sys.modules["IPython"].get_ipython()
+    return bool(shell) and getattr(shell, "kernel", None) is not None
+
+
+def default_progress() -> Callable[[int, int], None]:
+    """What ``progress=True`` shows: an ipywidgets bar in a notebook, a text bar otherwise."""
+    if not _in_notebook():
+        return text_progress
+    import ipywidgets as W
+    from IPython.display import display
+
+    bar = W.IntProgress(value=0, min=0, max=1, description="runs", bar_style="info")
+    display(bar)
+
+    def update(done: int, total: int) -> None:
+        bar.max, bar.value = total, done
+        bar.description = f"{done}/{total}"
+        if done == total:
+            bar.bar_style = "success"
+    return update
 
 
 def _local(fn, jobs: dict, workers: int, retries: int) -> Iterator:
@@ -119,7 +143,7 @@ def run_jobs(fn: Callable, jobs: Sequence, workers: int | None = None,
         raise ValueError(f"workers = {workers!r} is out of range: must be an integer >= 1")
     if isinstance(retries, bool) or not isinstance(retries, int) or retries < 0:
         raise ValueError(f"retries = {retries!r} is out of range: must be an integer >= 0")
-    report = text_progress if progress is True else (progress or None)
+    report = default_progress() if progress is True else (progress or None)
     todo = {i: job for i, job in enumerate(jobs) if i not in set(skip)}
     total, done = len(jobs), len(jobs) - len(todo)
     if scheduler is not None:

@@ -47,10 +47,11 @@ def test_monte_carlo_on_dask_is_identical_to_local(client):
 
 def test_a_killed_local_worker_loses_nothing(reference):
     killed = []
+    others = {p.pid for p in multiprocessing.active_children()}   # e.g. the Dask cluster's workers
 
     def kill_one(done, total):
         if done == 1 and not killed:
-            child = multiprocessing.active_children()[0]
+            child = next(p for p in multiprocessing.active_children() if p.pid not in others)
             os.kill(child.pid, signal.SIGKILL)
             killed.append(child.pid)
 

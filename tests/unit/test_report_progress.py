@@ -1,0 +1,44 @@
+"""The HTML report, and progress shown in a notebook as a widget."""
+
+import json
+import re
+
+import pytest
+
+import gearlab
+from gearlab import Scenario, presets, simulate
+from gearlab import parallel
+from gearlab.cli import main
+from gearlab.io import parameters_from_config
+from gearlab.report import report_html
+
+
+def test_report_is_self_contained_and_regenerates_its_run(tmp_path):
+    r = simulate(presets.seed_pair(), presets.seed_operating(), Scenario(random_error=True, seed=2), duration=0.05)
+    text = report_html(r)
+    assert text.count("<svg") == 3 and "<script" not in text
+    assert not re.search(r'(src|href)\s*=\s*"https?:', text)          # nothing fetched from outside
+    config = json.loads(re.search(r"<pre>(.*)</pre>", text, re.S).group(1).replace("&quot;", '"'))
+    pair, op, sc = parameters_from_config(config)
+    assert (pair, op, sc) == (r.pair, r.operating, r.scenario)
+    out = tmp_path / "r.html"
+    assert main(["report", "--duration", "0.02", "--out", str(out)]) == 0 and out.read_text().startswith("<!DOCTYPE html>")
+    assert main(["report", "--out", str(tmp_path / "r.pdf")]) == 2
+
+
+def test_progress_in_a_notebook_is_a_widget(monkeypatch):
+    shown = []
+    monkeypatch.setattr(parallel, "_in_notebook", lambda: True)
+    monkeypatch.setattr("IPython.display.display", lambda w: shown.append(w))
+    update = parallel.default_progress()
+    update(3, 4)
+    bar = shown[0]
+    assert (bar.value, bar.max, bar.description) == (3, 4, "3/4")
+    update(4, 4)
+    assert bar.bar_style == "success"
+
+
+def test_progress_elsewhere_is_text(capsys):
+    assert parallel.default_progress() is parallel.text_progress
+    parallel.text_progress(2, 2)
+    assert "2/2 runs" in capsys.readouterr().err
