@@ -1,7 +1,7 @@
-"""Sweep throughput on local processes and on a Dask LocalCluster.
+"""Sweep throughput on local processes and on a Dask LocalCluster (points of 0.5 s).
 
 Run: ``.venv/bin/python benchmarks/bench_sweep.py``. A speed sweep of the seed pair (40 speeds,
-0.1 s each, random error on) on 1 and 2 local processes and on a 2-worker LocalCluster; prints
+0.5 s each, random error on) on 1 and 2 local processes and on a 2-worker LocalCluster; prints
 points per second, the scaling efficiency of 2 processes over 1, and Dask's overhead per task
 (from a sweep of trivially short runs). Checks that the three give identical results.
 """
@@ -23,7 +23,7 @@ SC = Scenario(random_error=True, seed=1)
 
 def timed(**kwargs):
     t0 = time.perf_counter()
-    s = speed_sweep(PAIR, 2340.7, SPEEDS, SC, duration=kwargs.pop("duration", 0.1), **kwargs)
+    s = speed_sweep(PAIR, 2340.7, SPEEDS, SC, duration=kwargs.pop("duration", 0.5), **kwargs)
     return time.perf_counter() - t0, s
 
 
@@ -38,7 +38,7 @@ def main():
         tiny_dask, _ = timed(scheduler=client, duration=0.001)
     tiny_local, _ = timed(workers=1, duration=0.001)
     n = len(SPEEDS)
-    print(f"speed sweep, {n} points of 0.1 s (seed pair, random error):")
+    print(f"speed sweep, {n} points of 0.5 s (seed pair, random error):")
     print(f"  1 local process   {t1:6.2f} s  {n / t1:6.1f} points/s")
     print(f"  2 local processes {t2:6.2f} s  {n / t2:6.1f} points/s  scaling efficiency {t1 / (2 * t2):.0%}")
     print(f"  2-worker Dask LocalCluster {td:6.2f} s  {n / td:6.1f} points/s  ({t1 / (2 * td):.0%} of ideal)")
