@@ -30,7 +30,7 @@ import numpy as np
 from . import presets
 from .analysis import psd, random_error_effect, random_friction_effect, std_table
 from .config import RunConfig, load_config, save_config
-from .io import _atomic_write, config_of
+from .io import _atomic_write_text, config_of
 from .montecarlo import monte_carlo
 from .report import save_report
 from .meshdata import load_stiffness_csv, load_te_csv
@@ -132,15 +132,13 @@ def _write_csv(r, path) -> None:
     header = ["t_s", *[f"{c}_acc" for c in COORDINATES], "dte_m", "te_m", "mesh_force_N"]
     rows = np.column_stack([r.t, r.acceleration.array, r.dte, r.te, r.mesh_force])
 
-    def write(fh):
-        text = open(fh.fileno(), "w", closefd=False, newline="")
+    def write(text):
         text.write("# gearlab response; accelerations in m/s² (rad/s² for theta); config: "
                    + json.dumps(config_of(r)) + "\n")
         w = csv.writer(text)
         w.writerow(header)
         w.writerows(rows.tolist())
-        text.flush()
-    _atomic_write(path, write)
+    _atomic_write_text(path, write)
 
 
 def _simulate(args) -> int:
@@ -200,13 +198,11 @@ def _sweep(args) -> int:
                     progress=not args.json, scheduler=args.scheduler, checkpoint=args.checkpoint)
     rows = s.rows()
     if args.out:
-        def write(fh):
-            text = open(fh.fileno(), "w", closefd=False, newline="")
+        def write(text):
             w = csv.DictWriter(text, fieldnames=list(rows[0]))
             w.writeheader()
             w.writerows(rows)
-            text.flush()
-        _atomic_write(args.out, write)
+        _atomic_write_text(args.out, write)
     f_peak, n_peak = s.peak()
     if args.json:
         json.dump({"peak": {"mesh_frequency_Hz": f_peak, "speed_rpm": n_peak}, "rows": rows}, sys.stdout, indent=1)

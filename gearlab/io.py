@@ -51,6 +51,19 @@ def _atomic_write(path, write) -> None:
         raise
 
 
+def _atomic_write_text(path, write) -> None:
+    """Like :func:`_atomic_write`, but ``write`` receives a text stream (UTF-8, no newline
+    translation, as the csv module wants)."""
+    import io as _io
+
+    def binary(fh):
+        text = _io.TextIOWrapper(fh, encoding="utf-8", newline="")
+        write(text)
+        text.flush()
+        text.detach()
+    _atomic_write(path, binary)
+
+
 def save_response(response, path) -> None:
     """Write ``response`` to ``path`` (NPZ), atomically."""
     arrays = {"t": response.t, "displacement": response.displacement.array,
