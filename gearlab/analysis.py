@@ -9,11 +9,16 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, replace
 
+from typing import TYPE_CHECKING
+
 import numpy as np
 from scipy.signal import find_peaks, welch
 
 from .model import COORDINATES
 from .params import GearPair, Operating, Scenario
+
+if TYPE_CHECKING:
+    from .simulate import Response
 
 __all__ = ["envelope", "StdTable", "Comparison", "Spectrum", "Peak", "std_table", "compare",
            "random_error_effect", "random_friction_effect", "psd", "phase_portrait",
@@ -88,8 +93,8 @@ class StdTable:
         return "\n".join([head, *rows])
 
 
-def std_table(response) -> StdTable:
-    """Standard deviations of the six accelerations."""
+def std_table(response: Response) -> StdTable:
+    """Standard deviations of the six accelerations of ``response``."""
     return StdTable({c: float(np.std(response.acceleration[c])) for c in COORDINATES})
 
 
@@ -118,9 +123,17 @@ class Comparison:
         return "\n".join(lines)
 
 
-def compare(reference, changed, reference_label: str = "reference",
+def compare(reference: Response, changed: Response, reference_label: str = "reference",
             changed_label: str = "changed") -> Comparison:
-    """Compare the acceleration statistics of two responses."""
+    """Compare the acceleration statistics of two responses.
+
+    Parameters
+    ----------
+    reference, changed : Response
+        The run to compare against, and the changed run.
+    reference_label, changed_label : str
+        How the tables name them.
+    """
     return Comparison(std_table(reference), std_table(changed), reference_label, changed_label)
 
 
@@ -133,7 +146,13 @@ def random_error_effect(pair: GearPair, operating: Operating, scenario: Scenario
                         duration: float = 0.5) -> Comparison:
     """Seeds' Table 3: random transmission error on versus off, friction constant in both.
 
-    Both runs share ``scenario``'s seed and settings otherwise.
+    Parameters
+    ----------
+    pair, operating : GearPair, Operating
+    scenario : Scenario, optional
+        Everything else, and the seed both runs share; ``Scenario()`` by default.
+    duration : float
+        Recorded length of each run, s.
     """
     sc = scenario or Scenario()
     a, b = _pair_of_runs(pair, operating, replace(sc, random_error=False, random_friction=False),
@@ -143,7 +162,16 @@ def random_error_effect(pair: GearPair, operating: Operating, scenario: Scenario
 
 def random_friction_effect(pair: GearPair, operating: Operating, scenario: Scenario | None = None,
                            duration: float = 0.5) -> Comparison:
-    """Seeds' Table 5: random friction parameters versus constant ones, random error on in both."""
+    """Seeds' Table 5: random friction parameters versus constant ones, random error on in both.
+
+    Parameters
+    ----------
+    pair, operating : GearPair, Operating
+    scenario : Scenario, optional
+        Everything else, and the seed both runs share; ``Scenario()`` by default.
+    duration : float
+        Recorded length of each run, s.
+    """
     sc = scenario or Scenario()
     a, b = _pair_of_runs(pair, operating, replace(sc, random_error=True, random_friction=False),
                          replace(sc, random_error=True, random_friction=True), duration)
@@ -269,7 +297,7 @@ class Spectrum:
         return sorted(found, key=lambda p: p.frequency)
 
 
-def psd(response, quantity: str = "pinion_theta", kind: str = "acceleration",
+def psd(response: Response, quantity: str = "pinion_theta", kind: str = "acceleration",
         resolution: float | None = None) -> Spectrum:
     """Welch power spectral density of one series of a response (Hann window, 50 % overlap).
 
@@ -298,15 +326,23 @@ def psd(response, quantity: str = "pinion_theta", kind: str = "acceleration",
 
 # -- phase space --------------------------------------------------------------------------
 
-def phase_portrait(response, quantity: str = "dte") -> tuple[np.ndarray, np.ndarray]:
-    """Displacement and velocity of a coordinate or of the DTE (SI units)."""
+def phase_portrait(response: Response, quantity: str = "dte") -> tuple[np.ndarray, np.ndarray]:
+    """Displacement and velocity of a coordinate or of the DTE (SI units).
+
+    Parameters
+    ----------
+    response : Response
+    quantity : str
+        A coordinate (``pinion_x`` … ``gear_theta``) or ``dte``.
+    """
     if quantity in ("mesh_force", "te"):
         raise ValueError(f"phase_portrait needs a coordinate or 'dte', got {quantity!r}")
     return signal(response, quantity, "displacement")[0], signal(response, quantity, "velocity")[0]
 
 
-def poincare_section(response, quantity: str = "dte") -> tuple[np.ndarray, np.ndarray]:
-    """The phase portrait sampled once per mesh period (at the start of each period).
+def poincare_section(response: Response, quantity: str = "dte") -> tuple[np.ndarray, np.ndarray]:
+    """The phase portrait of ``quantity`` (a coordinate or ``dte``) of ``response``, sampled
+    once per mesh period (at the start of each period).
 
     A periodic response at the mesh frequency collapses to one point; a random one
     spreads into a cloud.

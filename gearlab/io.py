@@ -14,8 +14,13 @@ import tempfile
 
 import numpy as np
 
+from typing import TYPE_CHECKING
+
 from .model import MeshTable
 from .params import Gear, GearPair, Operating, Scenario
+
+if TYPE_CHECKING:
+    from .simulate import Response
 
 __all__ = ["save_response", "load_response", "config_of", "parameters_from_config"]
 
@@ -64,7 +69,7 @@ def _atomic_write_text(path, write) -> None:
     _atomic_write(path, binary)
 
 
-def save_response(response, path) -> None:
+def save_response(response: "Response", path: str | os.PathLike) -> None:
     """Write ``response`` to ``path`` (NPZ), atomically."""
     arrays = {"t": response.t, "displacement": response.displacement.array,
               "velocity": response.velocity.array, "acceleration": response.acceleration.array,
@@ -74,8 +79,9 @@ def save_response(response, path) -> None:
     _atomic_write(path, lambda fh: np.savez_compressed(fh, **arrays))
 
 
-def load_response(path):
-    """Read a response written by :func:`save_response`; parameters are re-validated."""
+def load_response(path: str | os.PathLike) -> "Response":
+    """Read the response that :func:`save_response` wrote to ``path``; its parameters are
+    re-validated."""
     from .simulate import Coordinates, Response
 
     try:

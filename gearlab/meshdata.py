@@ -24,8 +24,10 @@ import csv
 import math
 import os
 from dataclasses import dataclass
+from typing import TextIO
 
 import numpy as np
+from numpy.typing import ArrayLike
 from scipy.interpolate import CubicSpline
 
 from .model import MeshTable, _contact_breakpoints, mesh_table
@@ -51,7 +53,7 @@ def constant_stiffness(pair: GearPair, stiffness: float) -> MeshTable:
 
 
 def sinusoidal_stiffness(pair: GearPair, mean: float, amplitude_ratio: float) -> MeshTable:
-    """k(t) = k0 (1 + ε cos ω_m t): ``mean`` k0 in N/m, ``amplitude_ratio`` ε in [0, 1)."""
+    """k(t) = k0 (1 + ε cos ω_m t) for ``pair``: ``mean`` k0 in N/m, ``amplitude_ratio`` ε in [0, 1)."""
     k0 = _positive_number("sinusoidal_stiffness mean", mean)
     if isinstance(amplitude_ratio, bool) or not isinstance(amplitude_ratio, (int, float)) \
             or not 0 <= amplitude_ratio < 1:
@@ -135,7 +137,8 @@ def _zonewise_spline(pair: GearPair, x, k):
     return total
 
 
-def stiffness_from_arrays(pair: GearPair, position, stiffness, *, per_pair: bool = False) -> MeshTable:
+def stiffness_from_arrays(pair: GearPair, position: ArrayLike, stiffness: ArrayLike, *,
+                          per_pair: bool = False) -> MeshTable:
     """A mesh stiffness from a table.
 
     Parameters
@@ -201,7 +204,7 @@ def _read_csv(path, columns: dict, what: str):
     return header[0], arr[:, 0], arr[:, 1]
 
 
-def load_stiffness_csv(path, pair: GearPair) -> MeshTable:
+def load_stiffness_csv(path: str | os.PathLike | TextIO, pair: GearPair) -> MeshTable:
     """Read a mesh stiffness table (see the module doc): header ``phase,stiffness_N_per_m``
     for the total over one mesh period, or ``position_m,stiffness_N_per_m`` for one tooth pair.
     ``path`` is a file name or an open text file."""
@@ -213,7 +216,7 @@ def load_stiffness_csv(path, pair: GearPair) -> MeshTable:
         raise ValueError(f"mesh stiffness file {_source_name(path)!r}: {exc}") from None
 
 
-def save_stiffness_csv(path, pair: GearPair, n: int = 400, *, per_pair: bool = True) -> None:
+def save_stiffness_csv(path: str | os.PathLike, pair: GearPair, n: int = 400, *, per_pair: bool = True) -> None:
     """Write the potential-energy stiffness of ``pair`` as a table :func:`load_stiffness_csv` reads.
 
     With ``per_pair`` (default) one tooth pair along its path of contact, which keeps the
@@ -268,8 +271,9 @@ class TransmissionErrorTable:
         return _periodic_interp(self.position, self.value)(np.asarray(t) * f)
 
 
-def load_te_csv(path, period: str = "mesh") -> TransmissionErrorTable:
-    """Read a TE table with header ``position,te_m`` (fraction of the ``period``, metres)."""
+def load_te_csv(path: str | os.PathLike | TextIO, period: str = "mesh") -> TransmissionErrorTable:
+    """Read a TE table from ``path``, header ``position,te_m`` (fraction of the ``period``, metres);
+    ``period`` is ``"mesh"``, ``"pinion"`` or ``"gear"``."""
     _, x, y = _read_csv(path, {"position": "te_m"}, "transmission error file")
     try:
         return TransmissionErrorTable(period, x, y)

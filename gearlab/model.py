@@ -196,7 +196,16 @@ def _dominant(shape, mdiag) -> str:
 
 
 def modes(pair: GearPair, k_mesh: float, c_mesh: float = 0.0) -> Modes:
-    """Modes of the linear, frictionless model at mesh stiffness ``k_mesh`` (N/m)."""
+    """Modes of the linear, frictionless model at one mesh stiffness.
+
+    Parameters
+    ----------
+    pair : GearPair
+    k_mesh : float
+        Mesh stiffness, N/m.
+    c_mesh : float
+        Mesh damping, N·s/m (0: the undamped modes).
+    """
     m, c, k = _matrices(pair, k_mesh, c_mesh)
     minv = np.diag(1 / np.diag(m))
     a = np.block([[np.zeros((6, 6)), np.eye(6)], [-minv @ k, -minv @ c]])

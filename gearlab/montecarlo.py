@@ -90,7 +90,8 @@ def _one(args):
 
 def monte_carlo(pair: GearPair, operating: Operating, scenarios: Scenario | Sequence[Scenario],
                 n: int = 100, duration: float = 0.5, *, workers: int | None = None,
-                progress: bool | Callable[[int, int], None] = False, scheduler=None) -> MonteCarloResult:
+                progress: bool | Callable[[int, int], None] = False,
+                scheduler: str | object | None = None) -> MonteCarloResult:
     """Run ``n`` realisations of each scenario (paired: realisation i uses the same seed in all).
 
     Parameters

@@ -28,6 +28,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from .geometry import half_tooth_angle_at_base, involute, tooth_profile
+from numpy.typing import ArrayLike
+
 from .params import GearPair, Operating
 
 __all__ = [
@@ -145,7 +147,7 @@ def _tooth_compliances(pair: GearPair, member: str, roll):
     return {"bending": b, "shear": s, "axial": a, "foundation": f}
 
 
-def tooth_pair_compliances(pair: GearPair, s) -> dict[str, np.ndarray]:
+def tooth_pair_compliances(pair: GearPair, s: ArrayLike) -> dict[str, np.ndarray]:
     """Every compliance of one tooth pair in contact at LOA position ``s``, m/N.
 
     Parameters
@@ -172,8 +174,15 @@ def tooth_pair_compliances(pair: GearPair, s) -> dict[str, np.ndarray]:
     return out
 
 
-def tooth_pair_stiffness(pair: GearPair, s):
-    """Stiffness of one tooth pair in contact at LOA position ``s`` (m from the pitch point), N/m."""
+def tooth_pair_stiffness(pair: GearPair, s: ArrayLike) -> np.ndarray:
+    """Stiffness of one tooth pair in contact at LOA position ``s`` (m from the pitch point), N/m.
+
+    Parameters
+    ----------
+    pair : GearPair
+    s : array_like
+        Contact positions along the line of action, m (within :attr:`GearPair.path_of_contact`).
+    """
     return 1.0 / sum(tooth_pair_compliances(pair, s).values())
 
 
@@ -279,6 +288,12 @@ def iso6336_stiffness(pair: GearPair, operating: Operating | None = None) -> Iso
     c'_th = 1/q' with q' = C1 + C2/z1 + C3/z2 (mm·µm/N), c' = c'_th C_M C_R C_B with
     C_M = 0.8, C_R = 1 and the basic-rack factor C_B. With an ``operating`` point whose
     line load F_t/b is below 100 N/mm, c' is reduced by (F_t/b / 100)^0.25.
+
+    Parameters
+    ----------
+    pair : GearPair
+    operating : Operating, optional
+        For the light-load correction; without it the full-load values are returned.
     """
     z1, z2 = pair.pinion.teeth, pair.gear.teeth
     q = 0.04723 + 0.15551 / z1 + 0.25791 / z2                    # mm·µm/N, x1 = x2 = 0
