@@ -66,7 +66,7 @@ def _table(name: str, values: dict) -> list[str]:
 def to_toml(config: RunConfig, version: str) -> str:
     """The configuration as TOML text."""
     pair = dataclasses.asdict(config.pair)
-    lines = [f"# gearlab run configuration", f"gearlab_version = {_toml_value(version)}", ""]
+    lines = ["# gearlab run configuration", f"gearlab_version = {_toml_value(version)}", ""]
     lines += _table("pair", pair) + _table("pair.pinion", pair["pinion"]) + _table("pair.gear", pair["gear"])
     lines += _table("operating", dataclasses.asdict(config.operating))
     lines += _table("scenario", dataclasses.asdict(config.scenario))

@@ -78,7 +78,8 @@ def _local(fn, jobs: dict, workers: int, retries: int) -> Iterator:
                     attempts[i] += 1
                     if attempts[i] > retries:
                         raise
-                    warnings.warn(f"job {i} failed ({type(exc).__name__}: {exc}); retrying", RuntimeWarning)
+                    warnings.warn(f"job {i} failed ({type(exc).__name__}: {exc}); retrying",
+                                  RuntimeWarning, stacklevel=2)
                     continue
                 del jobs[i]
                 yield i, result
@@ -87,7 +88,8 @@ def _local(fn, jobs: dict, workers: int, retries: int) -> Iterator:
                 attempts[i] += 1
                 if attempts[i] > retries:
                     raise RuntimeError(f"job {i} was lost with its worker {attempts[i]} times; giving up") from None
-            warnings.warn(f"a worker process died; resubmitting {len(jobs)} unfinished jobs", RuntimeWarning)
+            warnings.warn(f"a worker process died; resubmitting {len(jobs)} unfinished jobs",
+                          RuntimeWarning, stacklevel=2)
         finally:
             pool.shutdown(wait=True, cancel_futures=True)
 

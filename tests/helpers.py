@@ -6,7 +6,7 @@ import pathlib
 
 import numpy as np
 
-from gearlab import Scenario, mesh_table, presets
+from gearlab import Scenario, mesh_table
 from gearlab import _kernels as K
 from gearlab.model import kernel_parameters
 from gearlab.simulate import _run

@@ -10,7 +10,7 @@ import io
 import logging
 import math
 import threading
-from dataclasses import dataclass, fields, replace
+from dataclasses import dataclass, fields
 from urllib.parse import parse_qs
 
 import bqplot as bq
@@ -20,7 +20,6 @@ import numpy as np
 from .. import presets
 from ..analysis import envelope, phase_portrait, poincare_section, psd, std_table
 from ..meshdata import constant_stiffness, load_stiffness_csv, rectangular_stiffness, sinusoidal_stiffness
-from ..model import COORDINATES
 from ..params import NOISE_MODELS, Operating, Scenario
 from ..simulate import simulate
 from ..stiffness import mesh_stiffness

@@ -1,10 +1,10 @@
 """The dashboard without a browser: controls drive the marks, bad values keep the last result."""
 
-import threading
 import time
 
 import numpy as np
 import pytest
+from traitlets import TraitError
 from ipywidgets.widgets.widget import _remove_buffers
 
 import gearlab.ui.dashboard as dashmod
@@ -67,9 +67,9 @@ def test_values_from_the_page_are_clamped_or_refused(dash):
     dash.controls["speed_rpm"].value = -500.0          # clamped by the slider to its minimum
     assert dash.response.operating.speed_rpm == dash.controls["speed_rpm"].min
     good = dash.response
-    with pytest.raises(Exception):
+    with pytest.raises(TraitError):
         dash.controls["noise_model"].value = "rm -rf"   # not an option: refused by the widget
-    with pytest.raises(Exception):
+    with pytest.raises(TraitError):
         dash.controls["seed"].value = "not a number"
     assert dash.response is good
 

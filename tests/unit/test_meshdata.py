@@ -1,6 +1,5 @@
 """Stiffness and TE as data and as shapes; the Mathieu instability tongue."""
 
-import dataclasses
 import math
 
 import numpy as np

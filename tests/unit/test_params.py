@@ -5,7 +5,7 @@ import math
 
 import pytest
 
-from gearlab import Gear, GearPair, Operating, Scenario, presets
+from gearlab import Gear, Operating, Scenario, presets
 
 
 def test_presets_are_valid_and_documented_values():

@@ -3,9 +3,7 @@
 import json
 import re
 
-import pytest
 
-import gearlab
 from gearlab import Scenario, presets, simulate
 from gearlab import parallel
 from gearlab.cli import main
