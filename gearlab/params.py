@@ -60,8 +60,9 @@ def _validate(obj) -> None:
         elif isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)):
             raise TypeError(f"{where} must be a real number in {unit or 'SI units'}, got "
                             f"{value!r} ({type(value).__name__})")
-        v = float(value)
-        ok = (math.isfinite(v)
+        # integers are compared as integers: float() would round a seed near 2**63 past its bound
+        v = int(value) if f.metadata["integer"] else float(value)
+        ok = ((f.metadata["integer"] or math.isfinite(v))
               and (v > lo if lo_open else v >= lo)
               and (v < hi if hi_open else v <= hi))
         if not ok:

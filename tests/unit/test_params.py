@@ -96,3 +96,11 @@ def test_scenario_rejects(kwargs, field):
 def test_parameters_are_frozen():
     with pytest.raises(dataclasses.FrozenInstanceError):
         presets.seed_pair().module = 0.01
+
+
+def test_the_largest_seeds_are_accepted():
+    """Found by hypothesis: a seed just below 2**63 was refused (compared as a rounded float)."""
+    assert Scenario(seed=2**63 - 512).seed == 2**63 - 512
+    assert Scenario(seed=2**63 - 1).seed == 2**63 - 1
+    with pytest.raises(ValueError, match="Scenario.seed"):
+        Scenario(seed=2**63)
