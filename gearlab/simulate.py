@@ -20,6 +20,9 @@ __all__ = ["Coordinates", "Response", "simulate", "warmup"]
 #: the most samples one response may store (each sample holds 19 float64 values)
 MAX_SAMPLES = 5_000_000
 
+#: the most RK4 steps one run may take (a few minutes of computing)
+MAX_STEPS = 200_000_000
+
 
 class Coordinates(Mapping):
     """Read-only mapping from coordinate name (``pinion_x`` … ``gear_theta``) to its samples.
@@ -169,7 +172,7 @@ def simulate(pair: GearPair, operating: Operating, scenario: Scenario | None = N
     ------
     ValueError
         For a bad argument, a step past the stability limit, or a run that would
-        store more than 5 million samples.
+        store more than 5 million samples or take more than 200 million steps.
 
     Examples
     --------
@@ -217,6 +220,11 @@ def simulate(pair: GearPair, operating: Operating, scenario: Scenario | None = N
     elif isinstance(transient, bool) or not isinstance(transient, (int, float)) \
             or not (math.isfinite(transient) and 0 <= transient <= 1e4):
         raise ValueError(f"simulate transient = {transient!r} s is out of range: must be in [0, 1e4] s")
+    steps = (math.ceil(transient / t_mesh - 1e-9) * t_mesh + duration) / dt
+    if steps > MAX_STEPS:
+        raise ValueError(f"simulate would take {steps:.3g} RK4 steps (transient {transient:.3g} s and "
+                         f"duration {duration:g} s at dt {dt:.3g} s); the limit is {MAX_STEPS:,}: "
+                         "raise dt or shorten the run")
     n_tr = math.ceil(math.ceil(transient / t_mesh - 1e-9) * t_mesh / dt - 1e-9)  # whole mesh periods
     stride = 1 if sample_rate is None else max(1, round(1 / (_positive("sample_rate", sample_rate, 1e9, "Hz") * dt)))
     n_rec = math.ceil(duration / dt)

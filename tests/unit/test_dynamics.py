@@ -230,7 +230,9 @@ def test_sample_rate_decimates(seed):
 @pytest.mark.parametrize("kwargs,match", [
     ({"duration": -1.0}, "duration"), ({"duration": float("nan")}, "duration"),
     ({"dt": 0.0}, "dt"), ({"dt": "small"}, "dt"), ({"transient": -1.0}, "transient"),
-    ({"sample_rate": 0}, "sample_rate"), ({"duration": 1e4}, "samples"),
+    ({"sample_rate": 0}, "sample_rate"), ({"duration": 200.0}, "samples"),
+    ({"duration": 7e-268, "dt": 7e-268}, "RK4 steps"),          # found by hypothesis: overflowed
+    ({"duration": 5e3, "sample_rate": 1.0}, "RK4 steps"),
 ])
 def test_simulate_rejects(seed, kwargs, match):
     pair, op = seed

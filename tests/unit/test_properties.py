@@ -33,12 +33,14 @@ def test_any_scenario_field_value_is_accepted_or_refused_clearly(field, value):
         assert f"Scenario.{field}" in str(exc)
 
 
-@given(speed=st.floats(1.0, 1e4), torque=st.floats(0.0, 1e4), random_error=st.booleans(),
+@given(speed=st.floats(50.0, 1e4), torque=st.floats(0.0, 1e4), random_error=st.booleans(),
        random_friction=st.booleans(), model=st.sampled_from(NOISE_MODELS), te=st.floats(0, 1e-4),
        amplitude=st.floats(0, 1e-4), mu=st.floats(0, 1), mu_std=st.floats(0, 1),
        separation=st.booleans(), seed=st.integers(0, 2**63 - 1), preset=st.sampled_from(["seed", "unity"]))
 def test_any_valid_run_is_finite_or_refused(speed, torque, random_error, random_friction, model, te,
                                            amplitude, mu, mu_std, separation, seed, preset):
+    """Speeds from 50 rpm: below that the 20-mesh-period transient alone is tens of seconds
+    of simulated time, valid but too slow for the default suite."""
     pair = presets.PRESETS[preset][0]()
     sc = Scenario(random_error=random_error, random_friction=random_friction, noise_model=model,
                   te_noise_std=te, te_amplitude=amplitude, mu_mean=mu, mu_std=mu_std,
