@@ -39,7 +39,7 @@ def _clenshaw(c, piece, j, x):
 
 @njit(cache=True, error_model="numpy")
 def rhs(t, y, dy, P, bp, coef, sign, piece, kper, ext, t0, half):
-    """Right-hand side of the equations of motion; writes dy and returns (N, δ, e).
+    """Right-hand side of the equations of motion; writes dy and returns the mesh force N.
 
     ``piece`` is the mesh-table piece the current (sub)step lies in and ``kper`` the
     mesh period it belongs to: contact and friction direction are constant within a
@@ -108,7 +108,7 @@ def rhs(t, y, dy, P, bp, coef, sign, piece, kper, ext, t0, half):
     arb = P[W_P] * ap + P[W_G] * ag
     dy[8] = ap - arb
     dy[11] = ag - arb * rbp / rbg
-    return n, delta, e
+    return n
 
 
 @njit(cache=True, error_model="numpy")
@@ -186,7 +186,7 @@ def integrate(y0, t0, dt, n_steps, stride, P, bp, coef, sign, ext, out_y, out_ac
         ta = t
         nxt = _next_break(ta, tb, tm, inv_tm, bp)
         kp, piece = _locate(0.5 * (ta + nxt) * inv_tm, bp)
-        fn, _, _ = rhs(ta, y, k1, P, bp, coef, sign, piece, kp, ext, t0, half)
+        fn = rhs(ta, y, k1, P, bp, coef, sign, piece, kp, ext, t0, half)
         if n % stride == 0:
             for i in range(12):
                 out_y[stored, i] = y[i]

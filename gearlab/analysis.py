@@ -137,9 +137,12 @@ def compare(reference: Response, changed: Response, reference_label: str = "refe
     return Comparison(std_table(reference), std_table(changed), reference_label, changed_label)
 
 
-def _pair_of_runs(pair, operating, a: Scenario, b: Scenario, duration: float):
+def _effect(pair, operating, scenario, duration, reference: dict, changed: dict, labels) -> Comparison:
+    """Run ``scenario`` with the ``reference`` and the ``changed`` flags (same seed) and compare."""
     from .simulate import simulate
-    return simulate(pair, operating, a, duration=duration), simulate(pair, operating, b, duration=duration)
+    sc = scenario or Scenario()
+    a, b = (simulate(pair, operating, replace(sc, **flags), duration=duration) for flags in (reference, changed))
+    return compare(a, b, *labels)
 
 
 def random_error_effect(pair: GearPair, operating: Operating, scenario: Scenario | None = None,
@@ -154,10 +157,8 @@ def random_error_effect(pair: GearPair, operating: Operating, scenario: Scenario
     duration : float
         Recorded length of each run, s.
     """
-    sc = scenario or Scenario()
-    a, b = _pair_of_runs(pair, operating, replace(sc, random_error=False, random_friction=False),
-                         replace(sc, random_error=True, random_friction=False), duration)
-    return compare(a, b, "without random error", "with random error")
+    return _effect(pair, operating, scenario, duration, dict(random_error=False, random_friction=False),
+                   dict(random_error=True, random_friction=False), ("without random error", "with random error"))
 
 
 def random_friction_effect(pair: GearPair, operating: Operating, scenario: Scenario | None = None,
@@ -172,10 +173,9 @@ def random_friction_effect(pair: GearPair, operating: Operating, scenario: Scena
     duration : float
         Recorded length of each run, s.
     """
-    sc = scenario or Scenario()
-    a, b = _pair_of_runs(pair, operating, replace(sc, random_error=True, random_friction=False),
-                         replace(sc, random_error=True, random_friction=True), duration)
-    return compare(a, b, "constant friction parameters", "random friction parameters")
+    return _effect(pair, operating, scenario, duration, dict(random_error=True, random_friction=False),
+                   dict(random_error=True, random_friction=True),
+                   ("constant friction parameters", "random friction parameters"))
 
 
 # -- spectra ------------------------------------------------------------------------------

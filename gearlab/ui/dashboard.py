@@ -6,6 +6,7 @@ The widget layer holds no physics: it turns control values into parameter object
 
 from __future__ import annotations
 
+import html
 import io
 import logging
 import math
@@ -363,7 +364,7 @@ class Dashboard:
     def _show(self, result) -> None:
         settings, response, error = result
         if error is not None:
-            self.message.value = (f"<span style='color:#b00020'>⚠ {_escape(error)}</span>"
+            self.message.value = (f"<span style='color:#b00020'>⚠ {html.escape(error, quote=False)}</span>"
                                   + (" — the plots show the last good run." if self.response else ""))
             return
         self.response = response
@@ -471,10 +472,6 @@ class Dashboard:
             dash.wait()
             dash.message.value += f" <span style='color:#b00020'>(ignored from the URL: {', '.join(ignored)})</span>"
         return dash
-
-
-def _escape(text: str) -> str:
-    return text.replace("&", "&amp;").replace("<", "&lt;").replace(">", "&gt;")
 
 
 def _log_envelope(spec, f_max):
