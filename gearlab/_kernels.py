@@ -21,7 +21,8 @@ KX_P, KY_P, KX_G, KY_G, CX_P, CY_P, CX_G, CY_G = 6, 7, 8, 9, 10, 11, 12, 13
 C_MESH, T_P, T_G, RHO_P0, RHO_G0, T_MESH = 14, 15, 16, 17, 18, 19
 S_START, P_BASE, E_MEAN, E_AMP, OMEGA_M, E_PHASE, MU0, SEPARATION = 20, 21, 22, 23, 24, 25, 26, 27
 W_P, W_G, INV_T_MESH = 28, 29, 30
-N_PARAMS = 31
+TOOTH_PAIR, FRICTION_RATE, H_P, H_G, KAPPA, Z_P, Z_G = 31, 32, 33, 34, 35, 36, 37
+N_PARAMS = 38
 
 # columns of the tabulated random excitation, sampled every half step
 EXT_E, EXT_MU, EXT_S = 0, 1, 2
@@ -38,12 +39,14 @@ def _clenshaw(c, piece, j, x):
 
 
 @njit(cache=True, error_model="numpy")
-def rhs(t, y, dy, P, bp, coef, sign, piece, kper, ext, t0, half):
+def rhs(t, y, dy, P, bp, coef, sign, piece, kper, ext, t0, half, wave, work):
     """Right-hand side of the equations of motion; writes dy and returns the mesh force N.
 
     ``piece`` is the mesh-table piece the current (sub)step lies in and ``kper`` the
     mesh period it belongs to: contact and friction direction are constant within a
-    piece, which is what lets RK4 keep its order across contact changes.
+    piece, which is what lets RK4 keep its order across contact changes. ``wave``
+    holds the waviness phase of every pinion (row 0) and gear (row 1) tooth; on
+    return ``work[0]`` holds each pair slot's stiffness and ``work[1]`` its normal load.
     """
     rbp = P[RB_P]
     rbg = P[RB_G]
@@ -76,33 +79,62 @@ def rhs(t, y, dy, P, bp, coef, sign, piece, kper, ext, t0, half):
     a = bp[piece]
     b = bp[piece + 1]
     xc = (2.0 * phase - a - b) / (b - a)
+    n_slots = coef.shape[1]
     ktot = 0.0
-    fsum = 0.0
+    for j in range(n_slots):
+        work[0, j] = _clenshaw(coef, piece, j, xc) if sign[piece, j] != 0.0 else 0.0
+        ktot += work[0, j]
+    cq = P[C_MESH] * qd / ktot if ktot > 0.0 else 0.0   # the mesh damping, shared like the stiffness
+    per_pair = P[TOOTH_PAIR] != 0.0
+    separation = P[SEPARATION] != 0.0
+    wavy = P[H_P] != 0.0 or P[H_G] != 0.0
+    m = int(kper)
+    n = 0.0
+    for j in range(n_slots):
+        work[1, j] = 0.0
+        if sign[piece, j] == 0.0:
+            continue
+        dj = delta                                       # this pair's deflection
+        if wavy:
+            s = P[S_START] + (phase + j) * P[P_BASE]
+            dj += (P[H_P] * math.sin(P[KAPPA] * (P[RHO_P0] + s) + wave[0, (m - j) % int(P[Z_P])])
+                   + P[H_G] * math.sin(P[KAPPA] * (P[RHO_G0] - s) + wave[1, (m - j) % int(P[Z_G])]))
+        nj = work[0, j] * (dj + cq)
+        if per_pair and separation and (dj <= 0.0 or nj < 0.0):
+            nj = 0.0
+        work[1, j] = nj
+        n += nj
+    if not per_pair:
+        # one mesh spring: lumped loss of contact, load shared in proportion to stiffness
+        if separation and (n <= ktot * cq or n < 0.0):
+            n = 0.0
+        for j in range(n_slots):
+            work[1, j] = work[0, j] / ktot * n if ktot > 0.0 else 0.0
+
+    # sliding friction of each pair, reversing at the pitch point, on its own moment arms
+    ffx = 0.0                                            # friction on the pinion, +x
     tp = 0.0
     tg = 0.0
-    for j in range(coef.shape[1]):
+    for j in range(n_slots):
         sg = sign[piece, j]
         if sg == 0.0:
             continue
-        kj = _clenshaw(coef, piece, j, xc)
-        s = P[S_START] + (phase + j) * P[P_BASE] + s_noise
-        ktot += kj
-        fsum += sg * kj
-        tp += sg * kj * (P[RHO_P0] + s)
-        tg += sg * kj * (P[RHO_G0] - s)
-    n = ktot * delta + P[C_MESH] * qd
-    if P[SEPARATION] != 0.0 and (delta <= 0.0 or n < 0.0):
-        n = 0.0
-    share = mu * n / ktot if ktot > 0.0 else 0.0        # μ N_j / k_j, the same for every pair
-    ffx = share * fsum                                   # friction on the pinion, +x
+        s = P[S_START] + (phase + j) * P[P_BASE]
+        fj = sg * mu * work[1, j]
+        if P[FRICTION_RATE] != 0.0:
+            fj *= math.tanh(P[FRICTION_RATE] * abs(s))
+        s += s_noise
+        ffx += fj
+        tp += fj * (P[RHO_P0] + s)
+        tg += fj * (P[RHO_G0] - s)
     for k in range(6):
         dy[k] = y[k + 6]
     dy[6] = (-P[KX_P] * y[0] - P[CX_P] * y[6] + ffx) * P[INV_M_P]
     dy[7] = (-P[KY_P] * y[1] - P[CY_P] * y[7] - n) * P[INV_M_P]
     dy[9] = (-P[KX_G] * y[3] - P[CX_G] * y[9] - ffx) * P[INV_M_G]
     dy[10] = (-P[KY_G] * y[4] - P[CY_G] * y[10] + n) * P[INV_M_G]
-    ap = (P[T_P] - rbp * n - share * tp) * P[INV_I_P]
-    ag = (-P[T_G] + rbg * n + share * tg) * P[INV_I_G]
+    ap = (P[T_P] - rbp * n - tp) * P[INV_I_P]
+    ag = (-P[T_G] + rbg * n + tg) * P[INV_I_G]
     # remove the rigid-body rotation (mass-orthogonal projection): the drive holds
     # the mean speed, so only the relative rotation vibrates
     arb = P[W_P] * ap + P[W_G] * ag
@@ -112,17 +144,17 @@ def rhs(t, y, dy, P, bp, coef, sign, piece, kper, ext, t0, half):
 
 
 @njit(cache=True, error_model="numpy")
-def _rk4(t, h, y, P, bp, coef, sign, piece, kper, ext, t0, half, k1, k2, k3, k4, tmp):
+def _rk4(t, h, y, P, bp, coef, sign, piece, kper, ext, t0, half, wave, work, k1, k2, k3, k4, tmp):
     """One classical RK4 step of length h from (t, y), in place; k1 must hold f(t, y)."""
     for i in range(12):
         tmp[i] = y[i] + 0.5 * h * k1[i]
-    rhs(t + 0.5 * h, tmp, k2, P, bp, coef, sign, piece, kper, ext, t0, half)
+    rhs(t + 0.5 * h, tmp, k2, P, bp, coef, sign, piece, kper, ext, t0, half, wave, work)
     for i in range(12):
         tmp[i] = y[i] + 0.5 * h * k2[i]
-    rhs(t + 0.5 * h, tmp, k3, P, bp, coef, sign, piece, kper, ext, t0, half)
+    rhs(t + 0.5 * h, tmp, k3, P, bp, coef, sign, piece, kper, ext, t0, half, wave, work)
     for i in range(12):
         tmp[i] = y[i] + h * k3[i]
-    rhs(t + h, tmp, k4, P, bp, coef, sign, piece, kper, ext, t0, half)
+    rhs(t + h, tmp, k4, P, bp, coef, sign, piece, kper, ext, t0, half, wave, work)
     for i in range(12):
         y[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
 
@@ -159,8 +191,10 @@ def _next_break(ta, tb, tm, inv_tm, bp):
 
 
 @njit(cache=True, error_model="numpy", nogil=True)
-def integrate(y0, t0, dt, n_steps, stride, P, bp, coef, sign, ext, out_y, out_acc, out_f):
-    """Fixed-step RK4 from t0, storing every ``stride``-th step.
+def integrate(y0, t0, dt, n_steps, stride, P, bp, coef, sign, ext, wave, out_y, out_acc, out_f,
+              out_pairs):
+    """Fixed-step RK4 from t0, storing every ``stride``-th step (state, accelerations,
+    mesh force and the normal load of each pair slot).
 
     A step that contains a mesh-table breakpoint (a pair entering or leaving
     contact, or a pair crossing the pitch point) is split into sub-steps that end
@@ -178,6 +212,7 @@ def integrate(y0, t0, dt, n_steps, stride, P, bp, coef, sign, ext, out_y, out_ac
     k3 = np.empty(12)
     k4 = np.empty(12)
     tmp = np.empty(12)
+    work = np.empty((2, coef.shape[1]))
     stored = 0
     for n in range(n_steps + 1):
         t = t0 + n * dt
@@ -186,7 +221,7 @@ def integrate(y0, t0, dt, n_steps, stride, P, bp, coef, sign, ext, out_y, out_ac
         ta = t
         nxt = _next_break(ta, tb, tm, inv_tm, bp)
         kp, piece = _locate(0.5 * (ta + nxt) * inv_tm, bp)
-        fn = rhs(ta, y, k1, P, bp, coef, sign, piece, kp, ext, t0, half)
+        fn = rhs(ta, y, k1, P, bp, coef, sign, piece, kp, ext, t0, half, wave, work)
         if n % stride == 0:
             for i in range(12):
                 out_y[stored, i] = y[i]
@@ -195,17 +230,20 @@ def integrate(y0, t0, dt, n_steps, stride, P, bp, coef, sign, ext, out_y, out_ac
             for i in range(6):
                 out_acc[stored, i] = k1[6 + i]
             out_f[stored] = fn
+            for j in range(work.shape[1]):
+                out_pairs[stored, j] = work[1, j]
             stored += 1
         if n == n_steps:
             break
         while True:
-            _rk4(ta, nxt - ta, y, P, bp, coef, sign, piece, kp, ext, t0, half, k1, k2, k3, k4, tmp)
+            _rk4(ta, nxt - ta, y, P, bp, coef, sign, piece, kp, ext, t0, half, wave, work,
+                 k1, k2, k3, k4, tmp)
             if nxt >= tb:
                 break
             ta = nxt
             nxt = _next_break(ta, tb, tm, inv_tm, bp)
             kp, piece = _locate(0.5 * (ta + nxt) * inv_tm, bp)
-            rhs(ta, y, k1, P, bp, coef, sign, piece, kp, ext, t0, half)
+            rhs(ta, y, k1, P, bp, coef, sign, piece, kp, ext, t0, half, wave, work)
     return stored
 
 

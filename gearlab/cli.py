@@ -35,7 +35,7 @@ from .montecarlo import monte_carlo
 from .report import save_report
 from .meshdata import load_stiffness_csv, load_te_csv
 from .model import COORDINATES
-from .params import NOISE_MODELS, Operating, Scenario
+from .params import Operating, Scenario
 from .simulate import simulate
 from .sweep import speed_sweep
 
@@ -56,8 +56,8 @@ def _base_flags(parser: argparse.ArgumentParser) -> None:
         flag = "--" + f.name.replace("_", "-")
         if f.type in ("bool", bool):
             group.add_argument(flag, action=argparse.BooleanOptionalAction, default=None)
-        elif f.name == "noise_model":
-            group.add_argument(flag, choices=NOISE_MODELS, default=None)
+        elif "choices" in f.metadata:
+            group.add_argument(flag, choices=f.metadata["choices"], default=None)
         else:
             group.add_argument(flag, type=int if f.type in ("int", int) else float, default=None,
                                help=f"{f.metadata.get('unit', '')}".strip() or None)

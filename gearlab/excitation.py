@@ -19,7 +19,8 @@ from scipy.signal import lfilter
 from .model import MeshTable
 from .params import GearPair, Operating, Scenario
 
-__all__ = ["Iso1328Tolerances", "iso1328_tolerances", "random_excitation", "tooth_errors"]
+__all__ = ["Iso1328Tolerances", "iso1328_tolerances", "random_excitation", "tooth_errors",
+           "waviness_phases"]
 
 
 @dataclass(frozen=True)
@@ -147,6 +148,41 @@ def _per_tooth_te(pair: GearPair, operating: Operating, table: MeshTable, t: np.
     return np.sum(weight[where] * position + (weight * u)[where] * slope, axis=1)
 
 
+def _streams(seed: int) -> list[np.random.Generator]:
+    """The run's independent random streams: TE noise, friction coefficient, contact
+    position, per-tooth errors, waviness phases (spawned children are fixed by their
+    index, so adding a stream leaves the others' draws unchanged)."""
+    return [np.random.default_rng(s) for s in np.random.SeedSequence(seed).spawn(5)]
+
+
+#: per-tooth waviness phase draws, each scaled to a mean of π rad (taken modulo 2π after)
+_PHASE_DRAWS = {
+    "uniform": lambda rng, n: rng.uniform(0, 2 * math.pi, n),
+    "exponential": lambda rng, n: rng.exponential(math.pi, n),
+    "chi-square": lambda rng, n: math.pi * rng.chisquare(1, n),
+    "poisson": lambda rng, n: rng.poisson(math.pi, n).astype(float),
+    "rayleigh": lambda rng, n: rng.rayleigh(math.sqrt(2 * math.pi), n),
+}
+
+
+def waviness_phases(pair: GearPair, scenario: Scenario) -> np.ndarray:
+    """Waviness phase of every tooth, rad: row 0 the pinion's, row 1 the gear's (padded
+    to the larger tooth count).
+
+    ``"periodic"`` and ``"sinusoidal"`` waviness give every tooth ``waviness_phase``;
+    ``"random"`` draws each tooth's phase from ``waviness_distribution`` with the run's
+    seed (its own stream: the other random draws do not change with it).
+    """
+    zp, zg = pair.pinion.teeth, pair.gear.teeth
+    phases = np.full((2, max(zp, zg)), float(scenario.waviness_phase))
+    if scenario.waviness == "random":
+        draw = _PHASE_DRAWS[scenario.waviness_distribution]
+        rng = _streams(scenario.seed)[4]
+        phases[0, :zp] = draw(rng, zp)
+        phases[1, :zg] = draw(rng, zg)
+    return np.mod(phases, 2 * math.pi)
+
+
 def random_excitation(pair: GearPair, operating: Operating, scenario: Scenario, table: MeshTable,
                       dt: float, n_steps: int) -> np.ndarray:
     """The random excitation of a run from t = 0, sampled every dt/2, shape (2 n_steps + 1, 3).
@@ -159,8 +195,7 @@ def random_excitation(pair: GearPair, operating: Operating, scenario: Scenario, 
         return np.zeros((0, 3))
     n = 2 * n_steps + 1
     ext = np.zeros((n, 3))
-    rng_e, rng_mu, rng_s, rng_teeth = (np.random.default_rng(s)
-                                       for s in np.random.SeedSequence(scenario.seed).spawn(4))
+    rng_e, rng_mu, rng_s, rng_teeth = _streams(scenario.seed)[:4]
     # per-tooth errors are deterministic in time once drawn; friction noise is then band-limited
     friction_scenario = (replace(scenario, noise_model="band-limited")
                          if scenario.noise_model == "per-tooth" else scenario)

@@ -173,10 +173,11 @@ def _source_name(path) -> str:
     return getattr(path, "name", None) or (os.fspath(path) if not hasattr(path, "read") else "upload")
 
 
-def _read_csv(path, columns: dict, what: str):
-    """Read a two-column numeric CSV whose header is one of ``columns`` (first name → second).
+def read_csv_table(path, headers: list[tuple[str, ...]], what: str):
+    """Read a numeric CSV whose header is one of ``headers``; return (header, columns...).
 
-    ``path`` is a file name or an open text file (for an upload in the dashboard).
+    ``path`` is a file name or an open text file (for an upload in the dashboard); lines
+    starting with ``#`` are comments. Errors name the file, the row and what is wrong.
     """
     name = _source_name(path)
     try:
@@ -188,30 +189,30 @@ def _read_csv(path, columns: dict, what: str):
         raise ValueError(f"{what} {name!r}: not a text CSV file") from None
     if not rows:
         raise ValueError(f"{what} {name!r}: empty file")
-    header = [h.strip() for h in rows[0]]
-    if len(header) != 2 or columns.get(header[0]) != header[1]:
-        expected = " or ".join(f"'{k},{v}'" for k, v in columns.items())
+    header = tuple(h.strip() for h in rows[0])
+    if header not in headers:
+        expected = " or ".join(f"'{','.join(h)}'" for h in headers)
         raise ValueError(f"{what} {name!r}: header must be {expected}, got {','.join(header)!r}")
     data = []
     for i, row in enumerate(rows[1:], start=1):          # rows counted as data rows, from 1
-        if len(row) != 2:
-            raise ValueError(f"{what} {name!r}: row {i} has {len(row)} columns, expected 2")
+        if len(row) != len(header):
+            raise ValueError(f"{what} {name!r}: row {i} has {len(row)} columns, expected {len(header)}")
         try:
             data.append([float(v) for v in row])
         except ValueError:
             raise ValueError(f"{what} {name!r}: row {i} is not numeric: {','.join(row)!r}") from None
-    arr = np.array(data, float).reshape(-1, 2)
-    return header[0], arr[:, 0], arr[:, 1]
+    arr = np.array(data, float).reshape(-1, len(header))
+    return (header, *arr.T)
 
 
 def load_stiffness_csv(path: str | os.PathLike | TextIO, pair: GearPair) -> MeshTable:
     """Read a mesh stiffness table (see the module doc): header ``phase,stiffness_N_per_m``
     for the total over one mesh period, or ``position_m,stiffness_N_per_m`` for one tooth pair.
     ``path`` is a file name or an open text file."""
-    cols = {"phase": "stiffness_N_per_m", "position_m": "stiffness_N_per_m"}
-    key, x, y = _read_csv(path, cols, "mesh stiffness file")
+    headers = [("phase", "stiffness_N_per_m"), ("position_m", "stiffness_N_per_m")]
+    header, x, y = read_csv_table(path, headers, "mesh stiffness file")
     try:
-        return stiffness_from_arrays(pair, x, y, per_pair=(key == "position_m"))
+        return stiffness_from_arrays(pair, x, y, per_pair=(header[0] == "position_m"))
     except ValueError as exc:
         raise ValueError(f"mesh stiffness file {_source_name(path)!r}: {exc}") from None
 
@@ -274,7 +275,7 @@ class TransmissionErrorTable:
 def load_te_csv(path: str | os.PathLike | TextIO, period: str = "mesh") -> TransmissionErrorTable:
     """Read a TE table from ``path``, header ``position,te_m`` (fraction of the ``period``, metres);
     ``period`` is ``"mesh"``, ``"pinion"`` or ``"gear"``."""
-    _, x, y = _read_csv(path, {"position": "te_m"}, "transmission error file")
+    _, x, y = read_csv_table(path, [("position", "te_m")], "transmission error file")
     try:
         return TransmissionErrorTable(period, x, y)
     except ValueError as exc:

@@ -20,7 +20,7 @@ from .params import GearPair, Operating, Scenario
 from .stiffness import slot_positions, tooth_pair_stiffness
 
 __all__ = ["COORDINATES", "MeshTable", "mesh_table", "Modes", "modes", "stability_limit",
-           "RK4_STABILITY"]
+           "RK4_STABILITY", "waviness_wavenumber"]
 
 #: names of the six coordinates, in the kernel's order
 COORDINATES = ("pinion_x", "pinion_y", "pinion_theta", "gear_x", "gear_y", "gear_theta")
@@ -275,7 +275,36 @@ def kernel_parameters(pair: GearPair, operating: Operating, scenario: Scenario,
     P[K.OMEGA_M], P[K.E_PHASE] = 2 * math.pi * f_m, scenario.te_phase
     P[K.MU0] = scenario.mu_mean
     P[K.SEPARATION] = float(scenario.tooth_separation)
+    P[K.TOOTH_PAIR] = float(scenario.model == "tooth-pair")
+    if scenario.sliding_velocity_scale > 0:
+        # nominal sliding velocity of a pair at s from the pitch point: (Ω_p + Ω_g) s
+        omega_p = operating.speed_rpm * math.pi / 30
+        P[K.FRICTION_RATE] = omega_p * (1 + rb.pinion / rb.gear) / scenario.sliding_velocity_scale
+    if scenario.waviness != "smooth":
+        P[K.H_P], P[K.H_G] = scenario.waviness_pinion, scenario.waviness_gear
+        P[K.KAPPA] = waviness_wavenumber(pair, scenario)
+    P[K.Z_P], P[K.Z_G] = p.teeth, g.teeth
     return P
+
+
+def waviness_wavenumber(pair: GearPair, scenario: Scenario) -> float:
+    """Wave number of the flank waviness a run uses, rad/m.
+
+    ``Scenario.waviness_wavenumber``, except for ``"sinusoidal"`` waviness, where it is
+    rounded to a whole number n ≥ 1 of waves per base pitch, κ = 2π n / p_b: the contact
+    moves one base pitch along each flank per mesh period, so the waviness then repeats
+    every mesh period. (Seed 002's 2π·857 rad/m is n = 8 on the unity pair.)
+
+    >>> from gearlab import Scenario, presets
+    >>> k = waviness_wavenumber(presets.unity_pair(), Scenario(waviness="sinusoidal",
+    ...                         waviness_wavenumber=2 * math.pi * 857))
+    >>> round(k / (2 * math.pi))
+    854
+    """
+    kappa = scenario.waviness_wavenumber
+    if scenario.waviness == "sinusoidal":
+        kappa = 2 * math.pi * max(1, round(kappa * pair.base_pitch / (2 * math.pi))) / pair.base_pitch
+    return kappa
 
 
 def static_state(pair: GearPair, operating: Operating, scenario: Scenario,

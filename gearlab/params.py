@@ -21,7 +21,8 @@ import numpy as np
 
 from . import geometry
 
-__all__ = ["Gear", "GearPair", "Operating", "PinionGear", "Scenario"]
+__all__ = ["Gear", "GearPair", "Operating", "PinionGear", "Scenario", "MODELS", "NOISE_MODELS",
+           "WAVINESS", "PHASE_DISTRIBUTIONS"]
 
 
 class PinionGear(NamedTuple):
@@ -38,6 +39,11 @@ def spec(lo: float, hi: float, unit: str = "", *, default=MISSING, lo_open: bool
                                             "unit": unit, "integer": integer})
 
 
+def choice(options: tuple[str, ...], default: str):
+    """A string field that takes one of ``options``, recorded in metadata."""
+    return field(default=default, metadata={"choices": options})
+
+
 def _fmt_range(lo, hi, lo_open, hi_open, unit):
     u = f" {unit}" if unit else ""
     return f"{'(' if lo_open else '['}{lo:g}, {hi:g}{')' if hi_open else ']'}{u}"
@@ -47,9 +53,14 @@ def _validate(obj) -> None:
     """Check every field of ``obj`` that carries a ``range`` in its metadata."""
     cls = type(obj).__name__
     for f in fields(obj):
+        value = getattr(obj, f.name)
+        if "choices" in f.metadata:
+            if not isinstance(value, str) or value not in f.metadata["choices"]:
+                raise ValueError(f"{cls}.{f.name} = {value!r} is not one of "
+                                 f"{', '.join(map(repr, f.metadata['choices']))}")
+            continue
         if "range" not in f.metadata:
             continue
-        value = getattr(obj, f.name)
         lo, hi, lo_open, hi_open = f.metadata["range"]
         unit = f.metadata["unit"]
         where = f"{cls}.{f.name}"
@@ -263,6 +274,9 @@ class Operating:
 
 
 NOISE_MODELS = ("band-limited", "step", "per-tooth")
+MODELS = ("single-mesh", "tooth-pair")
+WAVINESS = ("smooth", "periodic", "sinusoidal", "random")
+PHASE_DISTRIBUTIONS = ("uniform", "exponential", "chi-square", "poisson", "rayleigh")
 
 
 @dataclass(frozen=True)
@@ -316,6 +330,35 @@ class Scenario:
     seed : int
         Seed of every random draw: the same seed and parameters give the same result
         bit for bit.
+    model : str
+        ``"single-mesh"`` (seeds 000/001, the default): the pairs in contact act as one
+        mesh spring with one deflection; they share its load in proportion to their
+        stiffness and lose contact together. ``"tooth-pair"`` (seed 002): each pair in
+        contact is its own spring k_i(t) with its own deflection (its own waviness), its
+        own normal load N_i and damping, and loses contact on its own.
+    sliding_velocity_scale : float
+        Friction along the mesh: μ_i = μ(t) tanh(|v_s,i| / v_0) with v_s,i the nominal
+        sliding velocity of pair i, which vanishes at the pitch point (regularised
+        Coulomb friction), m/s. 0 (the default) keeps μ_i = μ(t) constant along the
+        path, reversing abruptly at the pitch point.
+    waviness : str
+        Tooth-flank waviness h(ρ) = H sin(κ ρ + φ) about the perfect involute, ρ the
+        involute (roll) coordinate of the contact on that flank: ``"smooth"`` (none, the
+        default), ``"periodic"`` (every tooth the same phase ``waviness_phase``),
+        ``"sinusoidal"`` (κ rounded to a whole number of waves per base pitch, so the
+        waviness repeats every mesh period) or ``"random"`` (each tooth's phase drawn
+        from ``waviness_distribution``).
+    waviness_pinion, waviness_gear : float
+        Waviness amplitudes H_p, H_g of the pinion and gear flanks, m (seed 002: H_p = 1 µm).
+    waviness_wavenumber : float
+        Wave number κ = 2π/λ, rad/m (seed 002: 2π·650, 2π·800 and, sinusoidal, 2π·857).
+    waviness_phase : float
+        Phase φ of ``"periodic"`` and ``"sinusoidal"`` waviness, rad.
+    waviness_distribution : str
+        Distribution of the ``"random"`` per-tooth phases: ``"uniform"`` on [0, 2π), or
+        ``"exponential"``, ``"chi-square"`` (one degree of freedom), ``"poisson"``
+        (whole radians) or ``"rayleigh"``, each scaled to a mean of π rad and taken
+        modulo 2π.
     """
 
     te_mean: float = spec(-1e-3, 1e-3, "m", default=0.0)
@@ -326,22 +369,27 @@ class Scenario:
     random_error: bool = False
     random_friction: bool = False
     te_noise_std: float = spec(0, 1e-3, "m", default=5e-6)
-    noise_model: str = "band-limited"
+    noise_model: str = choice(NOISE_MODELS, "band-limited")
     noise_bandwidth: float = spec(1, 1e6, "Hz", default=5000.0)
     mu_std: float = spec(0, 1, default=0.05)
     contact_noise_std: float = spec(0, 0.01, "m", default=1e-3)
     friction_correlation: float = spec(-1, 1, default=0.0)
     accuracy_grade: int = spec(1, 12, integer=True, default=6)
     seed: int = spec(0, 2**63 - 1, integer=True, default=0)
+    model: str = choice(MODELS, "single-mesh")
+    sliding_velocity_scale: float = spec(0, 100, "m/s", default=0.0)
+    waviness: str = choice(WAVINESS, "smooth")
+    waviness_pinion: float = spec(0, 1e-4, "m", default=1e-6)
+    waviness_gear: float = spec(0, 1e-4, "m", default=0.0)
+    waviness_wavenumber: float = spec(1, 1e7, "rad/m", default=2 * math.pi * 800)
+    waviness_phase: float = spec(-10 * math.pi, 10 * math.pi, "rad", default=0.0)
+    waviness_distribution: str = choice(PHASE_DISTRIBUTIONS, "uniform")
 
     def __post_init__(self) -> None:
         _validate(self)
         for name in ("tooth_separation", "random_error", "random_friction"):
             if not isinstance(getattr(self, name), (bool, np.bool_)):
                 raise TypeError(f"Scenario.{name} must be True or False, got {getattr(self, name)!r}")
-        if self.noise_model not in NOISE_MODELS:
-            raise ValueError(f"Scenario.noise_model = {self.noise_model!r} is not one of "
-                             f"{', '.join(map(repr, NOISE_MODELS))}")
 
     @property
     def is_random(self) -> bool:

@@ -28,9 +28,10 @@ from __future__ import annotations
 
 import math
 
-from .params import Gear, GearPair, Operating
+from .params import Gear, GearPair, Operating, Scenario
 
-__all__ = ["seed_pair", "seed_operating", "unity_pair", "unity_operating", "PRESETS", "STEEL_DENSITY"]
+__all__ = ["seed_pair", "seed_operating", "unity_pair", "unity_operating", "noise_scenario", "PRESETS",
+           "STEEL_DENSITY"]
 
 STEEL_DENSITY = 7850.0  # kg/m³
 
@@ -73,6 +74,17 @@ def unity_pair() -> GearPair:
 def unity_operating(torque: float = 22.6) -> Operating:
     """Seed 002's lightest torque, 22.6 N·m (also 45.2 and 90.4), at an assumed 4000 rpm."""
     return Operating(speed_rpm=4000.0, torque=torque)
+
+
+def noise_scenario(**changes) -> Scenario:
+    """Seed 002's setting: the tooth-pair model, perfect involutes (no static transmission
+    error), Coulomb sliding friction μ0 = 0.109 (seed 002 gives no value: this is seeds
+    000/001's), smooth flanks unless ``changes`` say otherwise (any Scenario field).
+
+    >>> noise_scenario(waviness="random").model
+    'tooth-pair'
+    """
+    return Scenario(**{"model": "tooth-pair", "te_amplitude": 0.0, **changes})
 
 
 #: name → (pair factory, operating factory), for the dashboard and the command line

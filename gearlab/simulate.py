@@ -9,7 +9,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from . import _kernels as K
-from .excitation import random_excitation
+from .excitation import random_excitation, waviness_phases
 from .meshdata import TransmissionErrorTable
 from .model import (AUTO_OMEGA_DT, COORDINATES, MeshTable, kernel_parameters, mesh_table, modes,
                     stability_limit, static_state)
@@ -74,6 +74,10 @@ class Response:
         ``random_friction``), at the sample times.
     mesh_force : ndarray
         Normal mesh force (sum over the pairs in contact), N.
+    pair_loads : ndarray, shape (n, S)
+        Normal load N_i of each pair slot, N (0 out of contact); slot i is the pair at
+        s = s_start + (phase + i) p_b on the line of action (``mesh.signs`` tells which
+        slots are in contact on each piece of the mesh period).
     pair, operating, scenario
         The parameters of the run.
     mesh : MeshTable
@@ -93,6 +97,7 @@ class Response:
     te: np.ndarray
     mu: np.ndarray
     mesh_force: np.ndarray
+    pair_loads: np.ndarray
     pair: GearPair
     operating: Operating
     scenario: Scenario
@@ -240,12 +245,13 @@ def simulate(pair: GearPair, operating: Operating, scenario: Scenario | None = N
             ext = np.zeros((2 * (n_tr + n_rec) + 1, 3))
         ext[:, K.EXT_E] += te(np.arange(len(ext)) * (dt / 2), pair, operating)
     mesh_args = (P, table.breakpoints, table.coefficients, table.signs)
+    wave = waviness_phases(pair, scenario)
     if n_tr:
-        y_tr, _, _ = _run(y0, 0.0, dt, n_tr, n_tr, *mesh_args, ext[: 2 * n_tr + 1])
+        y_tr, *_ = _run(y0, 0.0, dt, n_tr, n_tr, *mesh_args, ext[: 2 * n_tr + 1], wave)
         y0 = y_tr[-1]
     t0 = n_tr * dt
     recorded = ext[2 * n_tr:]
-    y, acc, force = _run(y0, t0, dt, n_rec, stride, *mesh_args, recorded)
+    y, acc, force, pair_loads = _run(y0, t0, dt, n_rec, stride, *mesh_args, recorded, wave)
     t = t0 + dt * stride * np.arange(n_out)
     at_samples = (recorded[: 2 * stride * (n_out - 1) + 1: 2 * stride] if len(recorded)
                   else np.zeros((n_out, 3)))
@@ -258,20 +264,22 @@ def simulate(pair: GearPair, operating: Operating, scenario: Scenario | None = N
         acceleration=Coordinates(acc),
         dte=disp[:, 1] - disp[:, 4] + rb.pinion * disp[:, 2] - rb.gear * disp[:, 5],
         te=te, mu=np.maximum(scenario.mu_mean + at_samples[:, K.EXT_MU], 0.0), mesh_force=force,
+        pair_loads=pair_loads,
         pair=pair, operating=operating, scenario=scenario, mesh=table,
         transient=t0, stability_limit=dt_max, limiting_mode=mode, version=__version__)
 
 
-def _run(y0, t0, dt, n_steps, stride, P, bp, coef, sign, ext):
+def _run(y0, t0, dt, n_steps, stride, P, bp, coef, sign, ext, wave):
     """Call the kernel and turn a non-finite state into a clear error."""
     n_out = n_steps // stride + 1
     out_y, out_acc, out_f = np.empty((n_out, 12)), np.empty((n_out, 6)), np.empty(n_out)
+    out_pairs = np.empty((n_out, coef.shape[1]))
     got = K.integrate(np.ascontiguousarray(y0, float), float(t0), float(dt), int(n_steps),
-                      int(stride), P, bp, coef, sign, ext, out_y, out_acc, out_f)
+                      int(stride), P, bp, coef, sign, ext, wave, out_y, out_acc, out_f, out_pairs)
     if got < 0:
         raise FloatingPointError(f"the response became non-finite at t = {t0 + (-got - 1) * stride * dt:.6g} s; "
                                  "the parameters drive the model out of its valid range")
-    return out_y, out_acc, out_f
+    return out_y, out_acc, out_f, out_pairs
 
 
 def warmup() -> None:

@@ -8,6 +8,7 @@ import numpy as np
 
 from gearlab import Scenario, mesh_table
 from gearlab import _kernels as K
+from gearlab.excitation import waviness_phases
 from gearlab.model import kernel_parameters
 from gearlab.simulate import _run
 
@@ -33,8 +34,10 @@ def free_run(pair, operating, y0, dt, n_steps, *, table=None, scenario=None, str
     table = table or mesh_table(pair)
     k_mean = float(np.mean(table.stiffness(np.linspace(0, 1, 512, endpoint=False))))
     P = kernel_parameters(pair, operating, scenario, k_mean)
-    return _run(np.asarray(y0, float), 0.0, dt, n_steps, stride, P, table.breakpoints,
-                table.coefficients, table.signs, np.zeros((0, 3)))
+    y, acc, force, _ = _run(np.asarray(y0, float), 0.0, dt, n_steps, stride, P, table.breakpoints,
+                            table.coefficients, table.signs, np.zeros((0, 3)),
+                            waviness_phases(pair, scenario))
+    return y, acc, force
 
 
 def constant_table(pair, k):

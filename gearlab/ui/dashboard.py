@@ -1,4 +1,4 @@
-"""The explorer dashboard: controls, four linked panels, and a runner that drops stale results.
+"""The explorer dashboard: controls and four linked panels of one run (``apps/explorer.ipynb``).
 
 The widget layer holds no physics: it turns control values into parameter objects, calls
 :func:`gearlab.simulate` and the analysis functions, and puts the arrays on bqplot marks.
@@ -6,13 +6,9 @@ The widget layer holds no physics: it turns control values into parameter object
 
 from __future__ import annotations
 
-import html
 import io
-import logging
 import math
-import threading
-from dataclasses import dataclass, fields
-from urllib.parse import parse_qs
+from dataclasses import dataclass
 
 import bqplot as bq
 import ipywidgets as W
@@ -24,19 +20,16 @@ from ..meshdata import constant_stiffness, load_stiffness_csv, rectangular_stiff
 from ..params import NOISE_MODELS, Operating, Scenario
 from ..simulate import simulate
 from ..stiffness import mesh_stiffness
+from .base import GREY as _GREY
+from .base import TRACE_POINTS, App, axes, figure
 
 __all__ = ["Dashboard", "Settings", "TRACE_POINTS", "STIFFNESS_CHOICES"]
 
 #: where the mesh stiffness comes from; the shapes take the pair's own potential-energy values
 STIFFNESS_CHOICES = ("potential energy", "constant", "sinusoidal", "rectangular", "custom file")
 
-log = logging.getLogger(__name__)
-
-#: the most points any line carries to the browser
-TRACE_POINTS = 1600
 _BINS = TRACE_POINTS // 2
 _COLORS = {"pinion": "#1f77b4", "gear": "#d62728"}
-_GREY = "#b0b0b0"
 
 
 @dataclass(frozen=True)
@@ -92,11 +85,6 @@ class Settings:
         return rectangular_stiffness(pair, lo, hi)
 
 
-def _preset_defaults(name: str) -> dict:
-    op = presets.PRESETS[name][1]()
-    return {"preset": name, "speed_rpm": op.speed_rpm, "torque": op.torque}
-
-
 # (widget factory, keyword arguments) for each setting; ranges clamp what the page may send
 _CONTROLS = {
     "preset": (W.Dropdown, dict(options=list(presets.PRESETS), description="preset")),
@@ -122,77 +110,7 @@ _CONTROLS = {
 _WINDOW_PERIODS = 10
 
 
-def _kernel_loop():
-    """The running IPython kernel's event loop, or None outside a kernel."""
-    try:
-        from IPython import get_ipython
-        return getattr(getattr(get_ipython(), "kernel", None), "io_loop", None)
-    except ImportError:
-        return None
-
-
-class _Latest:
-    """Run the newest submitted job in a worker thread; results of superseded jobs are dropped.
-
-    Inside a kernel the result is applied on the kernel's own event loop (where widget
-    messages are normally sent from); elsewhere in the worker thread.
-    """
-
-    def __init__(self, work, apply):
-        self._work, self._apply = work, apply
-        self._loop_of_kernel = _kernel_loop()
-        self._cv = threading.Condition()
-        self._job = None
-        self._busy = 0                                  # jobs taken but not yet finished
-        self._generation = 0
-        threading.Thread(target=self._loop, daemon=True).start()
-
-    def submit(self, job) -> None:
-        with self._cv:
-            self._generation += 1
-            self._job = (self._generation, job)
-            self._cv.notify_all()
-
-    def wait(self, timeout: float = 60.0) -> bool:
-        with self._cv:
-            return self._cv.wait_for(lambda: self._job is None and self._busy == 0, timeout)
-
-    def _loop(self) -> None:
-        while True:
-            with self._cv:
-                self._cv.wait_for(lambda: self._job is not None)
-                generation, job = self._job
-                self._job = None
-                self._busy += 1
-            result = self._work(job)
-            if self._loop_of_kernel is not None:
-                self._loop_of_kernel.add_callback(self._finish, generation, result)
-            else:
-                self._finish(generation, result)
-
-    def _finish(self, generation, result) -> None:
-        with self._cv:
-            if generation == self._generation:          # nothing newer was asked for meanwhile
-                self._apply(result)
-            self._busy -= 1
-            self._cv.notify_all()
-
-
-def _axes(fig_title, xlabel, ylabel, log_y=False):
-    sx, sy = bq.LinearScale(), (bq.LogScale() if log_y else bq.LinearScale())
-    ax = [bq.Axis(scale=sx, label=xlabel, num_ticks=5,
-                  tick_format=".3~s" if xlabel.startswith("f") else (".4~f" if xlabel.startswith("t") else ".1~e")),
-          bq.Axis(scale=sy, label=ylabel, orientation="vertical", tick_format=".2~e", label_offset="55px")]
-    return sx, sy, ax
-
-
-def _figure(title, marks, axes):
-    return bq.Figure(title=title, marks=marks, axes=axes, animation_duration=0,
-                     fig_margin=dict(top=40, bottom=45, left=75, right=15),
-                     layout=W.Layout(width="100%", height="300px", min_width="320px"))
-
-
-class Dashboard:
+class Dashboard(App):
     """The gearlab explorer: pick a pair and an operating point, toggle the random sources,
     and read the acceleration traces, spectrum, phase portrait and statistics of one run.
 
@@ -213,59 +131,34 @@ class Dashboard:
     True
     """
 
-    def __init__(self, *, background: bool = True, **settings):
-        unknown = set(settings) - {f.name for f in fields(Settings)}
-        if unknown:
-            raise TypeError(f"Dashboard got unknown settings {sorted(unknown)}; "
-                            f"choose from {[f.name for f in fields(Settings)]}")
-        preset = settings.get("preset", "seed")
-        if preset not in presets.PRESETS:
-            raise ValueError(f"preset {preset!r} is not one of {', '.join(presets.PRESETS)}")
-        self.defaults = Settings(**{**_preset_defaults(preset), **settings})
-        Settings(**{**vars(self.defaults)}).parameters()        # refuse bad defaults at once
-        self.response = None
-        self.baseline = None
-        self._building = True
-        self.controls = {}
-        for name, (factory, kwargs) in _CONTROLS.items():
-            w = factory(value=getattr(self.defaults, name), style={"description_width": "150px"},
-                        layout=W.Layout(width="360px"), **kwargs)
-            if hasattr(w, "continuous_update"):
-                w.continuous_update = False                       # expensive: update on release
-            w.observe(self._changed, names="value")
-            self.controls[name] = w
-        self.message = W.HTML(value="<i>Preparing the solver: the first run compiles or loads it…</i>")
-        self.keep = W.Button(description="keep as baseline", icon="thumb-tack",
-                             tooltip="overlay this run in grey on every panel")
-        self.clear = W.Button(description="clear baseline")
-        self.reset = W.Button(description="reset to defaults", icon="undo")
-        self.upload = W.FileUpload(accept=".csv", multiple=False, description="stiffness CSV")
-        self.upload.observe(self._uploaded, names="value")
-        self._custom = None                                  # bytes of the uploaded stiffness table
-        self.keep.on_click(lambda _: self._keep_baseline())
-        self.clear.on_click(lambda _: self._clear_baseline())
-        self.reset.on_click(lambda _: self.set(**vars(self.defaults)))
-        self._build_panels()
-        self._building = False
-        self.widget = W.VBox([
+    settings_class = Settings
+    controls_spec = _CONTROLS
+    upload_spec = ("stiffness", "custom file", "stiffness CSV", ".csv")
+
+    @property
+    def response(self):
+        """The run on the panels (a :class:`gearlab.Response`), or None before the first."""
+        return self.result
+
+    def _layout(self):
+        c = self.controls
+        return W.VBox([
             W.HTML("<h3 style='margin:4px 0'>gearlab explorer: vibration of a spur gear pair</h3>"),
             self.message,
-            W.HBox([W.VBox([self.controls[n] for n in ("preset", "speed_rpm", "torque", "duration", "coordinate",
-                                                       "window", "stiffness")] + [self.upload]),
-                    W.VBox([self.controls[n] for n in ("random_error", "te_noise_std", "noise_model", "seed")]),
-                    W.VBox([self.controls[n] for n in ("random_friction", "mu_mean", "mu_std", "contact_noise_std")])],
+            W.HBox([W.VBox([c[n] for n in ("preset", "speed_rpm", "torque", "duration", "coordinate",
+                                           "window", "stiffness")] + [self.upload]),
+                    W.VBox([c[n] for n in ("random_error", "te_noise_std", "noise_model", "seed")]),
+                    W.VBox([c[n] for n in ("random_friction", "mu_mean", "mu_std", "contact_noise_std")])],
                    layout=W.Layout(flex_flow="row wrap")),
             W.HBox([self.keep, self.clear, self.reset]),
             W.GridBox([self.trace_fig, self.psd_fig, self.phase_fig, self.stats],
                       layout=W.Layout(grid_template_columns="repeat(auto-fit, minmax(420px, 1fr))",
                                       grid_gap="6px")),
         ])
-        self._runner = _Latest(self._compute, self._show) if background else None
-        self._request()
 
     # -- construction --------------------------------------------------------------------
     def _build_panels(self) -> None:
-        sx, sy, ax = _axes("", "t (s)", "acceleration (m/s²)")
+        sx, sy, ax = axes("t (s)", "acceleration (m/s²)")
         self._trace = {k: bq.Lines(x=np.zeros(0), y=np.zeros(0), scales={"x": sx, "y": sy},
                                    colors=[_COLORS[k]], stroke_width=1.2, labels=[k], display_legend=True,
                                    opacities=[0.85])
@@ -273,10 +166,10 @@ class Dashboard:
         self._trace_base = {k: bq.Lines(x=np.zeros(0), y=np.zeros(0), scales={"x": sx, "y": sy},
                                         colors=[_GREY], stroke_width=1) for k in ("pinion", "gear")}
         self._trace_y_axis = ax[1]
-        self.trace_fig = _figure("acceleration", [*self._trace_base.values(), *self._trace.values()], ax)
+        self.trace_fig = figure("acceleration", [*self._trace_base.values(), *self._trace.values()], ax)
         self.trace_fig.legend_location = "top-right"
 
-        sx, sy, ax = _axes("", "f (Hz)", "PSD ((m/s²)²/Hz)", log_y=True)
+        sx, sy, ax = axes("f (Hz)", "PSD ((m/s²)²/Hz)", log_y=True)
         self._psd_x_axis, self._psd_y_axis, self._psd_scale, self._psd_x_scale = ax[0], ax[1], sy, sx
         self._psd = bq.Lines(x=np.zeros(0), y=np.zeros(0), scales={"x": sx, "y": sy}, colors=["#2ca02c"],
                              stroke_width=1.2)
@@ -288,100 +181,30 @@ class Dashboard:
                                 font_size="11px", colors=["#333333"], align="middle")
         self._sidebands = bq.Scatter(x=np.zeros(0), y=np.zeros(0), scales={"x": sx, "y": sy},
                                      colors=["#ff7f0e"], default_size=30, marker="triangle-down")
-        self.psd_fig = _figure("spectrum (pinion, Welch; ▼ shaft-order sidebands)",
+        self.psd_fig = figure("spectrum (pinion, Welch; ▼ shaft-order sidebands)",
                                [self._psd_base, self._psd, self._harmonics, self._sidebands, self._labels], ax)
 
-        sx, sy, ax = _axes("", "DTE (m)", "DTE velocity (m/s)")
+        sx, sy, ax = axes("DTE (m)", "DTE velocity (m/s)")
         self._phase = bq.Lines(x=np.zeros(0), y=np.zeros(0), scales={"x": sx, "y": sy}, colors=["#9467bd"],
                                stroke_width=0.8)
         self._phase_base = bq.Lines(x=np.zeros(0), y=np.zeros(0), scales={"x": sx, "y": sy}, colors=[_GREY],
                                     stroke_width=0.8)
         self._poincare = bq.Scatter(x=np.zeros(0), y=np.zeros(0), scales={"x": sx, "y": sy}, colors=["black"],
                                     default_size=12)
-        self.phase_fig = _figure("phase portrait of the DTE (•: Poincaré)",
+        self.phase_fig = figure("phase portrait of the DTE (•: Poincaré)",
                                  [self._phase_base, self._phase, self._poincare], ax)
         self.stats = W.HTML(layout=W.Layout(padding="8px"))
 
-    # -- settings in, parameters out -----------------------------------------------------
-    @property
-    def settings(self) -> Settings:
-        """The current control values."""
-        return Settings(**{name: w.value for name, w in self.controls.items()})
+    def _run(self, settings, custom):
+        pair, op, scenario, duration = settings.parameters()
+        return simulate(pair, op, scenario, duration=duration, mesh=settings.mesh(pair, custom))
 
-    def set(self, **values) -> None:
-        """Change several controls at once (one run)."""
-        self._building = True
-        try:
-            if "preset" in values and values["preset"] != self.controls["preset"].value:
-                values = {**_preset_defaults(values["preset"]), **values}
-            for name, v in values.items():
-                if name not in self.controls:
-                    raise TypeError(f"unknown setting {name!r}")
-                self.controls[name].value = v
-        finally:
-            self._building = False
-        self._request()
-
-    def _uploaded(self, change) -> None:
-        files = change["new"]
-        if not files:
-            return
-        self._custom = bytes(files[0]["content"])[:10_000_000]   # a stiffness table is small
-        self.set(stiffness="custom file")
-
-    def _changed(self, change) -> None:
-        if self._building:
-            return
-        if change["owner"] is self.controls["preset"]:
-            self.set(**_preset_defaults(change["new"]))
-            return
-        self._request()
-
-    # -- running -----------------------------------------------------------------------------
-    def _request(self) -> None:
-        job = (self.settings, self._custom)
-        if self._runner is None:
-            self._show(self._compute(job))
-        else:
-            self._runner.submit(job)
-
-    def wait(self, timeout: float = 60.0) -> bool:
-        """Block until the latest requested run is on the panels (background mode)."""
-        return True if self._runner is None else self._runner.wait(timeout)
-
-    def _compute(self, job):
-        settings, custom = job
-        try:
-            pair, op, scenario, duration = settings.parameters()
-            mesh = settings.mesh(pair, custom)
-            return settings, simulate(pair, op, scenario, duration=duration, mesh=mesh), None
-        except (ValueError, TypeError, FloatingPointError) as exc:
-            return settings, None, str(exc)
-        except Exception as exc:                              # never a traceback in the page
-            log.exception("gearlab dashboard run failed")
-            return settings, None, f"unexpected error ({type(exc).__name__}); the last good result is kept"
-
-    def _show(self, result) -> None:
-        settings, response, error = result
-        if error is not None:
-            self.message.value = (f"<span style='color:#b00020'>⚠ {html.escape(error, quote=False)}</span>"
-                                  + (" — the plots show the last good run." if self.response else ""))
-            return
-        self.response = response
-        self.message.value = (f"{settings.preset} pair, {settings.speed_rpm:g} rpm, {settings.torque:g} N·m, "
-                              f"{settings.stiffness} stiffness: "
-                              f"f_m = {response.mesh_frequency:.0f} Hz, dt = {response.dt * 1e6:.2f} µs, "
-                              f"{len(response.t)} samples")
-        self._draw()
-
-    def _keep_baseline(self) -> None:
-        if self.response is not None:
-            self.baseline = self.response
-            self._draw()
-
-    def _clear_baseline(self) -> None:
-        self.baseline = None
-        self._draw()
+    @staticmethod
+    def _summary(settings, response) -> str:
+        return (f"{settings.preset} pair, {settings.speed_rpm:g} rpm, {settings.torque:g} N·m, "
+                f"{settings.stiffness} stiffness: "
+                f"f_m = {response.mesh_frequency:.0f} Hz, dt = {response.dt * 1e6:.2f} µs, "
+                f"{len(response.t)} samples")
 
     # -- drawing -------------------------------------------------------------------------
     def _updates(self) -> list:
@@ -426,15 +249,6 @@ class Dashboard:
         out.append((self.stats, {"value": _stats_html(r, b) + _sideband_html(self._peaks)}))
         return out
 
-    def _draw(self) -> None:
-        """Put the current run (and baseline) on the panels, all in one burst of messages."""
-        if self.response is None:
-            return
-        for widget, values in self._updates():
-            with widget.hold_sync():
-                for name, value in values.items():
-                    setattr(widget, name, value)
-
     def _trace_data(self, response, name):
         """The last few mesh periods as computed, or the whole run as a min/max envelope."""
         t, a = response.t, response.acceleration[name]
@@ -443,35 +257,6 @@ class Dashboard:
             t, a = t[-n:], a[-n:]
         return envelope(t, a, _BINS)
 
-    # -- display -------------------------------------------------------------------------
-    def _ipython_display_(self):
-        from IPython.display import display
-        display(self.widget)
-
-    @classmethod
-    def from_query_string(cls, query: str, **kwargs) -> "Dashboard":
-        """A dashboard whose settings come from a URL query string (``?preset=unity``),
-        as Voila passes it in ``QUERY_STRING``. Unknown or bad values are ignored, with a
-        message on the page, rather than refused."""
-        known = {f.name: f.type for f in fields(Settings)}
-        settings, ignored = {}, []
-        for key, values in parse_qs(query or "").items():
-            value = values[-1]
-            try:
-                if key not in known:
-                    raise KeyError(key)
-                default = getattr(Settings(), key)
-                settings[key] = (value.lower() in ("1", "true", "yes") if isinstance(default, bool)
-                                 else type(default)(value))
-                Settings(**settings).parameters()
-            except (KeyError, ValueError, TypeError):
-                settings.pop(key, None)
-                ignored.append(key)
-        dash = cls(**settings, **kwargs)
-        if ignored:
-            dash.wait()
-            dash.message.value += f" <span style='color:#b00020'>(ignored from the URL: {', '.join(ignored)})</span>"
-        return dash
 
 
 def _log_envelope(spec, f_max):

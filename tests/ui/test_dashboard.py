@@ -9,7 +9,7 @@ from ipywidgets.widgets.widget import _remove_buffers
 
 import gearlab.ui.dashboard as dashmod
 from gearlab.ui import TRACE_POINTS, Dashboard, Settings
-from gearlab.ui.dashboard import _Latest
+from gearlab.ui.base import _Latest
 
 
 @pytest.fixture
