@@ -9,7 +9,7 @@ CHROMIUM := /usr/bin/chromium
 # the same flags as gearlab.ui.serve.VOILA_FLAGS
 VOILA_FLAGS := --no-browser --Voila.ip=127.0.0.1 --show_tracebacks=False --strip_sources=True
 
-.PHONY: app lessons demo test test-all bench clean
+.PHONY: app noise lessons demo test test-all bench clean
 
 $(STAMP): pyproject.toml
 	test -x $(PY) || $(PYTHON) -m venv $(VENV)
@@ -25,6 +25,10 @@ $(CHROMIUM):
 app: $(STAMP)
 	@echo "gearlab explorer: open http://127.0.0.1:$(PORT)/ (Ctrl-C stops it)"
 	$(VENV)/bin/voila apps/explorer.ipynb --port=$(PORT) $(VOILA_FLAGS)
+
+noise: $(STAMP)
+	@echo "gearlab noise dashboard: open http://127.0.0.1:$(PORT)/ (Ctrl-C stops it)"
+	$(VENV)/bin/voila apps/noise.ipynb --port=$(PORT) $(VOILA_FLAGS)
 
 lessons: $(STAMP)
 	@echo "gearlab lessons: open http://127.0.0.1:$(PORT)/voila/render/00_index.ipynb (Ctrl-C stops it)"

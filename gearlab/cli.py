@@ -6,6 +6,8 @@
     gearlab compare --which error --json
     gearlab sweep --from 1000 --to 10000 --points 61 --out sweep.csv --checkpoint sweep.jsonl
     gearlab sweep --monte-carlo 200 --random-error --scheduler tcp://127.0.0.1:8786
+    gearlab noise --preset unity --model tooth-pair --te-amplitude 0 --waviness random
+    gearlab noise --preset unity --model tooth-pair --te-amplitude 0 --sweep torque --values 22.6 45.2 90.4
     gearlab report --random-error --out report.html
     gearlab demo
 
@@ -28,6 +30,7 @@ import sys
 import numpy as np
 
 from . import presets
+from .acoustics import load_transfer_functions, noise_sweep, sound_pressure_levels
 from .analysis import psd, random_error_effect, random_friction_effect, std_table
 from .config import RunConfig, load_config, save_config
 from .io import _atomic_write_text, config_of
@@ -113,6 +116,18 @@ def _parser() -> argparse.ArgumentParser:
                     help="instead of a speed sweep, N realisations of the scenario: means with 95 %% intervals")
     sw.add_argument("--out", help="write the sweep as CSV")
     sw.add_argument("--json", action="store_true", help="print the sweep as JSON")
+    noise = sub.add_parser("noise", help="sound pressure levels at the mesh harmonics (seed 002), or their sweep")
+    _base_flags(noise)
+    noise.add_argument("--transfer", help="transfer functions CSV (frequency_Hz,loa_Pa_per_m_s2,oloa_Pa_per_m_s2); "
+                                          "a labelled physical estimate by default")
+    noise.add_argument("--member", choices=("gear", "pinion", "both"), default="gear",
+                       help="whose accelerations radiate")
+    noise.add_argument("--harmonics", type=int, default=5, help="mesh harmonics to report")
+    noise.add_argument("--sweep", choices=("torque", "speed", "waviness"),
+                       help="sweep this parameter over --values (N·m, rpm or m) and report dB per doubling")
+    noise.add_argument("--values", type=float, nargs="+", help="the sweep's values")
+    noise.add_argument("--workers", type=int, help="processes for a sweep (all cores by default)")
+    noise.add_argument("--json", action="store_true", help="print the levels as JSON")
     rep = sub.add_parser("report", help="write a self-contained HTML report of one run")
     _base_flags(rep)
     rep.add_argument("--out", required=True, help="the .html file to write")
@@ -212,6 +227,36 @@ def _sweep(args) -> int:
     return 0
 
 
+def _noise(args) -> int:
+    run = _run_config(args)
+    tf = load_transfer_functions(args.transfer) if args.transfer else None
+    if args.sweep:
+        if not args.values:
+            raise ValueError("--sweep needs --values (at least two)")
+        s = noise_sweep(run.pair, run.operating, run.scenario, args.sweep, args.values, duration=run.duration,
+                        transfer_functions=tf, harmonics=args.harmonics, member=args.member,
+                        workers=args.workers, progress=not args.json)
+        out = {"parameter": s.parameter, "values": s.values.tolist(), "levels_dB": s.levels.tolist(),
+               "frequencies_Hz": s.frequencies.tolist(), "dB_per_doubling": s.per_doubling().tolist(),
+               "transfer_functions": s.source}
+        text = s.to_text()
+    else:
+        lv = sound_pressure_levels(simulate(run.pair, run.operating, run.scenario, **run.run_options()), tf,
+                                   harmonics=args.harmonics, member=args.member)
+        between = lv.line_total[lv.non_mesh()]
+        out = {"frequencies_Hz": lv.frequencies.tolist(), "loa_dB": lv.loa.tolist(), "oloa_dB": lv.oloa.tolist(),
+               "total_dB": lv.total.tolist(), "overall_dB": lv.overall(),
+               "strongest_between_harmonics_dB": float(between.max()) if between.size else None,
+               "transfer_functions": lv.transfer_functions.source}
+        text = lv.to_text()
+    if args.json:
+        json.dump(out, sys.stdout, indent=1)
+        sys.stdout.write("\n")
+    else:
+        print(text)
+    return 0
+
+
 def _report(args) -> int:
     if not args.out.endswith((".html", ".htm")):
         raise ValueError(f"--out {args.out!r}: the file name must end in .html")
@@ -228,7 +273,7 @@ def main(argv=None) -> int:
             from .demo import main as demo
             demo()
             return 0
-        return {"simulate": _simulate, "compare": _compare, "sweep": _sweep,
+        return {"simulate": _simulate, "compare": _compare, "sweep": _sweep, "noise": _noise,
                 "report": _report}[args.command](args)
     except (ValueError, TypeError, FloatingPointError) as exc:
         print(f"gearlab: error: {exc}", file=sys.stderr)

@@ -89,6 +89,19 @@ def _clipped_fraction() -> float:
     return float(norm.cdf(-0.109 / 0.05))
 
 
+def _waves_per_base_pitch() -> int:
+    from .model import waviness_wavenumber
+    from .params import Scenario
+    pair = presets.unity_pair()
+    kappa = waviness_wavenumber(pair, Scenario(waviness="sinusoidal", waviness_wavenumber=2 * math.pi * 857))
+    return round(kappa * pair.base_pitch / (2 * math.pi))
+
+
+def _level_of_one_ms2() -> float:
+    from .acoustics import P_REF, radiator_estimate
+    return 20 * math.log10(float(radiator_estimate().loa[0]) * 1.0 / P_REF)
+
+
 EXERCISES: dict[str, Exercise] = {
     # 01 the spur pair
     "contact-ratio-unity": Exercise(
@@ -162,6 +175,15 @@ EXERCISES: dict[str, Exercise] = {
         "The percentage rise of the pinion's y-acceleration std with random error that the seeds "
         "report (Table 3).", lambda: 65.2, abs_tol=0.5, unit="%",
         hint="(15.13 − 9.16) / 9.16 in the seeds' own units."),
+    # 09 waviness and sound
+    "waves-per-pitch": Exercise(
+        "How many whole waves of seed 002's sinusoidal waviness (κ = 2π·857 rad/m) fit in one base "
+        "pitch of the unity pair?", _waves_per_base_pitch, abs_tol=0, rel_tol=0,
+        hint="p_b = π m cos α; count κ p_b / 2π and round to a whole number."),
+    "level-one-ms2": Exercise(
+        "Sound pressure level (dB re 20 µPa) of a line whose RMS acceleration is 1 m/s², through "
+        "gearlab's default transfer-function estimate.", _level_of_one_ms2, abs_tol=0.1, unit="dB",
+        hint="L = 20 log10(|Γ| a_rms / 20 µPa), |Γ| = ρ0 S / (2π r) ≈ 0.063 Pa/(m/s²)."),
 }
 
 

@@ -87,3 +87,23 @@ def test_voila_refuses_execute_requests_from_a_crafted_client(voila, tmp_path):
     assert not marker.exists()
     assert not [r for r in replies if isinstance(r, dict) and r.get("msg_type") == "execute_reply"]
     assert 'Received message of type "execute_request", which is not allowed' in log.read_text()
+
+
+def test_noise_app_renders_its_spectrum_and_loads(browser, tmp_path):
+    """apps/noise.ipynb in Voila: the level spectrum and the pair loads are drawn, no error text."""
+    from gearlab.ui.serve import start_voila, stop
+    import pathlib
+    root = pathlib.Path(__file__).resolve().parents[2]
+    proc, url = start_voila(root / "apps" / "noise.ipynb", OUTPUT / "voila-noise.log")
+    try:
+        page = browser.new_page(viewport={"width": 1400, "height": 1000})
+        page.goto(url)
+        page.wait_for_selector("text=f_m = 1867 Hz", timeout=90_000)
+        page.wait_for_function(f"({DRAWN_JS})(1).length > 100", timeout=30_000)
+        assert len(drawn(page, 0)) > 100
+        text = page.inner_text("body")
+        assert "physical estimate" in text and "Traceback" not in text and "⚠" not in text
+        page.screenshot(path=str(OUTPUT / "noise.png"), full_page=True)
+        page.close()
+    finally:
+        stop(proc)

@@ -78,3 +78,23 @@ def test_corrupt_response_file_is_refused(tmp_path):
     bad.write_bytes(b"not a zip file")
     with pytest.raises(ValueError, match="not a gearlab response file"):
         gearlab.load_response(bad)
+
+
+def test_noise_levels_and_torque_sweep_as_json(tmp_path, capsys):
+    flags = ["--preset", "unity", "--model", "tooth-pair", "--te-amplitude", "0", "--duration", "0.05"]
+    assert main(["noise", *flags, "--waviness", "random", "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert len(out["total_dB"]) == 5 and out["frequencies_Hz"][0] == pytest.approx(1866.67, abs=0.01)
+    assert "estimate" in out["transfer_functions"] and out["strongest_between_harmonics_dB"] > 50
+    assert main(["noise", *flags, "--sweep", "torque", "--values", "22.6", "45.2", "--workers", "1", "--json"]) == 0
+    sweep = json.loads(capsys.readouterr().out)
+    assert sweep["dB_per_doubling"] == pytest.approx([6.02] * 5, abs=0.05)
+
+
+def test_noise_with_a_bad_transfer_file_exits_2_with_one_line(tmp_path):
+    bad = tmp_path / "tf.csv"
+    bad.write_text("frequency_Hz,loa_Pa_per_m_s2,oloa_Pa_per_m_s2\n100,0.1,0.1\n90,0.1,0.1\n")
+    p = run("noise", "--preset", "unity", "--duration", "0.01", "--transfer", str(bad))
+    assert p.returncode == 2 and p.stderr.count("\n") == 1 and "increase strictly" in p.stderr
+    p = run("noise", "--preset", "unity", "--waviness", "wobbly")
+    assert p.returncode == 2 and "wobbly" in p.stderr
