@@ -354,21 +354,27 @@ class NoiseSweep:
     levels: np.ndarray
     source: str
 
-    def per_doubling(self) -> np.ndarray:
-        """Level change per doubling of the parameter at each harmonic, dB: the least-squares
-        slope of level against log2(value)."""
+    @property
+    def overall(self) -> np.ndarray:
+        """Energy sum over the harmonics of each run, dB re 20 µPa."""
+        return _energy_sum(*self.levels.T)
+
+    def per_doubling(self, overall: bool = False):
+        """Level change per doubling of the parameter, dB: the least-squares slope of level
+        against log2(value), at each harmonic (or of the overall level)."""
         x = np.log2(self.values)
-        return np.polyfit(x, self.levels, 1)[0]
+        return float(np.polyfit(x, self.overall, 1)[0]) if overall else np.polyfit(x, self.levels, 1)[0]
 
     def to_text(self) -> str:
         """A table: one row per value, one column per harmonic, and the slope per doubling."""
         unit = _SWEEPS[self.parameter][0]
-        head = "".join(f"{f'{k + 1} f_m':>8}" for k in range(self.levels.shape[1]))
+        head = "".join(f"{f'{k + 1} f_m':>8}" for k in range(self.levels.shape[1])) + f"{'overall':>9}"
         lines = [f"sound pressure level, dB re 20 µPa, against {self.parameter} ({self.source})",
                  f"  {self.parameter + ', ' + unit:>14}{head}"]
-        for v, row in zip(self.values, self.levels):
-            lines.append(f"  {v:14.4g}" + "".join(f"{x:8.1f}" for x in row))
-        lines.append(f"  {'dB/doubling':>14}" + "".join(f"{x:8.1f}" for x in self.per_doubling()))
+        for v, row, total in zip(self.values, self.levels, self.overall):
+            lines.append(f"  {v:14.4g}" + "".join(f"{x:8.1f}" for x in row) + f"{total:9.1f}")
+        lines.append(f"  {'dB/doubling':>14}" + "".join(f"{x:8.1f}" for x in self.per_doubling())
+                     + f"{self.per_doubling(overall=True):9.1f}")
         return "\n".join(lines)
 
 

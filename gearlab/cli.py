@@ -238,6 +238,7 @@ def _noise(args) -> int:
                         workers=args.workers, progress=not args.json)
         out = {"parameter": s.parameter, "values": s.values.tolist(), "levels_dB": s.levels.tolist(),
                "frequencies_Hz": s.frequencies.tolist(), "dB_per_doubling": s.per_doubling().tolist(),
+               "overall_dB": s.overall.tolist(), "overall_dB_per_doubling": s.per_doubling(overall=True),
                "transfer_functions": s.source}
         text = s.to_text()
     else:
