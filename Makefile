@@ -5,11 +5,16 @@ PY     := $(VENV)/bin/python
 STAMP  := $(VENV)/.installed
 
 PORT   ?= 8866
+# make serve: which app, and the address to bind (0.0.0.0 to let a classroom reach it)
+APP    ?= explorer
+HOST   ?= 127.0.0.1
+# preheated kernels (apps/voila.json has 8): set POOL to the class size
+POOL   ?=
 CHROMIUM := /usr/bin/chromium
 # the same flags as gearlab.ui.serve.VOILA_FLAGS
 VOILA_FLAGS := --no-browser --Voila.ip=127.0.0.1 --show_tracebacks=False --strip_sources=True
 
-.PHONY: app noise lessons demo test test-all bench clean
+.PHONY: app noise serve lessons demo test test-all bench load-test clean
 
 $(STAMP): pyproject.toml
 	test -x $(PY) || $(PYTHON) -m venv $(VENV)
@@ -30,6 +35,12 @@ noise: $(STAMP)
 	@echo "gearlab noise dashboard: open http://127.0.0.1:$(PORT)/ (Ctrl-C stops it)"
 	$(VENV)/bin/voila apps/noise.ipynb --port=$(PORT) $(VOILA_FLAGS)
 
+# one server for a class: apps/voila.json preheats a pool of kernels, culls abandoned ones,
+# hides tracebacks and sources (see docs/classroom.md for sizing and JupyterHub)
+serve: $(STAMP)
+	@echo "gearlab $(APP) for a class: http://$(HOST):$(PORT)/ (Ctrl-C stops it)"
+	cd apps && ../$(VENV)/bin/voila $(APP).ipynb --port=$(PORT) --Voila.ip=$(HOST) $(if $(POOL),--pool_size=$(POOL))
+
 lessons: $(STAMP)
 	@echo "gearlab lessons: open http://127.0.0.1:$(PORT)/voila/render/00_index.ipynb (Ctrl-C stops it)"
 	cd lessons && ../$(VENV)/bin/voila --port=$(PORT) $(VOILA_FLAGS)
@@ -42,6 +53,9 @@ test: $(STAMP) $(CHROMIUM)
 
 test-all: $(STAMP) $(CHROMIUM)
 	$(PY) -m pytest -m ''
+
+load-test: $(STAMP)
+	$(PY) benchmarks/load_test.py
 
 bench: $(STAMP) $(CHROMIUM)
 	$(PY) benchmarks/bench_core.py

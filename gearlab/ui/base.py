@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import html
 import logging
+import os
 import threading
 from dataclasses import fields
 from urllib.parse import parse_qs
@@ -17,6 +18,7 @@ import bqplot as bq
 import ipywidgets as W
 
 from .. import presets
+from .session import RESTORED, SessionGuard, settings_query
 
 __all__ = ["App"]
 
@@ -118,7 +120,7 @@ class App:
     controls_spec: dict = {}
     upload_spec: tuple | None = None
 
-    def __init__(self, *, background: bool = True, **settings):
+    def __init__(self, *, background: bool = True, _note: str = "", **settings):
         names = [f.name for f in fields(self.settings_class)]
         unknown = set(settings) - set(names)
         if unknown:
@@ -131,6 +133,7 @@ class App:
         self.defaults.parameters()                                # refuse bad defaults at once
         self.result = None
         self.baseline = None
+        self._note = _note                                  # shown with the first result
         self._building = True
         self.controls = {}
         for name, (factory, kwargs) in self.controls_spec.items():
@@ -156,7 +159,10 @@ class App:
             self.upload.observe(self._uploaded, names="value")
         self._build_panels()
         self._building = False
-        self.widget = self._layout()
+        # in a Voila page, a watchdog keeps the settings in the address and reloads the page
+        # with them if the kernel dies (not in JupyterLab, whose address it must not touch)
+        self.guard = SessionGuard() if os.environ.get("SERVER_SOFTWARE", "").startswith("voila") else None
+        self.widget = self._layout() if self.guard is None else W.VBox([self.guard, self._layout()])
         self._runner = _Latest(self._compute, self._show) if background else None
         self._request()
 
@@ -225,7 +231,10 @@ class App:
                                   + (" — the plots show the last good run." if self.result else ""))
             return
         self.result = result
-        self.message.value = self._summary(settings, result)
+        self.message.value = self._summary(settings, result) + self._note
+        self._note = ""
+        if self.guard is not None:
+            self.guard.query = settings_query(settings, self.settings_class(**preset_defaults(settings.preset)))
         self._draw()
 
     def _keep_baseline(self) -> None:
@@ -258,7 +267,9 @@ class App:
         message on the page, rather than refused."""
         known = {f.name for f in fields(cls.settings_class)}
         settings, ignored = {}, []
-        for key, values in parse_qs(query or "").items():
+        parsed = parse_qs(query or "")
+        restored = parsed.pop(RESTORED, None) is not None
+        for key, values in parsed.items():
             value = values[-1]
             try:
                 if key not in known:
@@ -270,8 +281,10 @@ class App:
             except (KeyError, ValueError, TypeError):
                 settings.pop(key, None)
                 ignored.append(key)
-        dash = cls(**settings, **kwargs)
+        note = ""
         if ignored:
-            dash.wait()
-            dash.message.value += f" <span style='color:#b00020'>(ignored from the URL: {', '.join(ignored)})</span>"
-        return dash
+            note += f" <span style='color:#b00020'>(ignored from the URL: {', '.join(ignored)})</span>"
+        if restored:
+            note += (" <b style='color:#664d03'>(the server restarted your session: "
+                     "your settings are restored)</b>")
+        return cls(**settings, _note=note, **kwargs)

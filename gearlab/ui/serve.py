@@ -38,11 +38,12 @@ def free_port() -> int:
 
 
 def start_voila(notebook, log_path, port: int | None = None, env: dict | None = None,
-                timeout: float = 60.0) -> tuple[subprocess.Popen, str]:
+                timeout: float = 60.0, classroom: bool = False) -> tuple[subprocess.Popen, str]:
     """Serve ``notebook`` with Voila; return the process and its base URL once it answers.
 
     ``notebook`` may be a directory: Voila then serves every notebook in it, each at
-    ``voila/render/NAME.ipynb``, as ``make lessons`` does.
+    ``voila/render/NAME.ipynb``, as ``make lessons`` does. ``classroom=True`` serves it as
+    ``make serve`` does, with the ``voila.json`` beside it (preheated kernel pool, culling).
 
     Voila's output goes to ``log_path``; ``env`` adds environment variables (for example
     ``NUMBA_CACHE_DIR``) to the server and so to its kernels.
@@ -50,7 +51,10 @@ def start_voila(notebook, log_path, port: int | None = None, env: dict | None = 
     port = free_port() if port is None else port
     voila = pathlib.Path(sys.executable).with_name("voila")
     notebook = pathlib.Path(notebook)
-    target, cwd = ([], notebook) if notebook.is_dir() else ([str(notebook)], None)
+    if notebook.is_dir():
+        target, cwd = [], notebook
+    else:
+        target, cwd = ([notebook.name], notebook.parent) if classroom else ([str(notebook)], None)
     proc = subprocess.Popen([str(voila), *target, f"--port={port}", *VOILA_FLAGS],
                             stdout=open(log_path, "w"), stderr=subprocess.STDOUT, cwd=cwd,
                             env={**os.environ, **(env or {})})

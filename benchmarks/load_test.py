@@ -1,0 +1,168 @@
+"""A classroom on one server: N simulated students open the dashboard at once and move controls.
+
+Run: ``.venv/bin/python benchmarks/load_test.py [--students 5 10 20] [--duration 60]``.
+Loopback only, bounded in students and time. For each N it serves ``apps/explorer.ipynb`` as
+``make serve`` does (``apps/voila.json``: preheated kernel pool, here of N kernels), waits for the
+pool, then starts N students together. Each student is a :class:`gearlab.ui.client.DashboardClient`
+speaking the widget protocol over the kernel websocket, as a page does, but without a browser
+(so the figures are the server's, not Chromium's rendering). Every 1.5–2.5 s (seeded jitter) a
+student toggles random error or moves the speed or torque slider, and times the change until
+the statistics panel (the last of the burst that redraws every panel) arrives.
+
+Prints per N: time to first dashboard (GET until the first run is drawn) median and max, update
+latency median / p95 / max, memory (USS of each kernel, the server's RSS), updates lost (no
+redraw within 20 s) and errors (an error message shown on the page).
+"""
+
+from __future__ import annotations
+
+import argparse
+import asyncio
+import json
+import pathlib
+import random
+import statistics
+import tempfile
+import time
+
+import psutil
+
+from gearlab.ui.client import DashboardClient
+from gearlab.ui.serve import start_voila, stop
+
+ROOT = pathlib.Path(__file__).resolve().parents[1]
+
+
+def kernels(server: psutil.Process) -> list[psutil.Process]:
+    found = []
+    for c in server.children(recursive=True):
+        try:
+            if "ipykernel" in " ".join(c.cmdline()):
+                found.append(c)
+        except psutil.Error:                       # a kernel exiting (a zombie) or gone
+            pass
+    return found
+
+
+def wait_for_pool(server: psutil.Process, n: int, timeout: float = 300.0) -> float:
+    """Seconds until n kernels exist and have gone quiet (preheated)."""
+    t0 = time.perf_counter()
+    while time.perf_counter() - t0 < timeout:
+        ks = kernels(server)
+        if len(ks) >= n:
+            for k in ks:
+                k.cpu_percent(interval=None)          # starts each process's CPU clock
+            time.sleep(2.0)
+            if sum(k.cpu_percent(interval=None) for k in ks) < 10:
+                return time.perf_counter() - t0
+        else:
+            time.sleep(0.5)
+    raise RuntimeError(f"the pool of {n} kernels did not warm up within {timeout:g} s")
+
+
+async def student(i: int, url: str, duration: float, out: dict) -> None:
+    rng = random.Random(i)
+    t0 = time.perf_counter()
+    try:
+        client = await DashboardClient.open(url)
+    except Exception as exc:                               # a refused or failed page is an error
+        out["errors"].append(f"student {i}: page failed ({type(exc).__name__}: {exc})")
+        return
+    out["kernels"].append(client.kernel_id)
+    try:
+        if not await client.wait_for_dashboard("standard deviation"):
+            out["errors"].append(f"student {i}: no dashboard")
+            return
+        out["first"].append(time.perf_counter() - t0)
+        box = client.find("CheckboxModel", description="random transmission error")
+        speed = client.find("FloatSliderModel", description="speed (rpm)")
+        torque = client.find("FloatSliderModel", description="torque (N·m)")
+        stats = client.find("HTMLModel", value="standard deviation")
+        message = client.find("HTMLModel", value="f_m =")
+        current = {box: client.value(box), speed: client.value(speed), torque: client.value(torque)}
+        choices = {box: lambda: not current[box], speed: lambda: float(rng.randrange(1000, 4001, 50)),
+                   torque: lambda: float(rng.randrange(500, 3001, 10))}
+        end = time.perf_counter() + duration
+        while time.perf_counter() < end:
+            await asyncio.sleep(rng.uniform(1.5, 2.5))
+            model = rng.choice(list(choices))
+            value = choices[model]()
+            while value == current[model]:                 # a change that changes something
+                value = choices[model]()
+            current[model] = value
+            latency = await client.change(model, value, done_by=stats)
+            if latency is None:
+                out["lost"] += 1
+            else:
+                out["latency"].append(latency)
+            if "⚠" in client.states[message]["state"].get("value", ""):
+                out["errors"].append(f"student {i}: {client.states[message]['state']['value'][:120]}")
+    finally:
+        client.close()
+
+
+async def classroom(url: str, n: int, duration: float) -> dict:
+    out = {"first": [], "latency": [], "lost": 0, "errors": [], "kernels": []}
+    await asyncio.gather(*(student(i, url, duration, out) for i in range(n)))
+    return out
+
+
+def pct(values, q):
+    values = sorted(values)
+    return values[min(len(values) - 1, round(q * (len(values) - 1)))] if values else float("nan")
+
+
+def run(n: int, duration: float) -> dict:
+    out_dir = ROOT / "test-output" / "bench"
+    out_dir.mkdir(parents=True, exist_ok=True)
+    with tempfile.TemporaryDirectory() as tmp:
+        config = pathlib.Path(tmp) / "apps"
+        config.mkdir()
+        notebook = config / "explorer.ipynb"
+        notebook.write_text((ROOT / "apps" / "explorer.ipynb").read_text())
+        settings = json.loads((ROOT / "apps" / "voila.json").read_text())
+        settings["VoilaConfiguration"]["default_pool_size"] = n
+        (config / "voila.json").write_text(json.dumps(settings))
+        proc, url = start_voila(notebook, out_dir / f"voila-load-{n}.log", classroom=True, timeout=120)
+        try:
+            server = psutil.Process(proc.pid)
+            warm = wait_for_pool(server, n)
+            result = asyncio.run(classroom(url, n, duration))
+            used = [k for k in kernels(server) if any(kid in " ".join(k.cmdline()) for kid in result["kernels"])]
+            result.update(pool=warm, kernel_mb=[k.memory_full_info().uss / 1e6 for k in used],
+                          kernel_rss=[k.memory_info().rss / 1e6 for k in used],
+                          all_kernels=len(kernels(server)), server_mb=server.memory_info().rss / 1e6)
+        finally:
+            stop(proc)
+    return result
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("--students", type=int, nargs="+", default=[5, 10, 20])
+    ap.add_argument("--duration", type=float, default=60.0, help="seconds of control changes per class")
+    args = ap.parse_args()
+    if max(args.students) > 40 or args.duration > 600:
+        raise SystemExit("bounded: at most 40 students and 600 s")
+    print(f"classroom load test: apps/explorer.ipynb served as `make serve`, {psutil.cpu_count()} cores, "
+          f"{args.duration:g} s of changes per class")
+    for n in args.students:
+        r = run(n, args.duration)
+        lat = [x * 1e3 for x in r["latency"]]
+        first = r["first"] or [float("nan")]
+        print(f"\n{n} students (pool of {n} preheated in {r['pool']:.0f} s):")
+        print(f"  first dashboard: median {statistics.median(first):.2f} s, max {max(first):.2f} s "
+              f"({len(r['first'])}/{n} students)")
+        if lat:
+            print(f"  update latency over {len(lat)} changes: median {statistics.median(lat):.0f} ms, "
+                  f"p95 {pct(lat, 0.95):.0f} ms, max {max(lat):.0f} ms")
+        print(f"  memory of a student's kernel: {statistics.mean(r['kernel_mb']):.0f} MB unique "
+              f"({statistics.mean(r['kernel_rss']):.0f} MB resident); {len(r['kernel_mb'])} in use, "
+              f"{r['all_kernels']} kernels with the refilled pool; server {r['server_mb']:.0f} MB")
+        print(f"  updates lost: {r['lost']}, errors: {len(r['errors'])}")
+        for e in r["errors"][:5]:
+            print(f"    {e}")
+
+
+if __name__ == "__main__":
+    main()

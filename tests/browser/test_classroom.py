@@ -1,0 +1,100 @@
+"""Serving a class: the shipped Voila configuration, a preheated kernel that still reads the
+student's URL, and widget messages crafted outside the page (clamped or refused, never fatal)."""
+
+import asyncio
+import json
+import pathlib
+import threading
+import time
+
+import psutil
+
+from gearlab.ui.client import DashboardClient
+from gearlab.ui.serve import start_voila, stop
+from helpers import OUTPUT as _OUT
+
+ROOT = pathlib.Path(__file__).resolve().parents[2]
+OUTPUT = _OUT / "browser"
+
+
+def in_thread(coro_fn):
+    """Run a coroutine on its own loop in a thread (Playwright may own this thread's loop)."""
+    box = {}
+
+    def target():
+        try:
+            box["value"] = asyncio.run(coro_fn())
+        except BaseException as exc:          # re-raised in the test's thread
+            box["error"] = exc
+    t = threading.Thread(target=target)
+    t.start()
+    t.join(300)
+    if "error" in box:
+        raise box["error"]
+    return box["value"]
+
+
+def test_the_shipped_configuration_serves_a_class_safely():
+    cfg = json.loads((ROOT / "apps" / "voila.json").read_text())
+    vc = cfg["VoilaConfiguration"]
+    assert vc["preheat_kernel"] and vc["default_pool_size"] >= 1
+    assert vc["show_tracebacks"] is False and vc["strip_sources"] is True
+    assert cfg["Voila"]["ip"] == "127.0.0.1"
+    cull = cfg["MappingKernelManager"]
+    assert 0 < cull["cull_idle_timeout"] and cull["cull_connected"] is False   # open pages are kept
+    assert cfg["VoilaKernelManager"]["fill_delay"] >= 10     # refill after the rush, not during it
+
+
+def test_a_preheated_kernel_still_starts_from_the_students_url(tmp_path):
+    """With the pool, the notebook runs before anyone asks; it waits for the request, so
+    ?preset=unity still reaches the dashboard."""
+    apps = tmp_path / "apps"
+    apps.mkdir()
+    (apps / "explorer.ipynb").write_text((ROOT / "apps" / "explorer.ipynb").read_text())
+    cfg = json.loads((ROOT / "apps" / "voila.json").read_text())
+    cfg["VoilaConfiguration"]["default_pool_size"] = 1
+    (apps / "voila.json").write_text(json.dumps(cfg))
+    proc, url = start_voila(apps / "explorer.ipynb", OUTPUT / "voila-classroom.log", classroom=True)
+    try:
+        server = psutil.Process(proc.pid)
+        deadline = time.time() + 120
+        while not [c for c in server.children(recursive=True) if "ipykernel" in " ".join(c.cmdline())]:
+            assert time.time() < deadline, "no pool kernel"
+            time.sleep(0.5)
+        time.sleep(8)                                    # let it warm up and wait for a request
+
+        async def visit():
+            async with await DashboardClient.open(url, "?preset=unity&torque=45.2") as c:
+                assert await c.wait_for_dashboard("f_m = 1867 Hz")
+                return c.states[c.find("HTMLModel", value="f_m =")]["state"]["value"]
+        message = in_thread(visit)
+        assert "unity pair" in message and "45.2 N·m" in message
+    finally:
+        stop(proc)
+
+
+def test_crafted_widget_messages_are_clamped_or_refused_and_the_kernel_carries_on(voila):
+    url, log = voila
+
+    async def attack():
+        async with await DashboardClient.open(url) as c:
+            assert await c.wait_for_dashboard("standard deviation")
+            speed = c.find("FloatSliderModel", description="speed (rpm)")
+            stats = c.find("HTMLModel", value="standard deviation")
+            message = c.find("HTMLModel", value="f_m =")
+            seed = c.find("BoundedIntTextModel", description="seed")
+            preset = c.find("DropdownModel", description="preset")
+            out = {}
+            out["huge"] = await c.change(speed, 1e12, done_by=stats)          # clamped to the slider's max
+            out["huge_value"] = c.value(speed)
+            out["text"] = await c.change(speed, "DROP TABLE", done_by=stats, timeout=3)   # refused
+            out["nan"] = await c.change(speed, float("nan"), done_by=stats, timeout=3)
+            out["list"] = await c.change(seed, [1, 2], done_by=stats, timeout=3)
+            out["index"] = await c.change(preset, 99, done_by=stats, timeout=3)   # no such option
+            out["ok"] = await c.change(speed, 3000.0, done_by=stats)
+            out["message"] = c.states[message]["state"]["value"]
+            return out
+    out = in_thread(attack)
+    assert out["huge"] is not None and out["huge_value"] == 10000.0
+    assert out["text"] is None and out["list"] is None and out["index"] is None
+    assert out["ok"] is not None and "3000 rpm" in out["message"] and "⚠" not in out["message"]
