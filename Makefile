@@ -14,7 +14,7 @@ CHROMIUM := /usr/bin/chromium
 # the same flags as gearlab.ui.serve.VOILA_FLAGS
 VOILA_FLAGS := --no-browser --Voila.ip=127.0.0.1 --show_tracebacks=False --strip_sources=True
 
-.PHONY: app noise serve lessons demo test test-all bench load-test clean
+.PHONY: app noise serve lessons demo test test-all properties-long bench load-test clean
 
 $(STAMP): pyproject.toml
 	test -x $(PY) || $(PYTHON) -m venv $(VENV)
@@ -53,6 +53,10 @@ test: $(STAMP) $(CHROMIUM)
 
 test-all: $(STAMP) $(CHROMIUM)
 	$(PY) -m pytest -m ''
+
+# the property-based suite with 500 examples per test instead of 30 (about half a minute)
+properties-long: $(STAMP)
+	HYPOTHESIS_PROFILE=long $(PY) -m pytest -p no:cacheprovider tests/unit/test_properties.py
 
 load-test: $(STAMP)
 	$(PY) benchmarks/load_test.py

@@ -1,8 +1,8 @@
 """Cost of randomness, and Monte Carlo parallel speed-up.
 
 Run: ``.venv/bin/python benchmarks/bench_random.py``. Prints the wall time of a 0.5 s run
-of the seed pair for each noise model against the deterministic run (target: at most
-1.5x), and a Monte Carlo of 200 realisations of 0.5 s on one and on two processes
+of the seed pair for each noise model, and for seed 002's tooth-pair model with waviness,
+against the deterministic single-mesh run (target: at most 1.5x), and a Monte Carlo of 200 realisations of 0.5 s on one and on two processes
 (target speed-up >= 1.7x on 2 cores).
 """
 
@@ -35,7 +35,10 @@ def main():
                       ("random error + friction, per step", Scenario(random_error=True, random_friction=True,
                                                                       noise_model="step")),
                       ("random error (per tooth) + friction", Scenario(random_error=True, random_friction=True,
-                                                                        noise_model="per-tooth"))):
+                                                                        noise_model="per-tooth")),
+                      ("tooth-pair model, smooth flanks", Scenario(model="tooth-pair")),
+                      ("tooth-pair, random waviness, tanh friction", Scenario(
+                          model="tooth-pair", waviness="random", sliding_velocity_scale=0.5))):
         w = best_of(lambda sc=sc: gearlab.simulate(PAIR, OP, sc, duration=0.5))
         print(f"  {label:44s} {w * 1e3:7.1f} ms   {w / base:.2f}x")
 

@@ -30,7 +30,10 @@ GREY = "#b0b0b0"
 
 
 def preset_defaults(name: str) -> dict:
-    """The operating point a preset starts at, as settings."""
+    """The operating point a preset starts at, as settings (only the name for an unknown one,
+    which the run then refuses with a message)."""
+    if name not in presets.PRESETS:
+        return {"preset": name}
     op = presets.PRESETS[name][1]()
     return {"preset": name, "speed_rpm": op.speed_rpm, "torque": op.torque}
 
@@ -197,6 +200,13 @@ class App:
     def _changed(self, change) -> None:
         if self._building:
             return
+        if change["new"] is None:                    # "no selection", which a page can send: refused
+            self._building = True
+            try:
+                change["owner"].value = change["old"]
+            finally:
+                self._building = False
+            return
         if change["owner"] is self.controls.get("preset"):
             self.set(**preset_defaults(change["new"]))
             return
@@ -230,12 +240,19 @@ class App:
             self.message.value = (f"<span style='color:#b00020'>⚠ {html.escape(error, quote=False)}</span>"
                                   + (" — the plots show the last good run." if self.result else ""))
             return
-        self.result = result
+        previous, self.result = self.result, result
+        try:
+            self._draw()
+        except Exception as exc:                      # never a traceback in the page
+            log.exception("gearlab dashboard could not draw a run")
+            self.result = previous
+            self.message.value = (f"<span style='color:#b00020'>⚠ could not draw this run "
+                                  f"({type(exc).__name__}); the last good result is kept</span>")
+            return
         self.message.value = self._summary(settings, result) + self._note
         self._note = ""
         if self.guard is not None:
             self.guard.query = settings_query(settings, self.settings_class(**preset_defaults(settings.preset)))
-        self._draw()
 
     def _keep_baseline(self) -> None:
         if self.result is not None:

@@ -167,3 +167,12 @@ def test_custom_stiffness_upload(dash, tmp_path):
 def test_custom_choice_without_a_file_asks_for_one(dash):
     dash.set(stiffness="custom file")
     assert "choose a stiffness CSV file" in dash.message.value
+
+
+@pytest.mark.parametrize("name", ["preset", "coordinate", "noise_model", "window", "stiffness"])
+def test_no_selection_sent_by_a_page_is_refused(dash, name):
+    """A dropdown can be sent `None` (no selection); found by the property suite: it once
+    reached the drawing code. It is put back, and the panels stay as they were."""
+    before, y = dash.controls[name].value, np.array(dash._psd.y)
+    dash.controls[name].value = None
+    assert dash.controls[name].value == before and np.array_equal(y, dash._psd.y)

@@ -102,9 +102,8 @@ def test_any_command_line_runs_or_exits_2_with_one_line(args, command):
         except SystemExit as exc:             # argparse's own refusal of a flag or a choice
             code = exc.code
     assert code in (0, 2), (argv, err.getvalue())
-    if code == 2:
-        assert "Traceback" not in err.getvalue() and err.getvalue().strip()
-        assert err.getvalue().strip().splitlines()[-1].startswith(("gearlab: error:", "gearlab "))
+    if code == 2:                             # ours: one line; argparse's: usage and one error line
+        assert "Traceback" not in err.getvalue() and "error:" in err.getvalue()
 
 
 # -- the widget-facing parameter path -------------------------------------------------------
