@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import html
 import logging
+import math
 import os
 import threading
 from dataclasses import fields
@@ -200,7 +201,9 @@ class App:
     def _changed(self, change) -> None:
         if self._building:
             return
-        if change["new"] is None:                    # "no selection", which a page can send: refused
+        new = change["new"]
+        if new is None or (isinstance(new, float) and not math.isfinite(new)):
+            # "no selection" or a NaN, which a page can send (a slider lets NaN through): refused
             self._building = True
             try:
                 change["owner"].value = change["old"]
@@ -241,6 +244,7 @@ class App:
                                   + (" — the plots show the last good run." if self.result else ""))
             return
         previous, self.result = self.result, result
+        self.message.value = self._summary(settings, result) + self._note
         try:
             self._draw()
         except Exception as exc:                      # never a traceback in the page
@@ -249,7 +253,6 @@ class App:
             self.message.value = (f"<span style='color:#b00020'>⚠ could not draw this run "
                                   f"({type(exc).__name__}); the last good result is kept</span>")
             return
-        self.message.value = self._summary(settings, result) + self._note
         self._note = ""
         if self.guard is not None:
             self.guard.query = settings_query(settings, self.settings_class(**preset_defaults(settings.preset)))

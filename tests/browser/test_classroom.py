@@ -48,6 +48,7 @@ def test_the_shipped_configuration_serves_a_class_safely():
 def test_a_preheated_kernel_still_starts_from_the_students_url(tmp_path):
     """With the pool, the notebook runs before anyone asks; it waits for the request, so
     ?preset=unity still reaches the dashboard."""
+    OUTPUT.mkdir(parents=True, exist_ok=True)
     apps = tmp_path / "apps"
     apps.mkdir()
     (apps / "explorer.ipynb").write_text((ROOT / "apps" / "explorer.ipynb").read_text())
@@ -88,7 +89,7 @@ def test_crafted_widget_messages_are_clamped_or_refused_and_the_kernel_carries_o
             out["huge"] = await c.change(speed, 1e12, done_by=stats)          # clamped to the slider's max
             out["huge_value"] = c.value(speed)
             out["text"] = await c.change(speed, "DROP TABLE", done_by=stats, timeout=3)   # refused
-            out["nan"] = await c.change(speed, float("nan"), done_by=stats, timeout=3)
+            out["nan"] = await c.change(speed, float("nan"), done_by=stats, timeout=3)   # refused
             out["list"] = await c.change(seed, [1, 2], done_by=stats, timeout=3)
             out["index"] = await c.change(preset, 99, done_by=stats, timeout=3)   # no such option
             out["ok"] = await c.change(speed, 3000.0, done_by=stats)
@@ -96,5 +97,5 @@ def test_crafted_widget_messages_are_clamped_or_refused_and_the_kernel_carries_o
             return out
     out = in_thread(attack)
     assert out["huge"] is not None and out["huge_value"] == 10000.0
-    assert out["text"] is None and out["list"] is None and out["index"] is None
+    assert out["text"] is None and out["list"] is None and out["index"] is None and out["nan"] is None
     assert out["ok"] is not None and "3000 rpm" in out["message"] and "⚠" not in out["message"]

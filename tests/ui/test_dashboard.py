@@ -176,3 +176,9 @@ def test_no_selection_sent_by_a_page_is_refused(dash, name):
     before, y = dash.controls[name].value, np.array(dash._psd.y)
     dash.controls[name].value = None
     assert dash.controls[name].value == before and np.array_equal(y, dash._psd.y)
+
+
+def test_a_nan_sent_to_a_slider_is_refused(dash):
+    y = np.array(dash._psd.y)
+    dash.controls["speed_rpm"].value = float("nan")
+    assert dash.controls["speed_rpm"].value == 2000.0 and np.array_equal(y, dash._psd.y)
