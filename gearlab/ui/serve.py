@@ -12,7 +12,8 @@ import time
 import urllib.error
 import urllib.request
 
-__all__ = ["VOILA_FLAGS", "CHROMIUM", "CHROMIUM_FLAGS", "DRAWN_JS", "free_port", "start_voila", "stop"]
+__all__ = ["VOILA_FLAGS", "CHROMIUM", "CHROMIUM_FLAGS", "DRAWN_JS", "free_port", "start_voila", "stop",
+           "wait_for_request"]
 
 #: what every gearlab Voila server runs with: loopback only, no tracebacks or sources shown
 VOILA_FLAGS = ("--no-browser", "--Voila.ip=127.0.0.1", "--show_tracebacks=False", "--strip_sources=True")
@@ -81,3 +82,15 @@ def stop(proc: subprocess.Popen) -> None:
     except subprocess.TimeoutExpired:
         proc.kill()
         proc.wait(10)
+
+
+def wait_for_request() -> None:
+    """In a preheated Voila kernel (``make serve``), wait until a student's request arrives, so
+    that ``QUERY_STRING`` is theirs; anywhere else return at once.
+
+    Voila's own helper is imported only when preheating: importing it costs seconds, which a
+    student opening an ordinary page should not wait for.
+    """
+    if os.environ.get("VOILA_PREHEAT") == "True":
+        from voila.utils import wait_for_request as voila_wait
+        voila_wait()
