@@ -29,7 +29,7 @@ from scipy.integrate import solve_ivp
 
 import gearlab
 from gearlab import _kernels as K
-from gearlab.excitation import waviness_phases
+from gearlab.excitation import tooth_table
 from gearlab.model import kernel_parameters, mesh_table, static_state
 
 PAIR, OP = gearlab.presets.seed_pair(), gearlab.presets.seed_operating()
@@ -58,7 +58,7 @@ def ivp_states(rtol, rhs=K.rhs, periods=PERIODS):
     P = kernel_parameters(PAIR, OP, SCEN, k_mean)
     y = static_state(PAIR, OP, SCEN, float(table.stiffness(0.0)[0]))
     ext = np.zeros((0, 3))
-    wave = waviness_phases(PAIR, SCEN)
+    teeth = tooth_table(PAIR, SCEN)
     work = np.empty((2, table.coefficients.shape[1]))
     dy = np.empty(12)
     out = [y[:6].copy()]
@@ -70,7 +70,7 @@ def ivp_states(rtol, rhs=K.rhs, periods=PERIODS):
         for piece in range(len(bp) - 1):
             def f(t, yy, piece=piece, k=k):
                 rhs(t, yy, dy, P, bp, table.coefficients, table.signs, piece, float(k), ext, 0.0, 1.0,
-                    wave, work)
+                    teeth, work)
                 return dy.copy()
             sol = solve_ivp(f, ((k + bp[piece]) * T_M, (k + bp[piece + 1]) * T_M), y,
                             method="DOP853", rtol=rtol, atol=atol)

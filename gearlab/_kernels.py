@@ -22,7 +22,11 @@ C_MESH, T_P, T_G, RHO_P0, RHO_G0, T_MESH = 14, 15, 16, 17, 18, 19
 S_START, P_BASE, E_MEAN, E_AMP, OMEGA_M, E_PHASE, MU0, SEPARATION = 20, 21, 22, 23, 24, 25, 26, 27
 W_P, W_G, INV_T_MESH = 28, 29, 30
 TOOTH_PAIR, FRICTION_RATE, H_P, H_G, KAPPA, Z_P, Z_G = 31, 32, 33, 34, 35, 36, 37
-N_PARAMS = 38
+TOOTH_ERRORS, S_MID, INV_PATH = 38, 39, 40
+N_PARAMS = 41
+
+# rows of the per-tooth table: waviness phases (rad), then position and profile-slope errors (m)
+TEETH_PHASE_P, TEETH_PHASE_G, TEETH_POS_P, TEETH_POS_G, TEETH_SLOPE_P, TEETH_SLOPE_G = range(6)
 
 # columns of the tabulated random excitation, sampled every half step
 EXT_E, EXT_MU, EXT_S = 0, 1, 2
@@ -39,14 +43,15 @@ def _clenshaw(c, piece, j, x):
 
 
 @njit(cache=True, error_model="numpy")
-def rhs(t, y, dy, P, bp, coef, sign, piece, kper, ext, t0, half, wave, work):
+def rhs(t, y, dy, P, bp, coef, sign, piece, kper, ext, t0, half, teeth, work):
     """Right-hand side of the equations of motion; writes dy and returns the mesh force N.
 
     ``piece`` is the mesh-table piece the current (sub)step lies in and ``kper`` the
     mesh period it belongs to: contact and friction direction are constant within a
-    piece, which is what lets RK4 keep its order across contact changes. ``wave``
-    holds the waviness phase of every pinion (row 0) and gear (row 1) tooth; on
-    return ``work[0]`` holds each pair slot's stiffness and ``work[1]`` its normal load.
+    piece, which is what lets RK4 keep its order across contact changes. ``teeth``
+    holds, per pinion and gear tooth, the waviness phase and the manufacturing errors
+    (rows ``TEETH_*``); each pair's deflection takes its own two teeth's. On return
+    ``work[0]`` holds each pair slot's stiffness and ``work[1]`` its normal load.
     """
     rbp = P[RB_P]
     rbg = P[RB_G]
@@ -88,6 +93,7 @@ def rhs(t, y, dy, P, bp, coef, sign, piece, kper, ext, t0, half, wave, work):
     per_pair = P[TOOTH_PAIR] != 0.0
     separation = P[SEPARATION] != 0.0
     wavy = P[H_P] != 0.0 or P[H_G] != 0.0
+    errors = P[TOOTH_ERRORS] != 0.0
     m = int(kper)
     n = 0.0
     for j in range(n_slots):
@@ -95,10 +101,16 @@ def rhs(t, y, dy, P, bp, coef, sign, piece, kper, ext, t0, half, wave, work):
         if sign[piece, j] == 0.0:
             continue
         dj = delta                                       # this pair's deflection
-        if wavy:
+        if wavy or errors:
             s = P[S_START] + (phase + j) * P[P_BASE]
-            dj += (P[H_P] * math.sin(P[KAPPA] * (P[RHO_P0] + s) + wave[0, (m - j) % int(P[Z_P])])
-                   + P[H_G] * math.sin(P[KAPPA] * (P[RHO_G0] - s) + wave[1, (m - j) % int(P[Z_G])]))
+            ip = (m - j) % int(P[Z_P])                   # the pinion and gear teeth of this pair
+            ig = (m - j) % int(P[Z_G])
+            if wavy:
+                dj += (P[H_P] * math.sin(P[KAPPA] * (P[RHO_P0] + s) + teeth[TEETH_PHASE_P, ip])
+                       + P[H_G] * math.sin(P[KAPPA] * (P[RHO_G0] - s) + teeth[TEETH_PHASE_G, ig]))
+            if errors:                                   # pitch position, and profile slope across the path
+                dj += (teeth[TEETH_POS_P, ip] + teeth[TEETH_POS_G, ig]
+                       + (teeth[TEETH_SLOPE_P, ip] - teeth[TEETH_SLOPE_G, ig]) * (s - P[S_MID]) * P[INV_PATH])
         nj = work[0, j] * (dj + cq)
         if per_pair and separation and (dj <= 0.0 or nj < 0.0):
             nj = 0.0
@@ -144,17 +156,17 @@ def rhs(t, y, dy, P, bp, coef, sign, piece, kper, ext, t0, half, wave, work):
 
 
 @njit(cache=True, error_model="numpy")
-def _rk4(t, h, y, P, bp, coef, sign, piece, kper, ext, t0, half, wave, work, k1, k2, k3, k4, tmp):
+def _rk4(t, h, y, P, bp, coef, sign, piece, kper, ext, t0, half, teeth, work, k1, k2, k3, k4, tmp):
     """One classical RK4 step of length h from (t, y), in place; k1 must hold f(t, y)."""
     for i in range(12):
         tmp[i] = y[i] + 0.5 * h * k1[i]
-    rhs(t + 0.5 * h, tmp, k2, P, bp, coef, sign, piece, kper, ext, t0, half, wave, work)
+    rhs(t + 0.5 * h, tmp, k2, P, bp, coef, sign, piece, kper, ext, t0, half, teeth, work)
     for i in range(12):
         tmp[i] = y[i] + 0.5 * h * k2[i]
-    rhs(t + 0.5 * h, tmp, k3, P, bp, coef, sign, piece, kper, ext, t0, half, wave, work)
+    rhs(t + 0.5 * h, tmp, k3, P, bp, coef, sign, piece, kper, ext, t0, half, teeth, work)
     for i in range(12):
         tmp[i] = y[i] + h * k3[i]
-    rhs(t + h, tmp, k4, P, bp, coef, sign, piece, kper, ext, t0, half, wave, work)
+    rhs(t + h, tmp, k4, P, bp, coef, sign, piece, kper, ext, t0, half, teeth, work)
     for i in range(12):
         y[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
 
@@ -191,7 +203,7 @@ def _next_break(ta, tb, tm, inv_tm, bp):
 
 
 @njit(cache=True, error_model="numpy", nogil=True)
-def integrate(y0, t0, dt, n_steps, stride, P, bp, coef, sign, ext, wave, out_y, out_acc, out_f,
+def integrate(y0, t0, dt, n_steps, stride, P, bp, coef, sign, ext, teeth, out_y, out_acc, out_f,
               out_pairs):
     """Fixed-step RK4 from t0, storing every ``stride``-th step (state, accelerations,
     mesh force and the normal load of each pair slot).
@@ -221,7 +233,7 @@ def integrate(y0, t0, dt, n_steps, stride, P, bp, coef, sign, ext, wave, out_y, 
         ta = t
         nxt = _next_break(ta, tb, tm, inv_tm, bp)
         kp, piece = _locate(0.5 * (ta + nxt) * inv_tm, bp)
-        fn = rhs(ta, y, k1, P, bp, coef, sign, piece, kp, ext, t0, half, wave, work)
+        fn = rhs(ta, y, k1, P, bp, coef, sign, piece, kp, ext, t0, half, teeth, work)
         if n % stride == 0:
             for i in range(12):
                 out_y[stored, i] = y[i]
@@ -236,14 +248,14 @@ def integrate(y0, t0, dt, n_steps, stride, P, bp, coef, sign, ext, wave, out_y, 
         if n == n_steps:
             break
         while True:
-            _rk4(ta, nxt - ta, y, P, bp, coef, sign, piece, kp, ext, t0, half, wave, work,
+            _rk4(ta, nxt - ta, y, P, bp, coef, sign, piece, kp, ext, t0, half, teeth, work,
                  k1, k2, k3, k4, tmp)
             if nxt >= tb:
                 break
             ta = nxt
             nxt = _next_break(ta, tb, tm, inv_tm, bp)
             kp, piece = _locate(0.5 * (ta + nxt) * inv_tm, bp)
-            rhs(ta, y, k1, P, bp, coef, sign, piece, kp, ext, t0, half, wave, work)
+            rhs(ta, y, k1, P, bp, coef, sign, piece, kp, ext, t0, half, teeth, work)
     return stored
 
 

@@ -1,11 +1,14 @@
-"""Random excitation: transmission-error noise, per-tooth manufacturing errors, random friction.
+"""Random excitation: transmission-error noise, per-tooth manufacturing errors and flank
+waviness, random friction.
 
-Everything is sampled on the kernel's half-step grid t0 + k dt/2 (k = 0 … 2 n_steps) as
-the columns of one array (TE noise in m, friction-coefficient noise, contact-position
-noise in m); the kernel interpolates between samples. Three independent random streams
-are spawned from ``Scenario.seed`` (TE, friction coefficient, contact position), so
-turning friction randomness on or off leaves the TE realisation unchanged: that is how
-the seeds' "with versus without" comparisons are made.
+The processes in time are sampled on the kernel's half-step grid t0 + k dt/2 (k = 0 …
+2 n_steps) as the columns of one array (TE noise in m, friction-coefficient noise,
+contact-position noise in m); the kernel interpolates between samples. What belongs to a
+tooth (ISO 1328 pitch and profile errors, waviness phases) goes to the kernel as a per-tooth
+table, and each pair in contact takes its own two teeth's. Independent random streams are
+spawned from ``Scenario.seed`` (TE, friction coefficient, contact position, tooth errors,
+waviness phases), so turning friction randomness on or off leaves the TE realisation
+unchanged: that is how the seeds' "with versus without" comparisons are made.
 """
 
 from __future__ import annotations
@@ -20,7 +23,7 @@ from .model import MeshTable
 from .params import GearPair, Operating, Scenario
 
 __all__ = ["Iso1328Tolerances", "iso1328_tolerances", "random_excitation", "tooth_errors",
-           "waviness_phases"]
+           "waviness_phases", "per_tooth_errors", "tooth_table", "composite_te"]
 
 
 @dataclass(frozen=True)
@@ -183,30 +186,58 @@ def waviness_phases(pair: GearPair, scenario: Scenario) -> np.ndarray:
     return np.mod(phases, 2 * math.pi)
 
 
+def per_tooth_errors(pair: GearPair, scenario: Scenario) -> ToothErrors | None:
+    """The run's per-tooth manufacturing errors (``noise_model="per-tooth"`` with random error),
+    drawn from their own stream of the seed; None otherwise."""
+    if not (scenario.random_error and scenario.noise_model == "per-tooth"):
+        return None
+    return tooth_errors(pair, scenario.accuracy_grade, _streams(scenario.seed)[3])
+
+
+def tooth_table(pair: GearPair, scenario: Scenario) -> np.ndarray:
+    """Everything the kernel needs per tooth, shape (6, max(z_p, z_g)): waviness phases
+    (rad, :func:`waviness_phases`), then the position and profile-slope errors (m, pinion then
+    gear, :func:`per_tooth_errors`; zeros without them). Each pair in contact takes its own
+    two teeth's, so the single-mesh model feels their stiffness-weighted mean and the
+    tooth-pair model each pair's own."""
+    zp, zg = pair.pinion.teeth, pair.gear.teeth
+    table = np.zeros((6, max(zp, zg)))
+    table[:2] = waviness_phases(pair, scenario)
+    errors = per_tooth_errors(pair, scenario)
+    if errors is not None:
+        table[2, :zp], table[3, :zg] = errors.pinion_position, errors.gear_position
+        table[4, :zp], table[5, :zg] = errors.pinion_slope, errors.gear_slope
+    return table
+
+
+def composite_te(pair: GearPair, operating: Operating, table: MeshTable, t: np.ndarray,
+                 scenario: Scenario) -> np.ndarray:
+    """The stiffness-weighted per-tooth error of the pairs in contact at times t (m; zeros
+    without per-tooth errors): what ``Response.te`` reports of them."""
+    errors = per_tooth_errors(pair, scenario)
+    return np.zeros(len(t)) if errors is None else _per_tooth_te(pair, operating, table, t, errors)
+
+
 def random_excitation(pair: GearPair, operating: Operating, scenario: Scenario, table: MeshTable,
                       dt: float, n_steps: int) -> np.ndarray:
-    """The random excitation of a run from t = 0, sampled every dt/2, shape (2 n_steps + 1, 3).
+    """The random processes of a run from t = 0, sampled every dt/2, shape (2 n_steps + 1, 3).
 
     Columns: TE noise (m), friction-coefficient noise (added to μ0; the kernel keeps
     μ ≥ 0 by clipping), contact-position noise (m). A deterministic scenario gets an
-    empty (0, 3) array, which the kernel skips.
+    empty (0, 3) array, which the kernel skips. Per-tooth errors are not processes in
+    time: they reach the kernel per tooth (:func:`tooth_table`).
     """
     if not scenario.is_random:
         return np.zeros((0, 3))
     n = 2 * n_steps + 1
     ext = np.zeros((n, 3))
-    rng_e, rng_mu, rng_s, rng_teeth = _streams(scenario.seed)[:4]
+    rng_e, rng_mu, rng_s = _streams(scenario.seed)[:3]
     # per-tooth errors are deterministic in time once drawn; friction noise is then band-limited
     friction_scenario = (replace(scenario, noise_model="band-limited")
                          if scenario.noise_model == "per-tooth" else scenario)
     xi_e = _unit_noise(rng_e, n_steps, dt, friction_scenario)
-    if scenario.random_error:
-        if scenario.noise_model == "per-tooth":
-            t = np.arange(n) * (dt / 2)
-            ext[:, 0] = _per_tooth_te(pair, operating, table, t,
-                                      tooth_errors(pair, scenario.accuracy_grade, rng_teeth))
-        else:
-            ext[:, 0] = scenario.te_noise_std * xi_e
+    if scenario.random_error and scenario.noise_model != "per-tooth":
+        ext[:, 0] = scenario.te_noise_std * xi_e
     if scenario.random_friction:
         rho = scenario.friction_correlation
         own = math.sqrt(1 - rho * rho)

@@ -284,6 +284,9 @@ def kernel_parameters(pair: GearPair, operating: Operating, scenario: Scenario,
         P[K.H_P], P[K.H_G] = scenario.waviness_pinion, scenario.waviness_gear
         P[K.KAPPA] = waviness_wavenumber(pair, scenario)
     P[K.Z_P], P[K.Z_G] = p.teeth, g.teeth
+    P[K.TOOTH_ERRORS] = float(scenario.random_error and scenario.noise_model == "per-tooth")
+    s0, s1 = pair.path_of_contact
+    P[K.S_MID], P[K.INV_PATH] = (s0 + s1) / 2, 1 / (s1 - s0)
     return P
 
 

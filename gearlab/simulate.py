@@ -9,7 +9,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from . import _kernels as K
-from .excitation import random_excitation, waviness_phases
+from .excitation import composite_te, random_excitation, tooth_table
 from .meshdata import TransmissionErrorTable
 from .model import (AUTO_OMEGA_DT, COORDINATES, MeshTable, kernel_parameters, mesh_table, modes,
                     stability_limit, static_state)
@@ -245,20 +245,20 @@ def simulate(pair: GearPair, operating: Operating, scenario: Scenario | None = N
             ext = np.zeros((2 * (n_tr + n_rec) + 1, 3))
         ext[:, K.EXT_E] += te(np.arange(len(ext)) * (dt / 2), pair, operating)
     mesh_args = (P, table.breakpoints, table.coefficients, table.signs)
-    wave = waviness_phases(pair, scenario)
+    teeth = tooth_table(pair, scenario)
     if n_tr:
-        y_tr, *_ = _run(y0, 0.0, dt, n_tr, n_tr, *mesh_args, ext[: 2 * n_tr + 1], wave)
+        y_tr, *_ = _run(y0, 0.0, dt, n_tr, n_tr, *mesh_args, ext[: 2 * n_tr + 1], teeth)
         y0 = y_tr[-1]
     t0 = n_tr * dt
     recorded = ext[2 * n_tr:]
-    y, acc, force, pair_loads = _run(y0, t0, dt, n_rec, stride, *mesh_args, recorded, wave)
+    y, acc, force, pair_loads = _run(y0, t0, dt, n_rec, stride, *mesh_args, recorded, teeth)
     t = t0 + dt * stride * np.arange(n_out)
     at_samples = (recorded[: 2 * stride * (n_out - 1) + 1: 2 * stride] if len(recorded)
                   else np.zeros((n_out, 3)))
     rb = pair.base_radius
     disp = y[:, :6]
     te = (scenario.te_mean + scenario.te_amplitude * np.sin(P[K.OMEGA_M] * t + scenario.te_phase)
-          + at_samples[:, K.EXT_E])
+          + at_samples[:, K.EXT_E] + composite_te(pair, operating, table, t, scenario))
     return Response(
         t=t, dt=dt, displacement=Coordinates(disp), velocity=Coordinates(y[:, 6:]),
         acceleration=Coordinates(acc),
@@ -269,13 +269,13 @@ def simulate(pair: GearPair, operating: Operating, scenario: Scenario | None = N
         transient=t0, stability_limit=dt_max, limiting_mode=mode, version=__version__)
 
 
-def _run(y0, t0, dt, n_steps, stride, P, bp, coef, sign, ext, wave):
+def _run(y0, t0, dt, n_steps, stride, P, bp, coef, sign, ext, teeth):
     """Call the kernel and turn a non-finite state into a clear error."""
     n_out = n_steps // stride + 1
     out_y, out_acc, out_f = np.empty((n_out, 12)), np.empty((n_out, 6)), np.empty(n_out)
     out_pairs = np.empty((n_out, coef.shape[1]))
     got = K.integrate(np.ascontiguousarray(y0, float), float(t0), float(dt), int(n_steps),
-                      int(stride), P, bp, coef, sign, ext, wave, out_y, out_acc, out_f, out_pairs)
+                      int(stride), P, bp, coef, sign, ext, teeth, out_y, out_acc, out_f, out_pairs)
     if got < 0:
         raise FloatingPointError(f"the response became non-finite at t = {t0 + (-got - 1) * stride * dt:.6g} s; "
                                  "the parameters drive the model out of its valid range")

@@ -8,7 +8,7 @@ import numpy as np
 
 from gearlab import Scenario, mesh_table
 from gearlab import _kernels as K
-from gearlab.excitation import waviness_phases
+from gearlab.excitation import tooth_table
 from gearlab.model import kernel_parameters
 from gearlab.simulate import _run
 
@@ -36,7 +36,7 @@ def free_run(pair, operating, y0, dt, n_steps, *, table=None, scenario=None, str
     P = kernel_parameters(pair, operating, scenario, k_mean)
     y, acc, force, _ = _run(np.asarray(y0, float), 0.0, dt, n_steps, stride, P, table.breakpoints,
                             table.coefficients, table.signs, np.zeros((0, 3)),
-                            waviness_phases(pair, scenario))
+                            tooth_table(pair, scenario))
     return y, acc, force
 
 

@@ -11,7 +11,7 @@ import pytest
 from gearlab import Operating, Scenario, _kernels as K, presets, simulate
 from gearlab.acoustics import (TransferFunctions, load_transfer_functions, noise_sweep, radiator_estimate,
                                save_transfer_functions, sound_pressure_levels)
-from gearlab.excitation import _PHASE_DRAWS, waviness_phases
+from gearlab.excitation import _PHASE_DRAWS, per_tooth_errors, tooth_table, waviness_phases
 from gearlab.meshdata import constant_stiffness
 from gearlab.model import kernel_parameters, waviness_wavenumber
 from gearlab.stiffness import slot_positions
@@ -59,30 +59,44 @@ def test_each_pair_loses_contact_on_its_own():
     assert lifted.any()
 
 
-def test_waviness_enters_as_each_pairs_own_displacement_quasi_static():
+def _pair_inputs(sc, periods, s):
+    """Each slot's displacement input from the geometry, m: waviness h_p + h_g, or the two
+    teeth's position errors plus their slope deviations across the path of contact."""
+    index = np.floor(periods).astype(int)[None, :] - np.arange(s.shape[0])[:, None]
+    ip, ig = index % UNITY.pinion.teeth, index % UNITY.gear.teeth
+    if sc.waviness != "smooth":
+        rho = UNITY.curvature_radius(0.0)
+        kappa = waviness_wavenumber(UNITY, sc)
+        ph = waviness_phases(UNITY, sc)
+        return (sc.waviness_pinion * np.sin(kappa * (rho.pinion + s) + ph[0, ip])
+                + sc.waviness_gear * np.sin(kappa * (rho.gear - s) + ph[1, ig]))
+    e = per_tooth_errors(UNITY, sc)
+    s0, s1 = UNITY.path_of_contact
+    u = (s - (s0 + s1) / 2) / (s1 - s0)
+    return e.pinion_position[ip] + e.gear_position[ig] + (e.pinion_slope[ip] - e.gear_slope[ig]) * u
+
+
+@pytest.mark.parametrize("source", [dict(waviness="random", waviness_gear=0.5e-6),
+                                    dict(random_error=True, noise_model="per-tooth", accuracy_grade=8)])
+@pytest.mark.parametrize("model", ["tooth-pair", "single-mesh"])
+def test_each_pairs_own_displacement_input_quasi_static(source, model):
     """At 100 rpm (f_m = 47 Hz, far below every mode) the mesh is quasi-static:
-    Σ k_i (δ + Δh_i) = N, so the DTE moves by −Σ k_i Δh_i / Σ k_i, with Δh_i = h_p + h_g at the
-    pair's own place on its own teeth. Computed here from the geometry, not from the kernel."""
+    Σ k_i (δ + Δ_i) = N, so the DTE moves by −Σ k_i Δ_i / Σ k_i, with Δ_i the input of the
+    pair's own two teeth at its own place: flank waviness, or ISO 1328 pitch and profile-slope
+    errors. Computed here from the geometry, not from the kernel."""
     op = Operating(100.0, 22.6)
     mesh = constant_stiffness(UNITY, 4e8)                     # equal shares: k_i = k / pairs
-    sc = presets.noise_scenario(waviness="random", waviness_gear=0.5e-6, mu_mean=0.0,
-                                tooth_separation=False, seed=3)
-    wavy = run(sc, duration=0.1, op=op, mesh=mesh)
-    smooth = run(dataclasses.replace(sc, waviness="smooth"), duration=0.1, op=op, mesh=mesh)
-    periods = wavy.t * wavy.mesh_frequency
+    sc = presets.noise_scenario(model=model, mu_mean=0.0, tooth_separation=False, seed=3, **source)
+    excited = run(sc, duration=0.1, op=op, mesh=mesh)
+    plain = run(dataclasses.replace(sc, waviness="smooth", random_error=False), duration=0.1, op=op, mesh=mesh)
+    periods = excited.t * excited.mesh_frequency
     phase = periods - np.floor(periods)
     s, active = slot_positions(UNITY, phase)                  # (slots, n)
-    rho = UNITY.curvature_radius(0.0)
-    kappa = waviness_wavenumber(UNITY, sc)
-    ph = waviness_phases(UNITY, sc)
-    index = np.floor(periods).astype(int)[None, :] - np.arange(s.shape[0])[:, None]
-    dh = (sc.waviness_pinion * np.sin(kappa * (rho.pinion + s) + ph[0, index % 28])
-          + sc.waviness_gear * np.sin(kappa * (rho.gear - s) + ph[1, index % 28]))
-    expected = -np.sum(np.where(active, dh, 0), axis=0) / active.sum(axis=0)
-    change = wavy.dte - smooth.dte
-    # away from the instants where a pair enters or leaves: Δh jumps there, and the supports'
-    # 3 kHz modes ring for about a millisecond (5 % of a mesh period) after each jump
-    inside = np.min(np.abs(phase[:, None] - wavy.mesh.breakpoints[None, :]), axis=1) > 0.05
+    expected = -np.sum(np.where(active, _pair_inputs(sc, periods, s), 0), axis=0) / active.sum(axis=0)
+    change = excited.dte - plain.dte
+    # away from the instants where a pair enters or leaves: the input jumps there, and the
+    # supports' 3 kHz modes ring for about a millisecond (5 % of a mesh period) after each jump
+    inside = np.min(np.abs(phase[:, None] - excited.mesh.breakpoints[None, :]), axis=1) > 0.05
     err = np.abs(change - expected)[inside].max()
     assert err < 0.02 * np.abs(expected).max(), err
 
@@ -104,7 +118,7 @@ def test_friction_power_is_never_positive_and_vanishes_at_the_pitch_point(profil
         P[[K.W_P, K.W_G]] = 0.0                                # no projection: the raw moments
     omega_p = OP.speed_rpm * math.pi / 30
     omega_g = omega_p * UNITY.pinion.teeth / UNITY.gear.teeth
-    wave = waviness_phases(UNITY, sc)
+    teeth = tooth_table(UNITY, sc)
     work = np.empty((2, mesh.coefficients.shape[1]))
     inertia = np.array([UNITY.pinion.mass, UNITY.pinion.mass, UNITY.pinion.inertia,
                         UNITY.gear.mass, UNITY.gear.mass, UNITY.gear.inertia])
@@ -119,7 +133,7 @@ def test_friction_power_is_never_positive_and_vanishes_at_the_pitch_point(profil
         for P in (P_on, P_off):
             dy = np.empty(12)
             K.rhs(t, y, dy, P, mesh.breakpoints, mesh.coefficients, mesh.signs, piece, float(kper),
-                  np.zeros((0, 3)), 0.0, 1.0, wave, work)
+                  np.zeros((0, 3)), 0.0, 1.0, teeth, work)
             f.append(dy[6:] * inertia)
         gen = f[0] - f[1]                                     # friction forces and moments
         velocity = y[6:] + np.array([0, 0, omega_p, 0, 0, omega_g])
