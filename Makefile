@@ -56,7 +56,7 @@ test-all: $(STAMP) $(CHROMIUM)
 
 # the property-based suite with 500 examples per test instead of 30 (about half a minute)
 properties-long: $(STAMP)
-	HYPOTHESIS_PROFILE=long $(PY) -m pytest -p no:cacheprovider tests/unit/test_properties.py
+	$(PY) benchmarks/properties_long.py
 
 load-test: $(STAMP)
 	$(PY) benchmarks/load_test.py
