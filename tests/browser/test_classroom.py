@@ -43,6 +43,7 @@ def test_the_shipped_configuration_serves_a_class_safely():
     cull = cfg["MappingKernelManager"]
     assert 0 < cull["cull_idle_timeout"] and cull["cull_connected"] is False   # open pages are kept
     assert cfg["VoilaKernelManager"]["fill_delay"] >= 10     # refill after the rush, not during it
+    assert cfg["KernelManager"]["transport"] == "ipc"        # kernels on Unix sockets, not TCP ports
 
 
 def test_a_preheated_kernel_still_starts_from_the_students_url(tmp_path):
