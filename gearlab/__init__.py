@@ -9,7 +9,7 @@ Three lines for a demo::
 
 __version__ = "0.1.0"
 
-from . import analysis, presets
+from . import acoustics, analysis, presets
 from .analysis import (compare, phase_portrait, poincare_section, psd, random_error_effect,
                        random_friction_effect, std_table)
 from .excitation import iso1328_tolerances
@@ -29,7 +29,7 @@ __all__ = ["Gear", "GearPair", "Operating", "PinionGear", "Scenario", "Response"
            "phase_portrait", "poincare_section", "random_error_effect", "random_friction_effect",
            "monte_carlo", "iso1328_tolerances", "constant_stiffness", "sinusoidal_stiffness",
            "rectangular_stiffness", "stiffness_from_arrays", "load_stiffness_csv",
-           "save_stiffness_csv", "TransmissionErrorTable", "load_te_csv", "load_response", "ui"]
+           "save_stiffness_csv", "TransmissionErrorTable", "load_te_csv", "load_response", "acoustics", "ui"]
 
 
 def __getattr__(name):

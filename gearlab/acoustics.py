@@ -21,12 +21,15 @@ import dataclasses
 import math
 import os
 from dataclasses import dataclass
-from typing import TextIO
+from typing import TYPE_CHECKING, Callable, Sequence, TextIO
 
 import numpy as np
 
 from .meshdata import read_csv_table
 from .params import GearPair, Operating, Scenario
+
+if TYPE_CHECKING:
+    from .simulate import Response
 
 __all__ = ["P_REF", "AIR_DENSITY", "TransferFunctions", "radiator_estimate", "load_transfer_functions",
            "save_transfer_functions", "SoundLevels", "sound_pressure_levels", "NoiseSweep", "noise_sweep"]
@@ -143,7 +146,7 @@ def radiator_estimate(area: float = 0.05, distance: float = 0.152, transmissibil
 
 
 def load_transfer_functions(path: str | os.PathLike | TextIO) -> TransferFunctions:
-    """Read measured transfer-function magnitudes from a CSV file (or an open text file).
+    """Read measured transfer-function magnitudes from the CSV file ``path`` (or an open text file).
 
     The header is ``frequency_Hz,loa_Pa_per_m_s2,oloa_Pa_per_m_s2``; then one row per
     frequency, at least two, frequencies strictly increasing, magnitudes positive, in
@@ -155,7 +158,8 @@ def load_transfer_functions(path: str | os.PathLike | TextIO) -> TransferFunctio
 
 
 def save_transfer_functions(path: str | os.PathLike, tf: TransferFunctions) -> None:
-    """Write ``tf`` as a CSV :func:`load_transfer_functions` reads, its source in a comment (atomically)."""
+    """Write ``tf`` to ``path`` as a CSV :func:`load_transfer_functions` reads, its source in a
+    comment (atomically)."""
     from .io import _atomic_write_text
 
     def write(fh):
@@ -249,7 +253,7 @@ def _record_length(response, samples: int) -> int:
     return round(periods * per_mesh)
 
 
-def sound_pressure_levels(response, transfer_functions: TransferFunctions | None = None, *,
+def sound_pressure_levels(response: "Response", transfer_functions: TransferFunctions | None = None, *,
                           harmonics: int = 5, member: str = "gear") -> SoundLevels:
     """Sound pressure levels at the mesh harmonics (and every line between) of one run.
 
@@ -386,10 +390,11 @@ def _noise_point(args):
     return levels.frequencies, levels.total
 
 
-def noise_sweep(pair: GearPair, operating: Operating, scenario: Scenario, parameter: str, values, *,
-                duration: float = 0.05, transfer_functions: TransferFunctions | None = None,
-                harmonics: int = 5, member: str = "gear", workers: int | None = None,
-                progress=False, scheduler=None) -> NoiseSweep:
+def noise_sweep(pair: GearPair, operating: Operating, scenario: Scenario, parameter: str,
+                values: Sequence[float], *, duration: float = 0.05,
+                transfer_functions: TransferFunctions | None = None, harmonics: int = 5,
+                member: str = "gear", workers: int | None = None,
+                progress: bool | Callable[[int, int], None] = False, scheduler: object = None) -> NoiseSweep:
     """Sound pressure levels at the mesh harmonics for each value of one parameter.
 
     Parameters

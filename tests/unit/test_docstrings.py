@@ -7,7 +7,8 @@ import pytest
 
 import gearlab
 
-PUBLIC = [getattr(gearlab, name) for name in gearlab.__all__ if name != "ui"]
+PUBLIC = ([getattr(gearlab, name) for name in gearlab.__all__ if name != "ui"]
+          + [getattr(gearlab.acoustics, name) for name in gearlab.acoustics.__all__])
 FUNCTIONS = [f for f in PUBLIC if inspect.isfunction(f)]
 CLASSES = [c for c in PUBLIC if inspect.isclass(c)]
 
