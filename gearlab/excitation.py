@@ -211,11 +211,13 @@ def tooth_table(pair: GearPair, scenario: Scenario) -> np.ndarray:
 
 
 def composite_te(pair: GearPair, operating: Operating, table: MeshTable, t: np.ndarray,
-                 scenario: Scenario) -> np.ndarray:
-    """The stiffness-weighted per-tooth error of the pairs in contact at times t (m; zeros
-    without per-tooth errors): what ``Response.te`` reports of them."""
-    errors = per_tooth_errors(pair, scenario)
-    return np.zeros(len(t)) if errors is None else _per_tooth_te(pair, operating, table, t, errors)
+                 teeth: np.ndarray) -> np.ndarray:
+    """The stiffness-weighted per-tooth error of the pairs in contact at times t, m, from the
+    errors a :func:`tooth_table` holds: what ``Response.te`` reports of them."""
+    zp, zg = pair.pinion.teeth, pair.gear.teeth
+    errors = ToothErrors(pinion_position=teeth[2, :zp], pinion_slope=teeth[4, :zp],
+                         gear_position=teeth[3, :zg], gear_slope=teeth[5, :zg])
+    return _per_tooth_te(pair, operating, table, t, errors)
 
 
 def random_excitation(pair: GearPair, operating: Operating, scenario: Scenario, table: MeshTable,

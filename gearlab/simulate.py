@@ -258,7 +258,9 @@ def simulate(pair: GearPair, operating: Operating, scenario: Scenario | None = N
     rb = pair.base_radius
     disp = y[:, :6]
     te = (scenario.te_mean + scenario.te_amplitude * np.sin(P[K.OMEGA_M] * t + scenario.te_phase)
-          + at_samples[:, K.EXT_E] + composite_te(pair, operating, table, t, scenario))
+          + at_samples[:, K.EXT_E])
+    if P[K.TOOTH_ERRORS]:
+        te = te + composite_te(pair, operating, table, t, teeth)
     return Response(
         t=t, dt=dt, displacement=Coordinates(disp), velocity=Coordinates(y[:, 6:]),
         acceleration=Coordinates(acc),

@@ -30,6 +30,13 @@ TRACE_POINTS = 1600
 GREY = "#b0b0b0"
 
 
+def preset_pair(name: str):
+    """The pair of preset ``name``; raises ``ValueError`` for an unknown name."""
+    if name not in presets.PRESETS:
+        raise ValueError(f"preset {name!r} is not one of {', '.join(presets.PRESETS)}")
+    return presets.PRESETS[name][0]()
+
+
 def preset_defaults(name: str) -> dict:
     """The operating point a preset starts at, as settings (only the name for an unknown one,
     which the run then refuses with a message)."""
@@ -131,10 +138,8 @@ class App:
             raise TypeError(f"{type(self).__name__} got unknown settings {sorted(unknown)}; "
                             f"choose from {names}")
         preset = settings.get("preset", self.settings_class().preset)
-        if preset not in presets.PRESETS:
-            raise ValueError(f"preset {preset!r} is not one of {', '.join(presets.PRESETS)}")
         self.defaults = self.settings_class(**{**preset_defaults(preset), **settings})
-        self.defaults.parameters()                                # refuse bad defaults at once
+        self.defaults.parameters()                # refuse bad defaults (an unknown preset too) at once
         self.result = None
         self.baseline = None
         self._note = _note                                  # shown with the first result

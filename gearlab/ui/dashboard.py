@@ -21,7 +21,7 @@ from ..params import NOISE_MODELS, Operating, Scenario
 from ..simulate import simulate
 from ..stiffness import mesh_stiffness
 from .base import GREY as _GREY
-from .base import TRACE_POINTS, App, axes, figure
+from .base import TRACE_POINTS, App, axes, figure, preset_pair
 
 __all__ = ["Dashboard", "Settings", "TRACE_POINTS", "STIFFNESS_CHOICES"]
 
@@ -54,9 +54,7 @@ class Settings:
 
     def parameters(self):
         """(pair, operating, scenario, duration) for the library; raises on a bad value."""
-        if self.preset not in presets.PRESETS:
-            raise ValueError(f"preset {self.preset!r} is not one of {', '.join(presets.PRESETS)}")
-        pair = presets.PRESETS[self.preset][0]()
+        pair = preset_pair(self.preset)
         scenario = Scenario(random_error=self.random_error, random_friction=self.random_friction,
                             te_noise_std=self.te_noise_std, noise_model=self.noise_model,
                             mu_mean=self.mu_mean, mu_std=self.mu_std,

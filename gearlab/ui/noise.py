@@ -21,7 +21,7 @@ from ..acoustics import load_transfer_functions, sound_pressure_levels
 from ..analysis import envelope
 from ..params import MODELS, PHASE_DISTRIBUTIONS, WAVINESS, Operating
 from ..simulate import simulate
-from .base import GREY, TRACE_POINTS, App, axes, figure
+from .base import GREY, TRACE_POINTS, App, axes, figure, preset_pair
 
 __all__ = ["NoiseDashboard", "NoiseSettings", "TRANSFER_CHOICES"]
 
@@ -54,9 +54,7 @@ class NoiseSettings:
 
     def parameters(self):
         """(pair, operating, scenario, duration) for the library; raises on a bad value."""
-        if self.preset not in presets.PRESETS:
-            raise ValueError(f"preset {self.preset!r} is not one of {', '.join(presets.PRESETS)}")
-        pair = presets.PRESETS[self.preset][0]()
+        pair = preset_pair(self.preset)
         if not (isinstance(self.waviness_per_m, (int, float)) and math.isfinite(self.waviness_per_m)):
             raise ValueError(f"waviness 1/λ = {self.waviness_per_m!r} 1/m must be a finite number")
         scenario = presets.noise_scenario(
