@@ -25,6 +25,7 @@ from typing import TYPE_CHECKING, Callable, Sequence, TextIO
 
 import numpy as np
 
+from ._plotting import Plottable
 from .meshdata import read_csv_table
 from .params import GearPair, Operating, Scenario
 
@@ -178,7 +179,7 @@ def _energy_sum(*levels) -> np.ndarray:
 
 
 @dataclass(frozen=True)
-class SoundLevels:
+class SoundLevels(Plottable):
     """Sound pressure levels of one run, dB re 20 µPa.
 
     Attributes
@@ -335,7 +336,7 @@ _SWEEPS = {
 
 
 @dataclass(frozen=True)
-class NoiseSweep:
+class NoiseSweep(Plottable):
     """Sound pressure levels at the mesh harmonics against one parameter.
 
     Attributes

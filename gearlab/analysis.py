@@ -14,6 +14,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 from scipy.signal import find_peaks, welch
 
+from ._plotting import Plottable
 from .model import COORDINATES
 from .params import GearPair, Operating, Scenario
 
@@ -207,7 +208,7 @@ class Peak:
 
 
 @dataclass(frozen=True)
-class Spectrum:
+class Spectrum(Plottable):
     """A one-sided Welch power spectral density.
 
     Attributes

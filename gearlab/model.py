@@ -15,6 +15,7 @@ from typing import Callable
 
 import numpy as np
 
+from ._plotting import Plottable
 from . import _kernels as K
 from .params import GearPair, Operating, Scenario
 from .stiffness import slot_positions, tooth_pair_stiffness
@@ -35,7 +36,7 @@ AUTO_OMEGA_DT = 0.5
 
 
 @dataclass(frozen=True)
-class MeshTable:
+class MeshTable(Plottable):
     """Periodic piecewise-Chebyshev description of the mesh over one period.
 
     Attributes

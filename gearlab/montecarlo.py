@@ -14,6 +14,7 @@ from typing import Callable, Sequence
 import numpy as np
 from scipy import stats
 
+from ._plotting import Plottable
 from .model import COORDINATES
 from .parallel import run_jobs
 from .params import GearPair, Operating, Scenario
@@ -48,7 +49,7 @@ def _estimate(samples: np.ndarray) -> Estimate:
 
 
 @dataclass(frozen=True)
-class MonteCarloResult:
+class MonteCarloResult(Plottable):
     """Acceleration standard deviations of every realisation of every scenario.
 
     Attributes

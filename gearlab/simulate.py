@@ -8,6 +8,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from ._plotting import Plottable
 from . import _kernels as K
 from .excitation import composite_te, random_excitation, tooth_table
 from .meshdata import TransmissionErrorTable
@@ -51,7 +52,7 @@ class Coordinates(Mapping):
 
 
 @dataclass(frozen=True, eq=False)
-class Response:
+class Response(Plottable):
     """The result of :func:`simulate`, with everything needed to reproduce it.
 
     Attributes

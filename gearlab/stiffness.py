@@ -27,6 +27,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ._plotting import Plottable
 from .geometry import half_tooth_angle_at_base, involute, tooth_profile
 from numpy.typing import ArrayLike
 
@@ -187,7 +188,7 @@ def tooth_pair_stiffness(pair: GearPair, s: ArrayLike) -> np.ndarray:
 
 
 @dataclass(frozen=True)
-class MeshStiffness:
+class MeshStiffness(Plottable):
     """One mesh period of the time-varying mesh stiffness.
 
     Attributes

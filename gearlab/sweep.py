@@ -13,6 +13,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ._plotting import Plottable
 from .model import COORDINATES
 from .parallel import run_jobs
 from .params import GearPair, Operating, Scenario
@@ -21,7 +22,7 @@ __all__ = ["SpeedSweep", "speed_sweep"]
 
 
 @dataclass(frozen=True)
-class SpeedSweep:
+class SpeedSweep(Plottable):
     """One row per speed.
 
     Attributes

@@ -1,12 +1,15 @@
-"""What every gearlab dashboard is made of: settings ↔ controls, a runner that keeps only the
-newest result, error messages in the page, a baseline to compare against, and bqplot panels.
+"""What every gearlab dashboard is made of: settings ↔ controls, one runner shared by every
+dashboard that keeps only each one's newest request, error messages in the page, a baseline to
+compare against, and :class:`gearlab.plot.Panel` figures.
 
 A dashboard subclasses :class:`App` and says which :class:`Settings`-like dataclass and controls
-it has, how to lay them out, what one run computes (by calling the library) and how to draw it.
+it has, how to lay them out, what one run computes (by calling the library) and which views of
+it the panels show.
 """
 
 from __future__ import annotations
 
+import collections
 import html
 import logging
 import math
@@ -15,19 +18,17 @@ import threading
 from dataclasses import fields
 from urllib.parse import parse_qs
 
-import bqplot as bq
 import ipywidgets as W
+import traitlets
 
 from .. import presets
+from ..plot import Panel
+from ..plot.views import POINTS as TRACE_POINTS
 from .session import RESTORED, SessionGuard, settings_query
 
-__all__ = ["App"]
+__all__ = ["App", "TRACE_POINTS", "close_widgets"]
 
 log = logging.getLogger(__name__)
-
-#: the most points any line carries to the browser
-TRACE_POINTS = 1600
-GREY = "#b0b0b0"
 
 
 def preset_pair(name: str):
@@ -55,83 +56,77 @@ def _kernel_loop():
         return None
 
 
-class _Latest:
-    """Run the newest submitted job in a worker thread; results of superseded jobs are dropped.
+class _Runner:
+    """One worker thread for every dashboard of the process, running while there is work and
+    ending when there is none. Each dashboard has at most one queued request: a newer one
+    replaces it, so a slider storm costs one run, not one per position."""
 
-    Inside a kernel the result is applied on the kernel's own event loop (where widget
-    messages are normally sent from); elsewhere in the worker thread.
-    """
+    def __init__(self):
+        self._lock = threading.Lock()
+        self._queue = collections.OrderedDict()          # id(app) -> (app, generation, job)
+        self._thread = None
 
-    def __init__(self, work, apply):
-        self._work, self._apply = work, apply
-        self._loop_of_kernel = _kernel_loop()
-        self._cv = threading.Condition()
-        self._job = None
-        self._busy = 0                                  # jobs taken but not yet finished
-        self._generation = 0
-        threading.Thread(target=self._loop, daemon=True).start()
-
-    def submit(self, job) -> None:
-        with self._cv:
-            self._generation += 1
-            self._job = (self._generation, job)
-            self._cv.notify_all()
-
-    def wait(self, timeout: float = 60.0) -> bool:
-        with self._cv:
-            return self._cv.wait_for(lambda: self._job is None and self._busy == 0, timeout)
+    def submit(self, app, generation: int, job) -> None:
+        with self._lock:
+            self._queue.pop(id(app), None)
+            self._queue[id(app)] = (app, generation, job)
+            if self._thread is None:
+                self._thread = threading.Thread(target=self._loop, name="gearlab-runner", daemon=True)
+                self._thread.start()
 
     def _loop(self) -> None:
         while True:
-            with self._cv:
-                self._cv.wait_for(lambda: self._job is not None)
-                generation, job = self._job
-                self._job = None
-                self._busy += 1
-            result = self._work(job)
-            if self._loop_of_kernel is not None:
-                self._loop_of_kernel.add_callback(self._finish, generation, result)
-            else:
-                self._finish(generation, result)
-
-    def _finish(self, generation, result) -> None:
-        with self._cv:
-            if generation == self._generation:          # nothing newer was asked for meanwhile
-                self._apply(result)
-            self._busy -= 1
-            self._cv.notify_all()
+            with self._lock:
+                if not self._queue:
+                    self._thread = None
+                    return
+                _, (app, generation, job) = self._queue.popitem(last=False)
+            app._run_job(generation, job)
+            del app, job
 
 
-def axes(xlabel, ylabel, log_y=False):
-    sx, sy = bq.LinearScale(), (bq.LogScale() if log_y else bq.LinearScale())
-    ax = [bq.Axis(scale=sx, label=xlabel, num_ticks=5,
-                  tick_format=".3~s" if xlabel.startswith("f") else (".4~f" if xlabel.startswith("t") else ".1~e")),
-          bq.Axis(scale=sy, label=ylabel, orientation="vertical", tick_format=".2~e", label_offset="55px")]
-    return sx, sy, ax
+RUNNER = _Runner()
 
 
-def figure(title, marks, axes):
-    return bq.Figure(title=title, marks=marks, axes=axes, animation_duration=0,
-                     fig_margin=dict(top=40, bottom=45, left=75, right=15),
-                     layout=W.Layout(width="100%", height="300px", min_width="320px"))
+def close_widgets(widget) -> None:
+    """Close ``widget`` and every widget it holds (children, marks, axes, scales, layouts,
+    styles), so that nothing of it stays in the kernel's widget registry."""
+    seen, stack = set(), [widget]
+    while stack:
+        w = stack.pop()
+        if id(w) in seen or not isinstance(w, W.Widget):
+            continue
+        seen.add(id(w))
+        for name in w.keys:
+            value = getattr(w, name, None)
+            items = value.values() if isinstance(value, dict) else value if isinstance(value, (list, tuple)) else [value]
+            stack += [v for v in items if isinstance(v, W.Widget)]
+        w.close()
 
 
-
-class App:
+class App(traitlets.HasTraits):
     """Base of the dashboards (see the module doc). Subclasses set:
 
     ``settings_class`` (a frozen dataclass of every control, SI units, with ``parameters()``
     raising ``ValueError`` on a bad value), ``controls`` ({setting: (widget factory, kwargs)}),
     ``upload`` ((setting, value, label, accepted suffix) of a file upload, or None), and
-    implement ``_build_panels``, ``_layout``, ``_run`` (settings, upload bytes → result),
-    ``_summary`` (the line shown above the panels) and ``_updates`` (the trait values to send).
+    implement ``_build_panels`` (the :class:`~gearlab.plot.Panel` s and HTML blocks),
+    ``_layout``, ``_run`` (settings, upload bytes → result), ``_summary`` (the line shown above
+    the panels) and ``_render`` (result, baseline → what each panel and HTML block shows).
+
+    ``result`` is an observable trait: ``dash.observe(handler, "result")`` is called with every
+    new result on the panels.
     """
 
     settings_class = None
     controls_spec: dict = {}
     upload_spec: tuple | None = None
 
+    #: the run on the panels (None before the first); observable
+    result = traitlets.Any(None)
+
     def __init__(self, *, background: bool = True, _note: str = "", **settings):
+        super().__init__()
         names = [f.name for f in fields(self.settings_class)]
         unknown = set(settings) - set(names)
         if unknown:
@@ -140,7 +135,6 @@ class App:
         preset = settings.get("preset", self.settings_class().preset)
         self.defaults = self.settings_class(**{**preset_defaults(preset), **settings})
         self.defaults.parameters()                # refuse bad defaults (an unknown preset too) at once
-        self.result = None
         self.baseline = None
         self._note = _note                                  # shown with the first result
         self._building = True
@@ -172,7 +166,13 @@ class App:
         # with them if the kernel dies (not in JupyterLab, whose address it must not touch)
         self.guard = SessionGuard() if os.environ.get("SERVER_SOFTWARE", "").startswith("voila") else None
         self.widget = self._layout() if self.guard is None else W.VBox([self.guard, self._layout()])
-        self._runner = _Latest(self._compute, self._show) if background else None
+        self._background = background
+        self._loop = _kernel_loop()
+        self._cv = threading.Condition(threading.RLock())
+        self._generation = 0                                 # of the newest request
+        self._delivered = 0                                  # of the request on the panels
+        self._pending = None                                 # (generation, outcome) computed, not shown
+        self._closed = False
         self._request()
 
     # -- settings in ---------------------------------------------------------------------
@@ -222,15 +222,62 @@ class App:
 
     # -- running -------------------------------------------------------------------------
     def _request(self) -> None:
+        if self._closed:
+            return
+        with self._cv:
+            self._generation += 1
+            generation = self._generation
         job = (self.settings, self._custom)
-        if self._runner is None:
-            self._show(self._compute(job))
+        if self._background:
+            RUNNER.submit(self, generation, job)
         else:
-            self._runner.submit(job)
+            self._run_job(generation, job)
+
+    def _run_job(self, generation: int, job) -> None:
+        """Compute a request (in the runner's thread) unless a newer one superseded it, and
+        hand the outcome to the kernel's event loop, where widget messages are sent from."""
+        if generation != self._generation or self._closed:
+            return
+        outcome = self._compute(job)
+        with self._cv:
+            self._pending = (generation, outcome)
+            self._cv.notify_all()
+        if self._loop is not None and self._background:
+            self._loop.add_callback(self._deliver)
+        else:
+            self._deliver()
+
+    def _deliver(self) -> None:
+        with self._cv:
+            pending, self._pending = self._pending, None
+            if pending is None or self._closed:
+                return
+            generation, outcome = pending
+            if generation == self._generation:          # nothing newer was asked for meanwhile
+                self._show(outcome)
+                self._delivered = generation
+            self._cv.notify_all()
 
     def wait(self, timeout: float = 60.0) -> bool:
-        """Block until the latest requested run is on the panels (background mode)."""
-        return True if self._runner is None else self._runner.wait(timeout)
+        """Block until the newest request is on the panels; True if it is. Works in a
+        notebook cell too: a result that is ready is shown from the waiting thread."""
+        with self._cv:
+            done = self._cv.wait_for(lambda: self._pending is not None or self._delivered == self._generation,
+                                     timeout)
+        self._deliver()
+        return done and self._delivered == self._generation
+
+    def close(self) -> None:
+        """Stop this dashboard: drop its pending runs and close every widget it made."""
+        with self._cv:
+            self._closed = True
+            self._pending = None
+        self.unobserve_all()
+        for widget in [self.widget, *self.controls.values(), self.message, self.keep, self.clear, self.reset,
+                       self.upload, self.guard, *self._closables()]:
+            if widget is not None:
+                close_widgets(widget.widget if isinstance(widget, Panel) else widget)
+        self.controls = {}
 
     def _compute(self, job):
         settings, custom = job
@@ -248,16 +295,16 @@ class App:
             self.message.value = (f"<span style='color:#b00020'>⚠ {html.escape(error, quote=False)}</span>"
                                   + (" — the plots show the last good run." if self.result else ""))
             return
-        previous, self.result = self.result, result
-        self.message.value = self._summary(settings, result) + self._note
         try:
-            self._draw()
+            drawing = self._render(result, self.baseline)
         except Exception as exc:                      # never a traceback in the page
             log.exception("gearlab dashboard could not draw a run")
-            self.result = previous
             self.message.value = (f"<span style='color:#b00020'>⚠ could not draw this run "
                                   f"({type(exc).__name__}); the last good result is kept</span>")
             return
+        self.message.value = self._summary(settings, result) + self._note
+        self._put(drawing)
+        self.result = result
         self._note = ""
         if self.guard is not None:
             self.guard.query = settings_query(settings, self.settings_class(**preset_defaults(settings.preset)))
@@ -271,14 +318,22 @@ class App:
         self.baseline = None
         self._draw()
 
+    def _closables(self) -> list:
+        """The panels and blocks of the subclass (closed with the dashboard)."""
+        return [v for v in vars(self).values() if isinstance(v, (Panel, W.Widget))]
+
     def _draw(self) -> None:
-        """Put the current run (and baseline) on the panels, all in one burst of messages."""
-        if self.result is None:
-            return
-        for widget, values in self._updates():
-            with widget.hold_sync():
-                for name, value in values.items():
-                    setattr(widget, name, value)
+        """Put the current run (and baseline) on the panels and HTML blocks."""
+        if self.result is not None:
+            self._put(self._render(self.result, self.baseline))
+
+    @staticmethod
+    def _put(drawing) -> None:
+        panels, blocks = drawing
+        for panel, (view, base) in panels.items():
+            panel.show(view, base)
+        for block, value in blocks.items():
+            block.value = value
 
     # -- display -------------------------------------------------------------------------
     def _ipython_display_(self):

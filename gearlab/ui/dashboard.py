@@ -7,29 +7,23 @@ The widget layer holds no physics: it turns control values into parameter object
 from __future__ import annotations
 
 import io
-import math
 from dataclasses import dataclass
 
-import bqplot as bq
 import ipywidgets as W
-import numpy as np
 
 from .. import presets
-from ..analysis import envelope, phase_portrait, poincare_section, psd, std_table
+from ..analysis import psd, std_table
 from ..meshdata import constant_stiffness, load_stiffness_csv, rectangular_stiffness, sinusoidal_stiffness
 from ..params import NOISE_MODELS, Operating, Scenario
 from ..simulate import simulate
 from ..stiffness import mesh_stiffness
-from .base import GREY as _GREY
-from .base import TRACE_POINTS, App, axes, figure, preset_pair
+from ..plot import Panel, views
+from .base import TRACE_POINTS, App, preset_pair
 
 __all__ = ["Dashboard", "Settings", "TRACE_POINTS", "STIFFNESS_CHOICES"]
 
 #: where the mesh stiffness comes from; the shapes take the pair's own potential-energy values
 STIFFNESS_CHOICES = ("potential energy", "constant", "sinusoidal", "rectangular", "custom file")
-
-_BINS = TRACE_POINTS // 2
-_COLORS = {"pinion": "#1f77b4", "gear": "#d62728"}
 
 
 @dataclass(frozen=True)
@@ -149,48 +143,16 @@ class Dashboard(App):
                     W.VBox([c[n] for n in ("random_friction", "mu_mean", "mu_std", "contact_noise_std")])],
                    layout=W.Layout(flex_flow="row wrap")),
             W.HBox([self.keep, self.clear, self.reset]),
-            W.GridBox([self.trace_fig, self.psd_fig, self.phase_fig, self.stats],
+            W.GridBox([self.trace_panel.widget, self.psd_panel.widget, self.phase_panel.widget, self.stats],
                       layout=W.Layout(grid_template_columns="repeat(auto-fit, minmax(420px, 1fr))",
                                       grid_gap="6px")),
         ])
 
     # -- construction --------------------------------------------------------------------
     def _build_panels(self) -> None:
-        sx, sy, ax = axes("t (s)", "acceleration (m/s²)")
-        self._trace = {k: bq.Lines(x=np.zeros(0), y=np.zeros(0), scales={"x": sx, "y": sy},
-                                   colors=[_COLORS[k]], stroke_width=1.2, labels=[k], display_legend=True,
-                                   opacities=[0.85])
-                       for k in ("pinion", "gear")}
-        self._trace_base = {k: bq.Lines(x=np.zeros(0), y=np.zeros(0), scales={"x": sx, "y": sy},
-                                        colors=[_GREY], stroke_width=1) for k in ("pinion", "gear")}
-        self._trace_y_axis = ax[1]
-        self.trace_fig = figure("acceleration", [*self._trace_base.values(), *self._trace.values()], ax)
-        self.trace_fig.legend_location = "top-right"
-
-        sx, sy, ax = axes("f (Hz)", "PSD ((m/s²)²/Hz)", log_y=True)
-        self._psd_x_axis, self._psd_y_axis, self._psd_scale, self._psd_x_scale = ax[0], ax[1], sy, sx
-        self._psd = bq.Lines(x=np.zeros(0), y=np.zeros(0), scales={"x": sx, "y": sy}, colors=["#2ca02c"],
-                             stroke_width=1.2)
-        self._psd_base = bq.Lines(x=np.zeros(0), y=np.zeros(0), scales={"x": sx, "y": sy}, colors=[_GREY],
-                                  stroke_width=1)
-        self._harmonics = bq.Lines(x=np.zeros((2, 2)), y=np.ones((2, 2)), scales={"x": sx, "y": sy},
-                                   colors=["#555555"], line_style="dashed", stroke_width=0.8)
-        self._labels = bq.Label(x=np.zeros(0), y=np.zeros(0), text=[], scales={"x": sx, "y": sy},
-                                font_size="11px", colors=["#333333"], align="middle")
-        self._sidebands = bq.Scatter(x=np.zeros(0), y=np.zeros(0), scales={"x": sx, "y": sy},
-                                     colors=["#ff7f0e"], default_size=30, marker="triangle-down")
-        self.psd_fig = figure("spectrum (pinion, Welch; ▼ shaft-order sidebands)",
-                               [self._psd_base, self._psd, self._harmonics, self._sidebands, self._labels], ax)
-
-        sx, sy, ax = axes("DTE (m)", "DTE velocity (m/s)")
-        self._phase = bq.Lines(x=np.zeros(0), y=np.zeros(0), scales={"x": sx, "y": sy}, colors=["#9467bd"],
-                               stroke_width=0.8)
-        self._phase_base = bq.Lines(x=np.zeros(0), y=np.zeros(0), scales={"x": sx, "y": sy}, colors=[_GREY],
-                                    stroke_width=0.8)
-        self._poincare = bq.Scatter(x=np.zeros(0), y=np.zeros(0), scales={"x": sx, "y": sy}, colors=["black"],
-                                    default_size=12)
-        self.phase_fig = figure("phase portrait of the DTE (•: Poincaré)",
-                                 [self._phase_base, self._phase, self._poincare], ax)
+        self.trace_panel = Panel("acceleration")
+        self.psd_panel = Panel("spectrum")
+        self.phase_panel = Panel("phase portrait")
         self.stats = W.HTML(layout=W.Layout(padding="8px"))
 
     def _run(self, settings, custom):
@@ -205,63 +167,20 @@ class Dashboard(App):
                 f"{len(response.t)} samples")
 
     # -- drawing -------------------------------------------------------------------------
-    def _updates(self) -> list:
-        """Every trait value the panels need for the current run and baseline: a list of
-        (widget, {trait: value}), computed before anything is sent."""
-        r, b = self.response, self.baseline
+    def _render(self, r, b):
+        """What the panels (view, baseline view) and the statistics block show."""
         c = self.controls["coordinate"].value
-        unit = "rad/s²" if c == "theta" else "m/s²"
-        none = (np.zeros(0), np.zeros(0))
-        out = []
-        for member in ("pinion", "gear"):
-            for mark, resp in ((self._trace[member], r), (self._trace_base[member], b)):
-                x, y = self._trace_data(resp, f"{member}_{c}") if resp is not None else none
-                out.append((mark, {"x": x, "y": y}))
-        out.append((self._trace_y_axis, {"label": f"{c} acceleration ({unit})"}))
+        periods = None if self.controls["window"].value == "whole run" else _WINDOW_PERIODS
 
-        spec = psd(r, f"pinion_{c}")
-        f_max, fm = 3.5 * r.mesh_frequency, r.mesh_frequency
-        x, y = _log_envelope(spec, f_max)
-        xb, yb = _log_envelope(psd(b, f"pinion_{c}"), f_max) if b is not None else none
-        top = float(y.max())
-        bottom = max(float(y.min()), top * 1e-10)              # ten decades, not the numerical floor
-        self._peaks = [p for p in spec.peaks() if "×f_" in p.label]
-        out += [(self._psd, {"x": x, "y": y}), (self._psd_base, {"x": xb, "y": yb}),
-                (self._psd_scale, {"min": bottom, "max": top * 30}),
-                (self._psd_x_scale, {"min": 0.0, "max": f_max}),
-                (self._psd_x_axis, {"tick_values": np.arange(4) * fm}),      # ticks on the harmonics
-                (self._harmonics, {"x": np.array([[fm, fm], [2 * fm, 2 * fm]]),
-                                   "y": np.array([[bottom, top], [bottom, top]])}),
-                (self._sidebands, {"x": np.array([p.frequency for p in self._peaks]),
-                                   "y": np.array([p.density * 3 for p in self._peaks])}),
-                (self._labels, {"x": np.array([fm, 2 * fm]), "y": np.array([top * 10, top * 10]),
-                                "text": ["f_m", "2f_m"]}),
-                (self._psd_y_axis, {"label": f"PSD (({unit})²/Hz)"})]
+        def views_of(response):
+            spec = psd(response, f"pinion_{c}")
+            return spec, (views.trace(response, c, periods), views.spectrum(spec), views.phase(response))
 
-        for mark, resp in ((self._phase, r), (self._phase_base, b)):
-            # the last TRACE_POINTS samples at full resolution: the limit cycle, or the cloud
-            x, v = phase_portrait(resp, "dte") if resp is not None else none
-            out.append((mark, {"x": x[-TRACE_POINTS:], "y": v[-TRACE_POINTS:]}))
-        px, pv = poincare_section(r, "dte")
-        out.append((self._poincare, {"x": px[-TRACE_POINTS:], "y": pv[-TRACE_POINTS:]}))
-        out.append((self.stats, {"value": _stats_html(r, b) + _sideband_html(self._peaks)}))
-        return out
-
-    def _trace_data(self, response, name):
-        """The last few mesh periods as computed, or the whole run as a min/max envelope."""
-        t, a = response.t, response.acceleration[name]
-        if self.controls["window"].value != "whole run":
-            n = math.ceil(_WINDOW_PERIODS / response.mesh_frequency * response.sample_rate)
-            t, a = t[-n:], a[-n:]
-        return envelope(t, a, _BINS)
-
-
-
-def _log_envelope(spec, f_max):
-    """Spectrum up to f_max with at most TRACE_POINTS points, keeping the peaks."""
-    keep = spec.frequency <= f_max
-    f, p = spec.frequency[keep], np.maximum(spec.density[keep], np.finfo(float).tiny)
-    return envelope(f, p, _BINS)
+        spec, now = views_of(r)
+        base = views_of(b)[1] if b is not None else (None, None, None)
+        panels = dict(zip((self.trace_panel, self.psd_panel, self.phase_panel), zip(now, base)))
+        peaks = [p for p in spec.peaks() if "×f_" in p.label]
+        return panels, {self.stats: _stats_html(r, b) + _sideband_html(peaks)}
 
 
 def _sideband_html(peaks) -> str:

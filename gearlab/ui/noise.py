@@ -12,23 +12,20 @@ import io
 import math
 from dataclasses import dataclass
 
-import bqplot as bq
 import ipywidgets as W
-import numpy as np
 
 from .. import presets
 from ..acoustics import load_transfer_functions, sound_pressure_levels
-from ..analysis import envelope
 from ..params import MODELS, PHASE_DISTRIBUTIONS, WAVINESS, Operating
 from ..simulate import simulate
-from .base import GREY, TRACE_POINTS, App, axes, figure, preset_pair
+from ..plot import Panel, views
+from .base import App, preset_pair
 
 __all__ = ["NoiseDashboard", "NoiseSettings", "TRANSFER_CHOICES"]
 
 TRANSFER_CHOICES = ("physical estimate", "measured file")
 _HARMONICS = 5
 _LOAD_PERIODS = 3
-_SLOT_COLORS = ["#1f77b4", "#ff7f0e", "#2ca02c", "#9467bd"]
 
 
 @dataclass(frozen=True)
@@ -150,32 +147,14 @@ class NoiseDashboard(App):
                            + [self.upload])],
                    layout=W.Layout(flex_flow="row wrap")),
             W.HBox([self.keep, self.clear, self.reset]),
-            W.GridBox([self.spl_fig, self.load_fig, self.table],
+            W.GridBox([self.spl_panel.widget, self.load_panel.widget, self.table],
                       layout=W.Layout(grid_template_columns="repeat(auto-fit, minmax(420px, 1fr))",
                                       grid_gap="6px")),
         ])
 
     def _build_panels(self) -> None:
-        sx, sy, ax = axes("f (Hz)", "SPL (dB re 20 µPa)")
-        ax[1].tick_format = ".0f"
-        self._spl_x_axis, self._spl_x, self._spl_y = ax[0], sx, sy
-        self._spl = bq.Lines(x=np.zeros(0), y=np.zeros(0), scales={"x": sx, "y": sy}, colors=["#2ca02c"],
-                             stroke_width=1.0, labels=["all lines"], display_legend=True)
-        self._spl_base = bq.Lines(x=np.zeros(0), y=np.zeros(0), scales={"x": sx, "y": sy}, colors=[GREY],
-                                  stroke_width=1.0)
-        self._mesh = bq.Scatter(x=np.zeros(0), y=np.zeros(0), scales={"x": sx, "y": sy}, colors=["#d62728"],
-                                default_size=40, labels=["mesh harmonics"], display_legend=True)
-        self.spl_fig = figure("sound pressure level (LOA + OLOA, energy sum)",
-                              [self._spl_base, self._spl, self._mesh], ax)
-        self.spl_fig.legend_location = "top-right"
-        sx, sy, ax = axes("t (s)", "normal load (N)")
-        ax[1].tick_format = ".3~s"
-        self._loads = [bq.Lines(x=np.zeros(0), y=np.zeros(0), scales={"x": sx, "y": sy},
-                                colors=[_SLOT_COLORS[i]], stroke_width=1.2) for i in range(len(_SLOT_COLORS))]
-        self._total = bq.Lines(x=np.zeros(0), y=np.zeros(0), scales={"x": sx, "y": sy}, colors=["black"],
-                               stroke_width=1.0, line_style="dashed", labels=["total"], display_legend=True)
-        self.load_fig = figure(f"load of each tooth pair slot, last {_LOAD_PERIODS} mesh periods",
-                               [*self._loads, self._total], ax)
+        self.spl_panel = Panel("sound pressure level")
+        self.load_panel = Panel("tooth pair loads")
         self.table = W.HTML(layout=W.Layout(padding="8px"))
 
     def _run(self, settings, custom):
@@ -193,30 +172,12 @@ class NoiseDashboard(App):
                 f"{settings.model}, {settings.waviness} flanks: f_m = {r.mesh_frequency:.0f} Hz, "
                 f"overall {levels.overall():.1f} dB; {note}")
 
-    def _updates(self) -> list:
-        (r, levels), base = self.result, self.baseline
-        none = (np.zeros(0), np.zeros(0))
-        out = []
-        for mark, lv in ((self._spl, levels), (self._spl_base, base[1] if base else None)):
-            x, y = envelope(lv.line_frequencies, lv.line_total, TRACE_POINTS // 2) if lv is not None else none
-            out.append((mark, {"x": x, "y": y}))
-        top = float(max(levels.line_total.max(), levels.total.max()))
-        f_m = levels.mesh_frequency
-        out += [(self._mesh, {"x": levels.frequencies, "y": levels.total}),
-                (self._spl_y, {"min": top - 90.0, "max": top + 5.0}),      # 90 dB of range, not the floor
-                (self._spl_x, {"min": 0.0, "max": (_HARMONICS + 0.5) * f_m}),
-                (self._spl_x_axis, {"tick_values": levels.frequencies})]
-        n = math.ceil(_LOAD_PERIODS / r.mesh_frequency * r.sample_rate)
-        t = r.t[-n:]
-        for i, mark in enumerate(self._loads):
-            if i < r.pair_loads.shape[1]:
-                x, y = envelope(t, r.pair_loads[-n:, i], TRACE_POINTS // 2)
-                out.append((mark, {"x": x, "y": y, "labels": [f"slot {i}"], "display_legend": True}))
-            else:
-                out.append((mark, {"x": none[0], "y": none[1], "display_legend": False}))
-        x, y = envelope(t, r.mesh_force[-n:], TRACE_POINTS // 2)
-        out += [(self._total, {"x": x, "y": y}), (self.table, {"value": _levels_html(levels, base)})]
-        return out
+    def _render(self, result, base):
+        """What the panels (view, baseline view) and the levels table show."""
+        r, levels = result
+        return ({self.spl_panel: (views.sound(levels), views.sound(base[1]) if base else None),
+                 self.load_panel: (views.pair_loads(r, _LOAD_PERIODS), None)},
+                {self.table: _levels_html(levels, base)})
 
 
 def _levels_html(levels, base) -> str:

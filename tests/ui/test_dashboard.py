@@ -9,7 +9,7 @@ from ipywidgets.widgets.widget import _remove_buffers
 
 import gearlab.ui.dashboard as dashmod
 from gearlab.ui import TRACE_POINTS, Dashboard, Settings
-from gearlab.ui.base import _Latest
+from gearlab.ui.base import RUNNER
 
 
 @pytest.fixture
@@ -18,7 +18,8 @@ def dash():
 
 
 def marks(d):
-    return [*d._trace.values(), d._psd, d._phase, d._poincare]
+    return [d.trace_panel.mark("pinion"), d.trace_panel.mark("gear"), d.psd_panel.mark("PSD"),
+            d.phase_panel.mark("trajectory"), d.phase_panel.mark("Poincaré")]
 
 
 def test_first_run_fills_every_panel(dash):
@@ -29,10 +30,10 @@ def test_first_run_fills_every_panel(dash):
 
 
 def test_toggling_random_error_changes_the_trace_and_the_spectrum(dash):
-    before = {id(m): np.array(m.y) for m in (dash._trace["pinion"], dash._psd)}
+    before = {id(m): np.array(m.y) for m in (dash.trace_panel.mark("pinion"), dash.psd_panel.mark("PSD"))}
     dash.controls["random_error"].value = True
     assert dash.response.scenario.random_error
-    for m in (dash._trace["pinion"], dash._psd):
+    for m in (dash.trace_panel.mark("pinion"), dash.psd_panel.mark("PSD")):
         assert not np.array_equal(before[id(m)], m.y)
 
 
@@ -54,11 +55,11 @@ def test_traces_never_carry_more_than_the_cap():
         assert len(m.x) <= TRACE_POINTS
     # the envelope keeps the extremes of the whole run
     a = d.response.acceleration["pinion_y"]
-    assert d._trace["pinion"].y.max() == a.max() and d._trace["pinion"].y.min() == a.min()
+    assert d.trace_panel.mark("pinion").y.max() == a.max() and d.trace_panel.mark("pinion").y.min() == a.min()
 
 
 def test_arrays_travel_as_binary_buffers(dash):
-    _, paths, buffers = _remove_buffers(dash._trace["pinion"].get_state())
+    _, paths, buffers = _remove_buffers(dash.trace_panel.mark("pinion").get_state())
     assert ["x", "value"] in paths and ["y", "value"] in paths
     assert all(isinstance(b, memoryview) for b in buffers)
 
@@ -75,10 +76,10 @@ def test_values_from_the_page_are_clamped_or_refused(dash):
 
 
 def test_a_refused_combination_shows_a_message_and_keeps_the_last_plots(dash):
-    good, trace = dash.response, np.array(dash._trace["pinion"].y)
+    good, trace = dash.response, np.array(dash.trace_panel.mark("pinion").y)
     dash._show(dash._compute((Settings(speed_rpm=float("nan")), None)))
     assert "Operating.speed_rpm" in dash.message.value and "last good run" in dash.message.value
-    assert dash.response is good and np.array_equal(dash._trace["pinion"].y, trace)
+    assert dash.response is good and np.array_equal(dash.trace_panel.mark("pinion").y, trace)
 
 
 def test_an_unexpected_failure_shows_no_traceback(dash, monkeypatch):
@@ -93,10 +94,14 @@ def test_an_unexpected_failure_shows_no_traceback(dash, monkeypatch):
 def test_baseline_overlays_in_grey_and_compares(dash):
     dash._keep_baseline()
     dash.controls["random_error"].value = True
-    assert len(dash._trace_base["pinion"].y) > 0 and len(dash._psd_base.y) > 0 and len(dash._phase_base.y) > 0
+    for panel, label in ((dash.trace_panel, "pinion"), (dash.psd_panel, "PSD"), (dash.phase_panel, "trajectory")):
+        base = panel.mark(label, baseline=True)
+        assert len(base.y) > 0 and base.colors == ["#b0b0b0"] and base in panel.figure.marks
     assert "% vs baseline" in dash.stats.value
     dash._clear_baseline()
-    assert len(dash._trace_base["pinion"].y) == 0 and "% vs baseline" not in dash.stats.value
+    with pytest.raises(KeyError):
+        dash.trace_panel.mark("pinion", baseline=True)
+    assert len(dash.trace_panel.figure.marks) == 2 and "% vs baseline" not in dash.stats.value
 
 
 def test_reset_and_preset(dash):
@@ -122,13 +127,18 @@ def test_one_line_with_chosen_defaults_and_clear_errors():
         Dashboard(preset="moon")
 
 
-def test_background_runner_drops_stale_results():
-    applied = []
-    runner = _Latest(lambda job: (time.sleep(0.05), job)[1], applied.append)
+def test_background_runner_drops_stale_results(monkeypatch):
+    """A burst of ten changes runs the first and the last, not all ten."""
+    runs = []
+    d = Dashboard(duration=0.05)
+    assert d.wait(60)
+    real = dashmod.simulate
+    monkeypatch.setattr(dashmod, "simulate", lambda *a, **k: (runs.append(a[1].torque), time.sleep(0.05), real(*a, **k))[2])
     for i in range(10):
-        runner.submit(i)
-    assert runner.wait(10)
-    assert applied[-1] == 9 and len(applied) < 10
+        d.controls["torque"].value = 100.0 * (i + 1)
+    assert d.wait(60)
+    assert d.response.operating.torque == 1000.0 and runs[-1] == 1000.0 and len(runs) < 10
+    d.close()
 
 
 def test_background_dashboard_follows_the_latest_setting():
@@ -173,12 +183,12 @@ def test_custom_choice_without_a_file_asks_for_one(dash):
 def test_no_selection_sent_by_a_page_is_refused(dash, name):
     """A dropdown can be sent `None` (no selection); found by the property suite: it once
     reached the drawing code. It is put back, and the panels stay as they were."""
-    before, y = dash.controls[name].value, np.array(dash._psd.y)
+    before, y = dash.controls[name].value, np.array(dash.psd_panel.mark("PSD").y)
     dash.controls[name].value = None
-    assert dash.controls[name].value == before and np.array_equal(y, dash._psd.y)
+    assert dash.controls[name].value == before and np.array_equal(y, dash.psd_panel.mark("PSD").y)
 
 
 def test_a_nan_sent_to_a_slider_is_refused(dash):
-    y = np.array(dash._psd.y)
+    y = np.array(dash.psd_panel.mark("PSD").y)
     dash.controls["speed_rpm"].value = float("nan")
-    assert dash.controls["speed_rpm"].value == 2000.0 and np.array_equal(y, dash._psd.y)
+    assert dash.controls["speed_rpm"].value == 2000.0 and np.array_equal(y, dash.psd_panel.mark("PSD").y)

@@ -13,11 +13,13 @@ def dash():
 
 
 def test_first_run_fills_every_panel_and_says_the_levels_are_an_estimate(dash):
-    assert len(dash._spl.x) > 100 and len(dash._mesh.x) == 5
-    assert all(len(m.x) <= TRACE_POINTS for m in (dash._spl, *dash._loads, dash._total))
+    spl, mesh = dash.spl_panel.mark("all lines"), dash.spl_panel.mark("mesh harmonics")
+    assert len(spl.x) > 100 and len(mesh.x) == 5
+    loads = [dash.load_panel.mark(f"slot {i}") for i in range(dash.response.pair_loads.shape[1])]
+    assert all(len(m.x) <= TRACE_POINTS for m in (spl, *loads, dash.load_panel.mark("total")))
     assert "physical estimate" in dash.message.value and "f_m = 1867 Hz" in dash.message.value
     assert "dB re 20 µPa" in dash.table.value
-    assert np.array_equal(dash._mesh.y, dash.levels.total)
+    assert np.array_equal(dash.spl_panel.mark("mesh harmonics").y, dash.levels.total)
 
 
 def test_every_control_reaches_the_scenario(dash):
@@ -41,14 +43,14 @@ def test_smooth_flanks_clear_the_lines_between_harmonics(dash):
 def test_baseline_shows_level_changes(dash):
     dash._keep_baseline()
     dash.set(torque=45.2)
-    assert "+6.0 dB" in dash.table.value and len(dash._spl_base.x) > 0
+    assert "+6.0 dB" in dash.table.value and len(dash.spl_panel.mark("all lines", baseline=True).x) > 0
 
 
 def test_a_bad_upload_shows_its_error_and_keeps_the_last_plots(dash):
-    before = np.array(dash._spl.y)
+    before = np.array(dash.spl_panel.mark("all lines").y)
     dash._uploaded({"new": [{"content": b"frequency_Hz,loa_Pa_per_m_s2,oloa_Pa_per_m_s2\n1,0.1,0.1\n1,0.1,0.1\n"}]})
     assert "⚠" in dash.message.value and "increase strictly" in dash.message.value
-    assert np.array_equal(before, dash._spl.y)
+    assert np.array_equal(before, dash.spl_panel.mark("all lines").y)
     good = b"frequency_Hz,loa_Pa_per_m_s2,oloa_Pa_per_m_s2\n10,1.0,1.0\n20000,1.0,1.0\n"
     dash._uploaded({"new": [{"content": good}]})
     assert "⚠" not in dash.message.value and "upload" in dash.message.value

@@ -1,0 +1,146 @@
+"""gearlab's one plotting layer: every figure of the dashboards, the lessons, ``.plot()`` and
+``gearlab report`` is drawn from the views in :mod:`gearlab.plot.views`.
+
+* :func:`plot` draws a result (or views): interactive bqplot panels in a notebook, a static
+  matplotlib ``Figure`` elsewhere or with ``backend="matplotlib"``.
+* :class:`Panel` (bqplot, the ``[ui]`` extra) draws one view at a time with a grey baseline:
+  the dashboards are made of them.
+* :func:`figure` (matplotlib, the ``[plot]`` extra) lays views out in a static figure.
+
+Every result type has ``.plot()`` (and ``.figure()`` for matplotlib), which comes here::
+
+    r = gearlab.simulate(pair, op)
+    r.plot()                         # trace, spectrum, phase portrait
+    r.figure().savefig("run.pdf")    # the same, static
+"""
+
+from __future__ import annotations
+
+import sys
+
+from . import views
+from .views import View
+
+__all__ = ["plot", "views_of", "views", "View", "Panel", "Grid", "figure", "default_backend", "BACKENDS"]
+
+#: the drawing libraries :func:`plot` knows
+BACKENDS = ("bqplot", "matplotlib")
+
+
+def _response_views(r, coordinate: str = "y", periods: float | None = 10) -> list:
+    from ..analysis import psd
+    return [views.trace(r, coordinate, periods), views.spectrum(psd(r, f"pinion_{coordinate}")), views.phase(r)]
+
+
+def _monte_carlo_views(result, coordinates=("pinion_x", "pinion_y", "pinion_theta")) -> list:
+    return [views.distribution(result, c) for c in coordinates]
+
+
+def _kinds():
+    from ..acoustics import NoiseSweep, SoundLevels
+    from ..analysis import Spectrum
+    from ..model import MeshTable
+    from ..montecarlo import MonteCarloResult
+    from ..simulate import Response
+    from ..stiffness import MeshStiffness
+    from ..sweep import SpeedSweep
+    return {Response: _response_views, Spectrum: lambda s, **kw: [views.spectrum(s, **kw)],
+            SoundLevels: lambda s, **kw: [views.sound(s, **kw)],
+            NoiseSweep: lambda s, **kw: [views.noise_sweep(s, **kw)],
+            SpeedSweep: lambda s, **kw: [views.speed_sweep(s, **kw)],
+            MonteCarloResult: _monte_carlo_views,
+            MeshTable: lambda m, **kw: [views.stiffness(m, **kw)],
+            MeshStiffness: lambda m, **kw: [views.stiffness(m, **kw)]}
+
+
+def views_of(result, **options) -> list[View]:
+    """The standard views of a gearlab result.
+
+    Parameters
+    ----------
+    result : Response, Spectrum, SoundLevels, NoiseSweep, SpeedSweep, MonteCarloResult, MeshTable or MeshStiffness
+        What to show (a :class:`View` or a list of views is passed through).
+    **options
+        Passed to the view functions, e.g. ``coordinate="x"`` for a response.
+    """
+    if isinstance(result, View):
+        return [result]
+    if isinstance(result, (list, tuple)) and all(isinstance(v, View) for v in result):
+        return list(result)
+    for kind, make in _kinds().items():
+        if isinstance(result, kind):
+            return make(result, **options)
+    raise TypeError(f"gearlab.plot cannot draw a {type(result).__name__}")
+
+
+def default_backend() -> str:
+    """``"bqplot"`` inside a Jupyter kernel with the widgets installed, else ``"matplotlib"``."""
+    shell = sys.modules.get("IPython") and sys.modules["IPython"].get_ipython()
+    if shell is not None and getattr(shell, "kernel", None) is not None:
+        try:
+            import bqplot  # noqa: F401
+            return "bqplot"
+        except ImportError:
+            pass
+    return "matplotlib"
+
+
+def plot(result, backend: str | None = None, baseline=None, **options):
+    """Draw a result's standard figure.
+
+    Parameters
+    ----------
+    result : a gearlab result, a View or a list of views
+        See :func:`views_of`.
+    backend : str, optional
+        ``"bqplot"`` (interactive widgets: a :class:`Grid`) or ``"matplotlib"`` (a static
+        ``matplotlib.figure.Figure``); by default bqplot in a notebook, matplotlib elsewhere.
+    baseline : same type as ``result``, optional
+        Drawn in grey underneath, for comparison.
+    **options
+        Passed to the view functions (see :func:`views_of`).
+
+    Returns
+    -------
+    Grid or matplotlib.figure.Figure
+    """
+    backend = backend or default_backend()
+    if backend not in BACKENDS:
+        raise ValueError(f"backend {backend!r} is not one of {', '.join(BACKENDS)}")
+    shown = views_of(result, **options)
+    base = views_of(baseline, **options) if baseline is not None else None
+    if backend == "matplotlib":
+        return figure(shown, base)
+    from ._bqplot import Grid
+    return Grid(shown, base)
+
+
+def __getattr__(name):
+    """``Panel`` and ``Grid`` need bqplot (``pip install 'gearlab[ui]'``): imported on first use."""
+    if name in ("Panel", "Grid"):
+        from . import _bqplot
+        return getattr(_bqplot, name)
+    raise AttributeError(f"module 'gearlab.plot' has no attribute {name!r}")
+
+
+def figure(views, baseline=None, title: str | None = None, ncols: int | None = None,
+           panel_size: tuple = (5.6, 3.4)):
+    """A static matplotlib figure with one axes per view (needs ``gearlab[plot]``).
+
+    Parameters
+    ----------
+    views : sequence of View
+    baseline : sequence of View, optional
+        A grey baseline for each view.
+    title : str, optional
+        Figure title.
+    ncols : int, optional
+        Columns of the grid.
+    panel_size : tuple of float
+        Width and height of one panel, inches.
+    """
+    try:
+        from ._matplotlib import figure as make
+    except ImportError as exc:
+        raise ImportError("static figures need matplotlib: pip install 'gearlab[plot]'") from exc
+    return make(views, baseline, title, ncols, panel_size)

@@ -1,0 +1,187 @@
+"""Interactive panels (bqplot): a figure that draws :class:`~gearlab.plot.views.View` objects,
+the current one in colour and a baseline in grey, reusing its marks from one view to the next
+so that an update is one burst of binary-buffer messages."""
+
+from __future__ import annotations
+
+import math
+
+import bqplot as bq
+import ipywidgets as W
+import numpy as np
+
+from .views import View
+
+__all__ = ["Panel", "Grid"]
+
+_MARK = {"line": bq.Lines, "points": bq.Scatter, "vline": bq.Lines, "text": bq.Label}
+
+
+def _tick_format(lo: float, hi: float) -> str:
+    """SI prefixes (``12.3µ``) unless the numbers read well as they are."""
+    m = max(abs(lo), abs(hi))
+    return ".4~g" if 1e-2 <= m < 1e5 else ".3~s"
+
+
+def _data_range(view: View, axis: str) -> tuple[float, float]:
+    values = [np.asarray(getattr(s, axis), float) for s in view.series
+              if s.kind in ("line", "points") and len(s.x)]
+    if not values:
+        return 0.0, 1.0
+    v = np.concatenate(values)
+    v = v[np.isfinite(v)]
+    return (float(v.min()), float(v.max())) if v.size else (0.0, 1.0)
+
+
+class Panel:
+    """One interactive figure.
+
+    Parameters
+    ----------
+    title : str
+        Shown until the first view arrives.
+    height : str
+        CSS height of the figure.
+
+    Examples
+    --------
+    >>> from gearlab.plot import Panel, views
+    >>> p = Panel()
+    >>> p.show(views.View("t", "t (s)", "y (m)", (views.Series([0, 1], [0, 2], label="a"),)))
+    >>> p.mark("a").y.tolist()
+    [0.0, 2.0]
+    """
+
+    def __init__(self, title: str = "", height: str = "300px"):
+        self._log = False
+        self.x_scale = bq.LinearScale()
+        self.x_axis = bq.Axis(scale=self.x_scale, num_ticks=5)
+        self.y_axis = bq.Axis(orientation="vertical", label_offset="55px", scale=bq.LinearScale())
+        self.figure = bq.Figure(title=title, marks=[], axes=[self.x_axis, self.y_axis], animation_duration=0,
+                                fig_margin=dict(top=40, bottom=45, left=75, right=15), legend_location="top-right",
+                                layout=W.Layout(width="100%", height=height, min_width="320px"))
+        self._pool = {kind: [] for kind in _MARK}
+        self._current, self._base = {}, {}
+        self.view = None
+
+    @property
+    def widget(self) -> bq.Figure:
+        """The figure to lay out in a page."""
+        return self.figure
+
+    def mark(self, label: str, baseline: bool = False):
+        """The mark drawing the series labelled ``label`` of the current view (or of its baseline)."""
+        return (self._base if baseline else self._current)[label]
+
+    def _y_scale(self, log_y: bool):
+        if log_y != self._log:
+            self._log, old = log_y, self.y_axis.scale
+            self.y_axis.scale = bq.LogScale() if log_y else bq.LinearScale()
+            for pool in self._pool.values():
+                for mark in pool:
+                    mark.scales = {"x": self.x_scale, "y": self.y_axis.scale}
+            old.close()
+        return self.y_axis.scale
+
+    def show(self, view: View, baseline: View | None = None) -> None:
+        """Draw ``view`` (and ``baseline`` in grey underneath); axes follow ``view``."""
+        ys = self._y_scale(view.log_y)
+        lo, hi = view.ylim if view.ylim is not None else _data_range(view, "y")
+        x0, x1 = view.xlim if view.xlim is not None else _data_range(view, "x")
+        scales = {"x": self.x_scale, "y": ys}
+        used = {kind: 0 for kind in _MARK}
+        marks, current, base = [], {}, {}
+        drawn = [(s.grey(), base, s.label) for s in (baseline.series if baseline is not None else ())
+                 if s.kind == "line"]
+        drawn += [(s, current, s.label) for s in view.series]
+        for series, index, label in drawn:
+            pool = self._pool[series.kind]
+            if used[series.kind] == len(pool):
+                pool.append(_MARK[series.kind](x=np.zeros(0), y=np.zeros(0), scales=scales))
+            mark = pool[used[series.kind]]
+            used[series.kind] += 1
+            with mark.hold_sync():
+                for name, value in self._traits(series, scales, lo, hi).items():
+                    setattr(mark, name, value)
+            marks.append(mark)
+            if label:
+                index[label] = mark
+        with self.figure.hold_sync():
+            if [m.model_id for m in self.figure.marks] != [m.model_id for m in marks]:
+                self.figure.marks = marks
+            self.figure.title = view.title
+        with self.x_axis.hold_sync():
+            self.x_axis.label = view.xlabel
+            self.x_axis.tick_format = _tick_format(x0, x1)
+            self.x_axis.tick_values = np.asarray(view.xticks, float) if view.xticks is not None else None
+        with self.y_axis.hold_sync():
+            self.y_axis.label = view.ylabel
+            self.y_axis.tick_format = _tick_format(lo, hi)
+        for scale, (a, b) in ((self.x_scale, (view.xlim or (None, None))), (ys, (view.ylim or (None, None)))):
+            with scale.hold_sync():
+                scale.min, scale.max = a, b
+        self._current, self._base, self.view = current, base, view
+
+    @staticmethod
+    def _traits(s, scales, lo, hi) -> dict:
+        x = np.asarray(s.x, float)
+        common = {"scales": scales, "colors": [s.color], "visible": True}
+        if s.kind == "text":
+            return {**common, "x": x, "y": np.asarray(s.y, float), "text": list(s.text), "font_size": "11px",
+                    "align": "middle"}
+        if s.kind == "points":
+            return {**common, "x": x, "y": np.asarray(s.y, float), "default_size": int(s.width),
+                    "marker": s.marker, "labels": [s.label], "display_legend": bool(s.label)}
+        if s.kind == "vline":
+            if not math.isfinite(lo) or not math.isfinite(hi):
+                lo, hi = 0.0, 1.0
+            x2 = np.repeat(x[:, None], 2, axis=1)
+            y2 = np.tile([lo, hi], (len(x), 1)).astype(float)
+            return {**common, "x": x2, "y": y2, "stroke_width": s.width, "colors": [s.color] * max(len(x), 1),
+                    "line_style": "dashed" if s.dashed else "solid", "display_legend": False}
+        return {**common, "x": x, "y": np.asarray(s.y, float), "stroke_width": s.width,
+                "line_style": "dashed" if s.dashed else "solid", "labels": [s.label],
+                "display_legend": bool(s.label)}
+
+    def close(self) -> None:
+        """Close every widget of the panel (its marks, scales, axes and figure)."""
+        for pool in self._pool.values():
+            for mark in pool:
+                mark.close()
+        for w in (self.x_scale, self.y_axis.scale, self.x_axis, self.y_axis, self.figure):
+            w.close()
+        self._current, self._base = {}, {}
+
+    def _ipython_display_(self):
+        from IPython.display import display
+        display(self.figure)
+
+
+class Grid:
+    """Panels side by side, wrapping to the page width.
+
+    Parameters
+    ----------
+    views : sequence of View
+        One panel each.
+    baseline : sequence of View, optional
+        A baseline for each (same order).
+    """
+
+    def __init__(self, views, baseline=None):
+        self.panels = [Panel() for _ in views]
+        for panel, view, base in zip(self.panels, views, baseline or [None] * len(views)):
+            panel.show(view, base)
+        self.widget = W.GridBox([p.widget for p in self.panels],
+                                layout=W.Layout(grid_template_columns="repeat(auto-fit, minmax(420px, 1fr))",
+                                                grid_gap="6px"))
+
+    def close(self) -> None:
+        """Close the panels and the box."""
+        for p in self.panels:
+            p.close()
+        self.widget.close()
+
+    def _ipython_display_(self):
+        from IPython.display import display
+        display(self.widget)
