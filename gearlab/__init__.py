@@ -10,18 +10,19 @@ Three lines for a demo::
 __version__ = "0.1.0"
 
 from . import acoustics, analysis, presets
-from .analysis import (compare, phase_portrait, poincare_section, psd, random_error_effect,
+from .analysis import (Spectrum, compare, phase_portrait, poincare_section, psd, random_error_effect,
                        random_friction_effect, std_table)
 from .excitation import iso1328_tolerances
-from .io import load_response
+from .io import load_response, save_response
 from .meshdata import (TransmissionErrorTable, constant_stiffness, load_stiffness_csv, load_te_csv,
                        rectangular_stiffness, save_stiffness_csv, sinusoidal_stiffness,
                        stiffness_from_arrays)
-from .model import MeshTable, mesh_table, modes
-from .montecarlo import monte_carlo
+from .model import MeshTable, Modes, mesh_table, modes
+from .montecarlo import MonteCarloResult, monte_carlo
 from .params import Gear, GearPair, Operating, PinionGear, Scenario
 from .simulate import Response, simulate, warmup
-from .stiffness import iso6336_stiffness, mesh_stiffness, tooth_pair_stiffness
+from .stiffness import MeshStiffness, iso6336_stiffness, mesh_stiffness, tooth_pair_stiffness
+from .sweep import SpeedSweep, speed_sweep
 
 __all__ = ["Gear", "GearPair", "Operating", "PinionGear", "Scenario", "Response", "MeshTable",
            "simulate", "warmup", "mesh_stiffness", "tooth_pair_stiffness", "iso6336_stiffness",
@@ -29,12 +30,14 @@ __all__ = ["Gear", "GearPair", "Operating", "PinionGear", "Scenario", "Response"
            "phase_portrait", "poincare_section", "random_error_effect", "random_friction_effect",
            "monte_carlo", "iso1328_tolerances", "constant_stiffness", "sinusoidal_stiffness",
            "rectangular_stiffness", "stiffness_from_arrays", "load_stiffness_csv",
-           "save_stiffness_csv", "TransmissionErrorTable", "load_te_csv", "load_response", "acoustics", "ui"]
+           "save_stiffness_csv", "TransmissionErrorTable", "load_te_csv", "load_response", "save_response",
+           "acoustics", "Spectrum", "Modes", "MeshStiffness", "MonteCarloResult", "SpeedSweep", "speed_sweep"]
 
 
 def __getattr__(name):
-    """``gearlab.ui`` is imported on first use: scripts and workers need not load the widgets."""
-    if name == "ui":
+    """``gearlab.ui`` (widgets) and ``gearlab.plot`` (figures) are imported on first use:
+    scripts and workers need not load them, and ``from gearlab import *`` does not."""
+    if name in ("ui", "plot"):
         import importlib
-        return importlib.import_module(".ui", __name__)
+        return importlib.import_module(f".{name}", __name__)
     raise AttributeError(f"module 'gearlab' has no attribute {name!r}")

@@ -35,7 +35,7 @@ from .analysis import psd, random_error_effect, random_friction_effect, std_tabl
 from .config import RunConfig, load_config, save_config
 from .io import _atomic_write_text, config_of
 from .montecarlo import monte_carlo
-from .report import save_report
+from .report import FORMATS, report_format, save_report
 from .meshdata import load_stiffness_csv, load_te_csv
 from .model import COORDINATES
 from .params import Operating, Scenario
@@ -128,9 +128,10 @@ def _parser() -> argparse.ArgumentParser:
     noise.add_argument("--values", type=float, nargs="+", help="the sweep's values")
     noise.add_argument("--workers", type=int, help="processes for a sweep (all cores by default)")
     noise.add_argument("--json", action="store_true", help="print the levels as JSON")
-    rep = sub.add_parser("report", help="write a self-contained HTML report of one run")
+    rep = sub.add_parser("report", help="write a report of one run: self-contained HTML, PNG or PDF")
     _base_flags(rep)
-    rep.add_argument("--out", required=True, help="the .html file to write")
+    rep.add_argument("--out", required=True, help="the file to write (.html, .png or .pdf)")
+    rep.add_argument("--format", choices=FORMATS, help="the format (default: the suffix of --out)")
     sub.add_parser("demo", help="print a one-screen demonstration")
     return p
 
@@ -259,10 +260,9 @@ def _noise(args) -> int:
 
 
 def _report(args) -> int:
-    if not args.out.endswith((".html", ".htm")):
-        raise ValueError(f"--out {args.out!r}: the file name must end in .html")
+    fmt = report_format(args.out, args.format)            # refused before anything is computed
     run = _run_config(args)
-    save_report(simulate(run.pair, run.operating, run.scenario, **run.run_options()), args.out)
+    save_report(simulate(run.pair, run.operating, run.scenario, **run.run_options()), args.out, fmt)
     print(f"wrote {args.out}")
     return 0
 

@@ -14,14 +14,26 @@ from gearlab.report import report_html
 def test_report_is_self_contained_and_regenerates_its_run(tmp_path):
     r = simulate(presets.seed_pair(), presets.seed_operating(), Scenario(random_error=True, seed=2), duration=0.05)
     text = report_html(r)
-    assert text.count("<svg") == 3 and "<script" not in text
+    assert text.count("<svg") == 1 and "<script" not in text
+    for label in ("t (s)", "f (Hz)", "PSD ((m/s²)²/Hz)", "DTE velocity (m/s)"):      # matplotlib's SVG keeps text
+        assert label in text
     assert not re.search(r'(src|href)\s*=\s*"https?:', text)          # nothing fetched from outside
     config = json.loads(re.search(r"<pre>(.*)</pre>", text, re.S).group(1).replace("&quot;", '"'))
     pair, op, sc = parameters_from_config(config)
     assert (pair, op, sc) == (r.pair, r.operating, r.scenario)
     out = tmp_path / "r.html"
     assert main(["report", "--duration", "0.02", "--out", str(out)]) == 0 and out.read_text().startswith("<!DOCTYPE html>")
-    assert main(["report", "--out", str(tmp_path / "r.pdf")]) == 2
+    assert main(["report", "--out", str(tmp_path / "r.txt")]) == 2
+
+
+def test_report_as_png_and_pdf(tmp_path):
+    from matplotlib.image import imread
+    png = tmp_path / "r.png"
+    assert main(["report", "--duration", "0.02", "--format", "png", "--out", str(png)]) == 0
+    image = imread(png)
+    assert image.shape[0] > 300 and image.shape[1] > 1000 and image.std() > 0.05     # a picture, not a blank
+    pdf = tmp_path / "r.pdf"
+    assert main(["report", "--duration", "0.02", "--out", str(pdf)]) == 0 and pdf.read_bytes().startswith(b"%PDF")
 
 
 def test_progress_in_a_notebook_is_a_widget(monkeypatch):
