@@ -20,7 +20,8 @@ import time
 
 from playwright.sync_api import sync_playwright
 
-from gearlab.ui.serve import CHROMIUM, CHROMIUM_FLAGS, DRAWN_JS, start_voila, stop
+sys.path.insert(0, str(pathlib.Path(__file__).resolve().parents[1] / "tests"))  # the serving helpers
+from serving import CHROMIUM, CHROMIUM_FLAGS, DRAWN_JS, start_voila, stop
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
 CHANGE = """async (label) => {

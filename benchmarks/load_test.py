@@ -3,7 +3,7 @@
 Run: ``.venv/bin/python benchmarks/load_test.py [--students 5 10 20] [--duration 60]``.
 Loopback only, bounded in students and time. For each N it serves ``apps/explorer.ipynb`` as
 ``make serve`` does (``apps/voila.json``: preheated kernel pool, here of N kernels), waits for the
-pool, then starts N students together. Each student is a :class:`gearlab.ui.client.DashboardClient`
+pool, then starts N students together. Each student is a :class:`tests/client.py DashboardClient`
 speaking the widget protocol over the kernel websocket, as a page does, but without a browser
 (so the figures are the server's, not Chromium's rendering). Every 1.5–2.5 s (seeded jitter) a
 student toggles random error or moves the speed or torque slider, and times the change until
@@ -23,12 +23,14 @@ import pathlib
 import random
 import statistics
 import tempfile
+import sys
 import time
 
 import psutil
 
-from gearlab.ui.client import DashboardClient
-from gearlab.ui.serve import start_voila, stop
+sys.path.insert(0, str(pathlib.Path(__file__).resolve().parents[1] / "tests"))  # the serving helpers
+from client import DashboardClient
+from serving import start_voila, stop
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
 

@@ -276,7 +276,7 @@ def main(argv=None) -> int:
             return 0
         return {"simulate": _simulate, "compare": _compare, "sweep": _sweep, "noise": _noise,
                 "report": _report}[args.command](args)
-    except (ValueError, TypeError, FloatingPointError) as exc:
+    except (ValueError, TypeError, FloatingPointError, ImportError) as exc:
         print(f"gearlab: error: {exc}", file=sys.stderr)
         return 2
     except BrokenPipeError:                       # the reader stopped (e.g. `| head`): not an error

@@ -19,6 +19,8 @@ import os
 import tomllib
 from dataclasses import dataclass
 
+import tomli_w
+
 from .io import _atomic_write, parameters_from_config
 from .params import GearPair, Operating, Scenario
 
@@ -43,35 +45,33 @@ class RunConfig:
                 "sample_rate": self.sample_rate}
 
 
-def _toml_value(v) -> str:
-    if isinstance(v, bool):
-        return "true" if v else "false"
-    if isinstance(v, int):
-        return str(v)
-    if isinstance(v, float):
-        if not math.isfinite(v):
-            raise ValueError(f"cannot write {v!r} to a configuration")
-        return repr(v)
-    if isinstance(v, str):
-        return '"' + v.replace("\\", "\\\\").replace('"', '\\"') + '"'
-    raise TypeError(f"cannot write {type(v).__name__} to a configuration")
-
-
-def _table(name: str, values: dict) -> list[str]:
-    lines = [f"[{name}]"]
-    lines += [f"{k} = {_toml_value(v)}" for k, v in values.items() if not isinstance(v, dict) and v is not None]
-    return lines + [""]
+def _finite(values: dict, where: str) -> dict:
+    """The values that a configuration holds (None is left out), refusing NaN and infinities."""
+    for key, v in values.items():
+        if isinstance(v, float) and not math.isfinite(v):
+            raise ValueError(f"cannot write {where}.{key} = {v!r} to a configuration")
+    return {k: v for k, v in values.items() if v is not None}
 
 
 def to_toml(config: RunConfig, version: str) -> str:
-    """The configuration as TOML text."""
+    """The configuration as TOML text (written by ``tomli_w``, read back by ``tomllib``).
+
+    Parameters
+    ----------
+    config : RunConfig
+    version : str
+        The gearlab version recorded with it.
+    """
     pair = dataclasses.asdict(config.pair)
-    lines = ["# gearlab run configuration", f"gearlab_version = {_toml_value(version)}", ""]
-    lines += _table("pair", pair) + _table("pair.pinion", pair["pinion"]) + _table("pair.gear", pair["gear"])
-    lines += _table("operating", dataclasses.asdict(config.operating))
-    lines += _table("scenario", dataclasses.asdict(config.scenario))
-    lines += _table("run", config.run_options())
-    return "\n".join(lines)
+    document = {
+        "gearlab_version": version,
+        "pair": {**_finite({k: v for k, v in pair.items() if not isinstance(v, dict)}, "pair"),
+                 "pinion": _finite(pair["pinion"], "pair.pinion"), "gear": _finite(pair["gear"], "pair.gear")},
+        "operating": _finite(dataclasses.asdict(config.operating), "operating"),
+        "scenario": _finite(dataclasses.asdict(config.scenario), "scenario"),
+        "run": _finite(config.run_options(), "run"),
+    }
+    return "# gearlab run configuration\n" + tomli_w.dumps(document)
 
 
 def save_config(path, config: RunConfig) -> None:

@@ -18,47 +18,37 @@ with a ``RuntimeWarning``.
 from __future__ import annotations
 
 import os
-import sys
 import warnings
 from collections import Counter
 from concurrent.futures import ProcessPoolExecutor, as_completed
 from concurrent.futures.process import BrokenProcessPool
 from typing import Callable, Iterator, Sequence
 
-__all__ = ["run_jobs", "text_progress", "default_progress"]
+__all__ = ["run_jobs", "progress_bar"]
 
 
-def text_progress(done: int, total: int, what: str = "runs") -> None:
-    """A text progress bar on stderr."""
-    width = 30
-    filled = width * done // total
-    sys.stderr.write(f"\r  [{'#' * filled}{'.' * (width - filled)}] {done}/{total} {what}")
-    if done == total:
-        sys.stderr.write("\n")
-    sys.stderr.flush()
+def progress_bar(total: int, done: int = 0, what: str = "runs") -> Callable[[int, int], None]:
+    """What ``progress=True`` shows: a ``tqdm.auto`` bar (a widget in a notebook, text on
+    stderr elsewhere), as a callable ``(done, total)`` that closes the bar when all are done.
 
+    Parameters
+    ----------
+    total : int
+        Jobs in all.
+    done : int
+        Jobs already done (read back from a checkpoint).
+    what : str
+        What is counted.
+    """
+    from tqdm.auto import tqdm
 
-def _in_notebook() -> bool:
-    """Whether this runs in a Jupyter kernel (where a widget can show)."""
-    shell = sys.modules.get("IPython") and sys.modules["IPython"].get_ipython()
-    return bool(shell) and getattr(shell, "kernel", None) is not None
+    bar = tqdm(total=total, initial=done, unit=" " + what.rstrip("s"), desc=f"gearlab {what}", leave=True)
 
-
-def default_progress() -> Callable[[int, int], None]:
-    """What ``progress=True`` shows: an ipywidgets bar in a notebook, a text bar otherwise."""
-    if not _in_notebook():
-        return text_progress
-    import ipywidgets as W
-    from IPython.display import display
-
-    bar = W.IntProgress(value=0, min=0, max=1, description="runs", bar_style="info")
-    display(bar)
-
-    def update(done: int, total: int) -> None:
-        bar.max, bar.value = total, done
-        bar.description = f"{done}/{total}"
-        if done == total:
-            bar.bar_style = "success"
+    def update(n: int, of: int) -> None:
+        bar.update(n - bar.n)
+        if n >= of:
+            bar.close()
+    update.bar = bar
     return update
 
 
@@ -132,7 +122,8 @@ def run_jobs(fn: Callable, jobs: Sequence, workers: int | None = None,
     workers : int, optional
         Processes (local pool or embedded cluster); all cores by default.
     progress : bool or callable
-        True for a text bar on stderr, or a callable ``(done, total)``.
+        True for a :func:`progress_bar` (tqdm: a widget in a notebook, text elsewhere),
+        or a callable ``(done, total)``.
     scheduler : None, "local", str or distributed.Client
         Where to run.
     retries : int
@@ -145,17 +136,22 @@ def run_jobs(fn: Callable, jobs: Sequence, workers: int | None = None,
         raise ValueError(f"workers = {workers!r} is out of range: must be an integer >= 1")
     if isinstance(retries, bool) or not isinstance(retries, int) or retries < 0:
         raise ValueError(f"retries = {retries!r} is out of range: must be an integer >= 0")
-    report = default_progress() if progress is True else (progress or None)
     todo = {i: job for i, job in enumerate(jobs) if i not in set(skip)}
     total, done = len(jobs), len(jobs) - len(todo)
+    own = progress_bar(total, done) if progress is True else None
+    report = own or progress or None
     if scheduler is not None:
         results = _dask(fn, todo, scheduler, workers, retries)
     elif workers == 1:
         results = ((i, fn(job)) for i, job in todo.items())
     else:
         results = _local(fn, todo, workers, retries)
-    for i, result in results:
-        yield i, result                      # the caller keeps (saves) it first …
-        done += 1
-        if report:                           # … so progress counts only results in hand
-            report(done, total)
+    try:
+        for i, result in results:
+            yield i, result                      # the caller keeps (saves) it first …
+            done += 1
+            if report:                           # … so progress counts only results in hand
+                report(done, total)
+    finally:
+        if own is not None:
+            own.bar.close()

@@ -13,8 +13,6 @@ import io
 import json
 import os
 
-from matplotlib import rc_context
-
 from .analysis import psd, std_table
 from .io import _atomic_write, config_of
 from .plot import figure, views_of
@@ -43,6 +41,8 @@ def report_html(response) -> str:
     response : Response
     """
     r = response
+    from matplotlib import rc_context
+
     svg = io.StringIO()
     with rc_context({"svg.fonttype": "none"}):                     # text stays text
         _figure(r).savefig(svg, format="svg")

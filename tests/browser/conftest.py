@@ -4,7 +4,7 @@ import pathlib
 
 import pytest
 
-from gearlab.ui.serve import CHROMIUM, CHROMIUM_FLAGS, start_voila, stop
+from serving import CHROMIUM, CHROMIUM_FLAGS, start_voila, stop
 from helpers import OUTPUT as _OUT
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]

@@ -9,8 +9,8 @@ import time
 
 import psutil
 
-from gearlab.ui.client import DashboardClient
-from gearlab.ui.serve import start_voila, stop
+from client import DashboardClient
+from serving import start_voila, stop
 from helpers import OUTPUT as _OUT
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]

@@ -14,7 +14,7 @@ from helpers import OUTPUT as _OUT
 
 OUTPUT = _OUT / "browser"
 
-from gearlab.ui.serve import DRAWN_JS
+from serving import DRAWN_JS
 
 
 def drawn(page, i):
@@ -91,7 +91,7 @@ def test_voila_refuses_execute_requests_from_a_crafted_client(voila, tmp_path):
 
 def test_noise_app_renders_its_spectrum_and_loads(browser, tmp_path):
     """apps/noise.ipynb in Voila: the level spectrum and the pair loads are drawn, no error text."""
-    from gearlab.ui.serve import start_voila, stop
+    from serving import start_voila, stop
     import pathlib
     root = pathlib.Path(__file__).resolve().parents[2]
     proc, url = start_voila(root / "apps" / "noise.ipynb", OUTPUT / "voila-noise.log")

@@ -9,7 +9,6 @@ from ipywidgets.widgets.widget import _remove_buffers
 
 import gearlab.ui.dashboard as dashmod
 from gearlab.ui import TRACE_POINTS, Dashboard, Settings
-from gearlab.ui.base import RUNNER
 
 
 @pytest.fixture

@@ -61,3 +61,31 @@ def test_a_failure_while_writing_keeps_the_old_npz(response, tmp_path, monkeypat
         response.save(target)
     assert target.read_bytes() == before and len(list(tmp_path.iterdir())) == 1
     assert np.array_equal(gio.load_response(target).t, response.t)
+
+
+@pytest.mark.parametrize("name", ["npz", "config", "report", "stiffness", "transfer", "cli csv"])
+def test_an_export_honours_the_umask_and_keeps_an_existing_files_mode(name, response, tmp_path):
+    export, suffix = exporters(response)[name]
+    old = os.umask(0o022)
+    try:
+        export(tmp_path / f"new{suffix}")
+        assert oct((tmp_path / f"new{suffix}").stat().st_mode & 0o777) == oct(0o644)
+        os.umask(0o077)
+        export(tmp_path / f"private{suffix}")
+        assert oct((tmp_path / f"private{suffix}").stat().st_mode & 0o777) == oct(0o600)
+        shared = tmp_path / f"shared{suffix}"
+        shared.write_bytes(b"")
+        shared.chmod(0o664)
+        export(shared)                          # an instructor's file keeps the mode it had
+        assert oct(shared.stat().st_mode & 0o777) == oct(0o664)
+    finally:
+        os.umask(old)
+
+
+def test_an_export_is_synced_to_disk_before_it_replaces_the_old_file(response, tmp_path, monkeypatch):
+    events = []
+    real_fsync, real_replace = os.fsync, os.replace
+    monkeypatch.setattr(gio.os, "fsync", lambda fd: (events.append("fsync"), real_fsync(fd))[1])
+    monkeypatch.setattr(gio.os, "replace", lambda a, b: (events.append("replace"), real_replace(a, b))[1])
+    response.save(tmp_path / "r.npz")
+    assert events == ["fsync", "replace", "fsync"]           # the file, the rename, the directory

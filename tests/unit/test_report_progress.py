@@ -36,19 +36,23 @@ def test_report_as_png_and_pdf(tmp_path):
     assert main(["report", "--duration", "0.02", "--out", str(pdf)]) == 0 and pdf.read_bytes().startswith(b"%PDF")
 
 
-def test_progress_in_a_notebook_is_a_widget(monkeypatch):
-    shown = []
-    monkeypatch.setattr(parallel, "_in_notebook", lambda: True)
-    monkeypatch.setattr("IPython.display.display", lambda w: shown.append(w))
-    update = parallel.default_progress()
-    update(3, 4)
-    bar = shown[0]
-    assert (bar.value, bar.max, bar.description) == (3, 4, "3/4")
-    update(4, 4)
-    assert bar.bar_style == "success"
+def test_progress_is_a_tqdm_bar_that_counts_results_in_hand(capsys):
+    bar = parallel.progress_bar(4, done=1)
+    assert bar.bar.n == 1 and bar.bar.total == 4
+    bar(3, 4)
+    assert bar.bar.n == 3 and not bar.bar.disable
+    bar(4, 4)
+    assert "4/4" in capsys.readouterr().err
+    seen = list(parallel.run_jobs(abs, [-1, -2, -3], workers=1, progress=True))
+    assert sorted(r for _, r in seen) == [1, 2, 3] and "3/3" in capsys.readouterr().err
 
 
-def test_progress_elsewhere_is_text(capsys):
-    assert parallel.default_progress() is parallel.text_progress
-    parallel.text_progress(2, 2)
-    assert "2/2 runs" in capsys.readouterr().err
+def test_progress_in_a_notebook_is_a_widget():
+    import nbformat
+    from nbclient import NotebookClient
+    nb = nbformat.v4.new_notebook(cells=[nbformat.v4.new_code_cell(
+        "from gearlab.parallel import progress_bar\nb = progress_bar(2)\nb(2, 2)\nimport tqdm.notebook\nprint(isinstance(b.bar, tqdm.notebook.tqdm))")])
+    NotebookClient(nb, timeout=60, kernel_name="python3").execute()
+    outputs = nb.cells[0].outputs
+    assert any("application/vnd.jupyter.widget-view+json" in o.get("data", {}) for o in outputs)
+    assert "True" in "".join(o.get("text", "") for o in outputs)

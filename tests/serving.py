@@ -1,0 +1,82 @@
+"""Start Voila on a loopback port for an app notebook, and what a headless browser needs to
+watch it (shared by the browser tests and the benchmarks; imported as ``serving``)."""
+
+from __future__ import annotations
+
+import os
+import pathlib
+import socket
+import subprocess
+import sys
+import time
+import urllib.error
+import urllib.request
+
+from gearlab.ui.serve import VOILA_FLAGS
+
+__all__ = ["VOILA_FLAGS", "CHROMIUM", "CHROMIUM_FLAGS", "DRAWN_JS", "free_port", "start_voila", "stop"]
+
+#: Debian's Chromium, and the flags it needs headless on a closed network
+CHROMIUM = "/usr/bin/chromium"
+CHROMIUM_FLAGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-background-networking",
+                  "--disable-component-update", "--disable-sync", "--no-first-run"]
+
+#: JavaScript ``i => d``: the drawn data of the i-th bqplot figure on the page (the longest
+#: line path among its marks), to tell when a panel has been redrawn
+DRAWN_JS = """i => { const f = document.querySelectorAll('.bqplot.figure')[i];
+  if (!f) return '';
+  return Array.from(f.querySelectorAll('g.curve path.line')).map(p => p.getAttribute('d') || '')
+         .reduce((a, b) => b.length > a.length ? b : a, ''); }"""
+
+
+def free_port() -> int:
+    """A TCP port free on 127.0.0.1 now."""
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+def start_voila(notebook, log_path, port: int | None = None, env: dict | None = None,
+                timeout: float = 60.0, classroom: bool = False) -> tuple[subprocess.Popen, str]:
+    """Serve ``notebook`` with Voila; return the process and its base URL once it answers.
+
+    ``notebook`` may be a directory: Voila then serves every notebook in it, each at
+    ``voila/render/NAME.ipynb``, as ``make lessons`` does. ``classroom=True`` serves it as
+    ``make serve`` does, with the ``voila.json`` beside it (preheated kernel pool, culling).
+
+    Voila's output goes to ``log_path``; ``env`` adds environment variables (for example
+    ``NUMBA_CACHE_DIR``) to the server and so to its kernels.
+    """
+    port = free_port() if port is None else port
+    voila = pathlib.Path(sys.executable).with_name("voila")
+    notebook = pathlib.Path(notebook)
+    if notebook.is_dir():
+        target, cwd = [], notebook
+    else:
+        target, cwd = ([notebook.name], notebook.parent) if classroom else ([str(notebook)], None)
+    proc = subprocess.Popen([str(voila), *target, f"--port={port}", *VOILA_FLAGS],
+                            stdout=open(log_path, "w"), stderr=subprocess.STDOUT, cwd=cwd,
+                            env={**os.environ, **(env or {})})
+    url = f"http://127.0.0.1:{port}/"
+    deadline = time.time() + timeout
+    while True:
+        try:
+            urllib.request.urlopen(url + "voila/static/", timeout=2)
+            return proc, url
+        except urllib.error.HTTPError:          # any HTTP answer: the server is up
+            return proc, url
+        except OSError:
+            if time.time() > deadline or proc.poll() is not None:
+                proc.kill()
+                raise RuntimeError(f"Voila did not start within {timeout:g} s; see {log_path}") from None
+            time.sleep(0.3)
+
+
+def stop(proc: subprocess.Popen) -> None:
+    """Stop a server started by :func:`start_voila` (it may take a while to stop its kernels)."""
+    proc.terminate()
+    try:
+        proc.wait(10)
+    except subprocess.TimeoutExpired:
+        proc.kill()
+        proc.wait(10)

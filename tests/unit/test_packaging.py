@@ -1,0 +1,37 @@
+"""The core installs alone: ``pip install .`` without extras imports gearlab and simulates, with
+no widget, Voila, Dask or plotting stack in the environment."""
+
+import pathlib
+import subprocess
+import sys
+import venv
+
+ROOT = pathlib.Path(__file__).resolve().parents[2]
+SCRIPT = """
+import importlib.util, sys
+import gearlab
+from gearlab import presets
+r = gearlab.simulate(presets.seed_pair(), presets.seed_operating(), duration=0.01)
+absent = [m for m in ("ipywidgets", "bqplot", "voila", "dask", "distributed", "anywidget", "matplotlib")
+          if importlib.util.find_spec(m) is not None]
+assert not absent, absent
+print("core ok", len(r.t))
+"""
+
+
+def test_the_core_installs_and_simulates_without_the_extras(tmp_path):
+    env = tmp_path / "venv"
+    venv.create(env, with_pip=True)
+    python = env / "bin" / "python"
+    subprocess.run([python, "-m", "pip", "install", "--quiet", "--disable-pip-version-check", str(ROOT)],
+                   check=True, timeout=900, cwd=tmp_path)
+    out = subprocess.run([python, "-c", SCRIPT], capture_output=True, text=True, timeout=600, cwd=tmp_path)
+    assert out.returncode == 0, out.stderr[-2000:]
+    assert "core ok" in out.stdout
+    # the CLI's plain commands work too; a report says which extra it needs
+    sim = subprocess.run([env / "bin" / "gearlab", "simulate", "--duration", "0.01", "--json"], capture_output=True,
+                         text=True, timeout=600, cwd=tmp_path)
+    assert sim.returncode == 0, sim.stderr[-2000:]
+    rep = subprocess.run([env / "bin" / "gearlab", "report", "--duration", "0.01", "--out", "r.png"],
+                         capture_output=True, text=True, timeout=600, cwd=tmp_path)
+    assert rep.returncode == 2 and "pip install 'gearlab[plot]'" in rep.stderr
