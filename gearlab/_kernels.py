@@ -1,7 +1,7 @@
 """Every numba-compiled function of gearlab: the equations of motion and fixed-step RK4.
 
 Float64 arrays and scalars only; nothing here knows about dataclasses. ``model.py``
-packs the parameters into the vector ``P`` (indices below) and the mesh into a
+packs the parameters into the vector ``P`` (:data:`PARAMETERS`) and the mesh into a
 periodic piecewise-Chebyshev table. All functions are ``cache=True`` so a process
 pays the compile once per installation.
 
@@ -14,16 +14,58 @@ import math
 import numpy as np
 from numba import njit
 
-# indices into the parameter vector P
-# (the masses and inertias enter as reciprocals; W_P, W_G project out the rigid rotation)
-INV_M_P, INV_M_G, INV_I_P, INV_I_G, RB_P, RB_G = 0, 1, 2, 3, 4, 5
-KX_P, KY_P, KX_G, KY_G, CX_P, CY_P, CX_G, CY_G = 6, 7, 8, 9, 10, 11, 12, 13
-C_MESH, T_P, T_G, RHO_P0, RHO_G0, T_MESH = 14, 15, 16, 17, 18, 19
-S_START, P_BASE, E_MEAN, E_AMP, OMEGA_M, E_PHASE, MU0, SEPARATION = 20, 21, 22, 23, 24, 25, 26, 27
-W_P, W_G, INV_T_MESH = 28, 29, 30
-TOOTH_PAIR, FRICTION_RATE, H_P, H_G, KAPPA, Z_P, Z_G = 31, 32, 33, 34, 35, 36, 37
-TOOTH_ERRORS, S_MID, INV_PATH = 38, 39, 40
-N_PARAMS = 41
+#: The parameter vector P, slot by slot: (name, symbol, SI unit, section of docs/physics.md).
+#: This table is the one definition of P: the index constants below follow its order (a test
+#: checks it), and :func:`gearlab.model.kernel_parameters` fills every slot by name, once.
+PARAMETERS = (
+    ("INV_M_P", "1/m_p", "1/kg", "Coordinates and frame"),
+    ("INV_M_G", "1/m_g", "1/kg", "Coordinates and frame"),
+    ("INV_I_P", "1/I_p", "1/(kg·m²)", "Coordinates and frame"),
+    ("INV_I_G", "1/I_g", "1/(kg·m²)", "Coordinates and frame"),
+    ("RB_P", "r_bp", "m", "Forces and arms"),
+    ("RB_G", "r_bg", "m", "Forces and arms"),
+    ("KX_P", "k_xp", "N/m", "Coordinates and frame"),
+    ("KY_P", "k_yp", "N/m", "Coordinates and frame"),
+    ("KX_G", "k_xg", "N/m", "Coordinates and frame"),
+    ("KY_G", "k_yg", "N/m", "Coordinates and frame"),
+    ("CX_P", "c_xp", "N·s/m", "Coordinates and frame"),
+    ("CY_P", "c_yp", "N·s/m", "Coordinates and frame"),
+    ("CX_G", "c_xg", "N·s/m", "Coordinates and frame"),
+    ("CY_G", "c_yg", "N·s/m", "Coordinates and frame"),
+    ("C_MESH", "c_m", "N·s/m", "Forces and arms"),
+    ("T_P", "T_p", "N·m", "Forces and arms"),
+    ("T_G", "T_g = T_p r_bg / r_bp", "N·m", "Forces and arms"),
+    ("RHO_P0", "ρ_p(0), pinion flank curvature radius at the pitch point", "m", "Forces and arms"),
+    ("RHO_G0", "ρ_g(0), gear flank curvature radius at the pitch point", "m", "Forces and arms"),
+    ("T_MESH", "T_m = 1/f_m", "s", "Mesh stiffness"),
+    ("S_START", "s_A, start of the path of contact from the pitch point", "m", "Mesh stiffness"),
+    ("P_BASE", "p_b, base pitch", "m", "Mesh stiffness"),
+    ("E_MEAN", "e_0, mean transmission error", "m", "Forces and arms"),
+    ("E_AMP", "e_a, transmission error amplitude", "m", "Forces and arms"),
+    ("OMEGA_M", "ω_m = 2π f_m", "rad/s", "Forces and arms"),
+    ("E_PHASE", "φ_e, transmission error phase", "rad", "Forces and arms"),
+    ("MU0", "μ_0, mean friction coefficient", "1", "Forces and arms"),
+    ("SEPARATION", "teeth may separate (0 or 1)", "1", "Forces and arms"),
+    ("W_P", "I_p / (I_p + I_g r²), rigid-rotation weight of the pinion", "1", "Coordinates and frame"),
+    ("W_G", "I_g r / (I_p + I_g r²), rigid-rotation weight of the gear", "1", "Coordinates and frame"),
+    ("INV_T_MESH", "f_m = 1/T_m", "1/s", "Mesh stiffness"),
+    ("TOOTH_PAIR", "one spring per tooth pair (0 or 1)", "1", "Seed 002: one spring per tooth pair, waviness, sound"),
+    ("FRICTION_RATE", "(Ω_p + Ω_g) / v_0, friction smoothing rate along the path", "1/m",
+     "Seed 002: one spring per tooth pair, waviness, sound"),
+    ("H_P", "H_p, pinion waviness amplitude", "m", "Seed 002: one spring per tooth pair, waviness, sound"),
+    ("H_G", "H_g, gear waviness amplitude", "m", "Seed 002: one spring per tooth pair, waviness, sound"),
+    ("KAPPA", "κ, waviness wave number", "rad/m", "Seed 002: one spring per tooth pair, waviness, sound"),
+    ("Z_P", "z_p, pinion teeth", "1", "Coordinates and frame"),
+    ("Z_G", "z_g, gear teeth", "1", "Coordinates and frame"),
+    ("TOOTH_ERRORS", "per-tooth ISO 1328 errors (0 or 1)", "1", "Forces and arms"),
+    ("S_MID", "middle of the path of contact from the pitch point", "m", "Mesh stiffness"),
+    ("INV_PATH", "1 / length of the path of contact", "1/m", "Mesh stiffness"),
+)
+N_PARAMS = len(PARAMETERS)
+(INV_M_P, INV_M_G, INV_I_P, INV_I_G, RB_P, RB_G, KX_P, KY_P, KX_G, KY_G, CX_P, CY_P, CX_G, CY_G,
+ C_MESH, T_P, T_G, RHO_P0, RHO_G0, T_MESH, S_START, P_BASE, E_MEAN, E_AMP, OMEGA_M, E_PHASE, MU0,
+ SEPARATION, W_P, W_G, INV_T_MESH, TOOTH_PAIR, FRICTION_RATE, H_P, H_G, KAPPA, Z_P, Z_G, TOOTH_ERRORS,
+ S_MID, INV_PATH) = range(N_PARAMS)
 
 # rows of the per-tooth table: waviness phases (rad), then position and profile-slope errors (m)
 TEETH_PHASE_P, TEETH_PHASE_G, TEETH_POS_P, TEETH_POS_G, TEETH_SLOPE_P, TEETH_SLOPE_G = range(6)

@@ -250,45 +250,49 @@ def stability_limit(md: Modes) -> tuple[float, str]:
     return float(limits[i]), md.describe(i)
 
 
+def pack_parameters(values: dict) -> np.ndarray:
+    """The parameter vector P of :mod:`gearlab._kernels` from ``{slot name: value}``, which
+    must name every slot of :data:`gearlab._kernels.PARAMETERS` exactly once."""
+    names = [row[0] for row in K.PARAMETERS]
+    missing, unknown = set(names) - set(values), set(values) - set(names)
+    if missing or unknown:
+        raise ValueError(f"kernel parameters: missing {sorted(missing)}, unknown {sorted(unknown)}")
+    return np.array([float(values[name]) for name in names])
+
+
 def kernel_parameters(pair: GearPair, operating: Operating, scenario: Scenario,
                       k_mean: float) -> np.ndarray:
-    """Pack the parameter vector P of :mod:`gearlab._kernels`."""
-    P = np.zeros(K.N_PARAMS)
+    """Pack the parameter vector P of :mod:`gearlab._kernels` (see :data:`~gearlab._kernels.PARAMETERS`)."""
     rb = pair.base_radius
     rho = pair.curvature_radius(0.0)
     p, g = pair.pinion, pair.gear
     f_m = pair.mesh_frequency(operating)
-    P[[K.INV_M_P, K.INV_M_G, K.INV_I_P, K.INV_I_G]] = 1 / np.array([p.mass, g.mass, p.inertia, g.inertia])
-    P[[K.RB_P, K.RB_G]] = rb
     r = rb.pinion / rb.gear                    # rigid rotation: θ_g = r θ_p
-    P[K.W_P] = p.inertia / (p.inertia + g.inertia * r * r)
-    P[K.W_G] = g.inertia * r / (p.inertia + g.inertia * r * r)
-    P[[K.KX_P, K.KY_P, K.KX_G, K.KY_G]] = p.stiffness_x, p.stiffness_y, g.stiffness_x, g.stiffness_y
-    P[[K.CX_P, K.CY_P, K.CX_G, K.CY_G]] = p.damping_x, p.damping_y, g.damping_x, g.damping_y
-    P[K.C_MESH] = mesh_damping(pair, k_mean)
-    P[K.T_P] = operating.torque
-    P[K.T_G] = operating.torque * rb.gear / rb.pinion
-    P[K.RHO_P0], P[K.RHO_G0] = float(rho.pinion), float(rho.gear)
-    P[K.T_MESH], P[K.INV_T_MESH] = 1.0 / f_m, f_m
-    P[K.S_START] = pair.path_of_contact[0]
-    P[K.P_BASE] = pair.base_pitch
-    P[K.E_MEAN], P[K.E_AMP] = scenario.te_mean, scenario.te_amplitude
-    P[K.OMEGA_M], P[K.E_PHASE] = 2 * math.pi * f_m, scenario.te_phase
-    P[K.MU0] = scenario.mu_mean
-    P[K.SEPARATION] = float(scenario.tooth_separation)
-    P[K.TOOTH_PAIR] = float(scenario.model == "tooth-pair")
-    if scenario.sliding_velocity_scale > 0:
-        # nominal sliding velocity of a pair at s from the pitch point: (Ω_p + Ω_g) s
-        omega_p = operating.speed_rpm * math.pi / 30
-        P[K.FRICTION_RATE] = omega_p * (1 + rb.pinion / rb.gear) / scenario.sliding_velocity_scale
-    if scenario.waviness != "smooth":
-        P[K.H_P], P[K.H_G] = scenario.waviness_pinion, scenario.waviness_gear
-        P[K.KAPPA] = waviness_wavenumber(pair, scenario)
-    P[K.Z_P], P[K.Z_G] = p.teeth, g.teeth
-    P[K.TOOTH_ERRORS] = float(scenario.random_error and scenario.noise_model == "per-tooth")
     s0, s1 = pair.path_of_contact
-    P[K.S_MID], P[K.INV_PATH] = (s0 + s1) / 2, 1 / (s1 - s0)
-    return P
+    wavy = scenario.waviness != "smooth"
+    # nominal sliding velocity of a pair at s from the pitch point: (Ω_p + Ω_g) s
+    omega_p = operating.speed_rpm * math.pi / 30
+    return pack_parameters({
+        "INV_M_P": 1 / p.mass, "INV_M_G": 1 / g.mass, "INV_I_P": 1 / p.inertia, "INV_I_G": 1 / g.inertia,
+        "RB_P": rb.pinion, "RB_G": rb.gear,
+        "W_P": p.inertia / (p.inertia + g.inertia * r * r), "W_G": g.inertia * r / (p.inertia + g.inertia * r * r),
+        "KX_P": p.stiffness_x, "KY_P": p.stiffness_y, "KX_G": g.stiffness_x, "KY_G": g.stiffness_y,
+        "CX_P": p.damping_x, "CY_P": p.damping_y, "CX_G": g.damping_x, "CY_G": g.damping_y,
+        "C_MESH": mesh_damping(pair, k_mean),
+        "T_P": operating.torque, "T_G": operating.torque * rb.gear / rb.pinion,
+        "RHO_P0": rho.pinion, "RHO_G0": rho.gear,
+        "T_MESH": 1.0 / f_m, "INV_T_MESH": f_m, "S_START": s0, "P_BASE": pair.base_pitch,
+        "E_MEAN": scenario.te_mean, "E_AMP": scenario.te_amplitude, "OMEGA_M": 2 * math.pi * f_m,
+        "E_PHASE": scenario.te_phase, "MU0": scenario.mu_mean,
+        "SEPARATION": scenario.tooth_separation, "TOOTH_PAIR": scenario.model == "tooth-pair",
+        "FRICTION_RATE": (omega_p * (1 + rb.pinion / rb.gear) / scenario.sliding_velocity_scale
+                          if scenario.sliding_velocity_scale > 0 else 0.0),
+        "H_P": scenario.waviness_pinion if wavy else 0.0, "H_G": scenario.waviness_gear if wavy else 0.0,
+        "KAPPA": waviness_wavenumber(pair, scenario) if wavy else 0.0,
+        "Z_P": p.teeth, "Z_G": g.teeth,
+        "TOOTH_ERRORS": scenario.random_error and scenario.noise_model == "per-tooth",
+        "S_MID": (s0 + s1) / 2, "INV_PATH": 1 / (s1 - s0),
+    })
 
 
 def waviness_wavenumber(pair: GearPair, scenario: Scenario) -> float:
