@@ -130,7 +130,7 @@ def radiator_estimate(area: float = 0.05, distance: float = 0.152, transmissibil
     distance : float
         Distance r from the radiator, m.
     transmissibility : float
-        Housing-to-gear acceleration ratio τ.
+        Housing-to-gear acceleration ratio τ, dimensionless.
     f_max : float
         Highest frequency the estimate is tabulated to, Hz.
     """
@@ -147,11 +147,16 @@ def radiator_estimate(area: float = 0.05, distance: float = 0.152, transmissibil
 
 
 def load_transfer_functions(path: str | os.PathLike | TextIO) -> TransferFunctions:
-    """Read measured transfer-function magnitudes from the CSV file ``path`` (or an open text file).
+    """Read measured transfer-function magnitudes from a CSV file.
 
     The header is ``frequency_Hz,loa_Pa_per_m_s2,oloa_Pa_per_m_s2``; then one row per
     frequency, at least two, frequencies strictly increasing, magnitudes positive, in
     Pa per m/s². Lines starting with ``#`` are comments.
+
+    Parameters
+    ----------
+    path : str, path-like or text stream
+        A file name or an open text file.
     """
     _, f, a, b = read_csv_table(path, [_HEADER], "transfer function file")
     name = getattr(path, "name", None) or (os.fspath(path) if not hasattr(path, "read") else "upload")
@@ -159,8 +164,16 @@ def load_transfer_functions(path: str | os.PathLike | TextIO) -> TransferFunctio
 
 
 def save_transfer_functions(path: str | os.PathLike, tf: TransferFunctions) -> None:
-    """Write ``tf`` to ``path`` as a CSV :func:`load_transfer_functions` reads, its source in a
-    comment (atomically)."""
+    """Write transfer functions as a CSV :func:`load_transfer_functions` reads, their source in
+    a comment (atomically).
+
+    Parameters
+    ----------
+    path : str or path-like
+        The file to write.
+    tf : TransferFunctions
+        Magnitudes in Pa per m/s² against frequency in Hz.
+    """
     from .io import _atomic_write_text
 
     def write(fh):
@@ -400,19 +413,27 @@ def noise_sweep(pair: GearPair, operating: Operating, scenario: Scenario, parame
 
     Parameters
     ----------
-    pair, operating, scenario
+    pair, operating, scenario : GearPair, Operating, Scenario
         The run the sweep starts from.
     parameter : str
         ``"torque"`` (pinion torque, N·m), ``"speed"`` (pinion speed, rpm) or ``"waviness"``
         (pinion waviness amplitude H_p, m; the scenario's ``waviness`` must not be smooth).
     values : sequence of float
-        At least two positive values.
+        At least two positive values, in the parameter's unit (N·m, rpm or m).
     duration : float
         Recorded length of each run, s.
-    transfer_functions, harmonics, member
-        As for :func:`sound_pressure_levels`.
-    workers, progress, scheduler
-        As for :func:`gearlab.parallel.run_jobs`.
+    transfer_functions : TransferFunctions, optional
+        As for :func:`sound_pressure_levels` (default: the labelled physical estimate).
+    harmonics : int
+        Mesh harmonics reported.
+    member : str
+        ``"gear"``, ``"pinion"`` or ``"both"``: whose accelerations radiate.
+    workers : int, optional
+        Processes (all cores by default).
+    progress : bool or callable
+        Show a progress bar, or call ``progress(done, total)``.
+    scheduler : None, "local", str or distributed.Client
+        Run on Dask instead (see :mod:`gearlab.parallel`).
 
     Examples
     --------

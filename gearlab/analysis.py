@@ -95,7 +95,13 @@ class StdTable:
 
 
 def std_table(response: Response) -> StdTable:
-    """Standard deviations of the six accelerations of ``response``."""
+    """Standard deviations of the six accelerations of ``response``.
+
+    Parameters
+    ----------
+    response : Response
+        The run (accelerations in m/s², rad/s² for rotations).
+    """
     return StdTable({c: float(np.std(response.acceleration[c])) for c in COORDINATES})
 
 
@@ -347,6 +353,13 @@ def poincare_section(response: Response, quantity: str = "dte") -> tuple[np.ndar
 
     A periodic response at the mesh frequency collapses to one point; a random one
     spreads into a cloud.
+
+    Parameters
+    ----------
+    response : Response
+    quantity : str
+        A coordinate (``pinion_x`` … ``gear_theta``) or ``dte``; the section is in its
+        units (m and m/s, or rad and rad/s).
     """
     x, v = phase_portrait(response, quantity)
     t_mesh = 1.0 / response.mesh_frequency

@@ -62,6 +62,15 @@ def iso1328_tolerances(module: float, diameter: float, grade: int) -> Iso1328Tol
 
     scaled by 2^((Q − 5)/2) for grade Q. They are evaluated at the gear's own m and d,
     not at the geometric means of the standard's size bands, and are not rounded.
+
+    Parameters
+    ----------
+    module : float
+        Normal module, m.
+    diameter : float
+        Reference diameter, m.
+    grade : int
+        ISO 1328-1 accuracy grade, 1 (finest) to 12.
     """
     if isinstance(grade, bool) or not isinstance(grade, (int, np.integer)) or not 1 <= grade <= 12:
         raise ValueError(f"ISO 1328 grade = {grade!r} is out of range: must be an integer in [1, 12]")

@@ -102,7 +102,14 @@ def _atomic_write_text(path, write) -> None:
 
 
 def save_response(response: "Response", path: str | os.PathLike) -> None:
-    """Write ``response`` to ``path`` (NPZ), atomically."""
+    """Write a response, its mesh and its configuration to an NPZ file, atomically.
+
+    Parameters
+    ----------
+    response : Response
+    path : str or path-like
+        The file to write (``.npz``).
+    """
     arrays = {"t": response.t, "displacement": response.displacement.array,
               "velocity": response.velocity.array, "acceleration": response.acceleration.array,
               "dte": response.dte, "te": response.te, "mu": response.mu, "mesh_force": response.mesh_force,
@@ -113,8 +120,13 @@ def save_response(response: "Response", path: str | os.PathLike) -> None:
 
 
 def load_response(path: str | os.PathLike) -> "Response":
-    """Read the response that :func:`save_response` wrote to ``path``; its parameters are
-    re-validated."""
+    """Read the response that :func:`save_response` wrote; its parameters are re-validated.
+
+    Parameters
+    ----------
+    path : str or path-like
+        The ``.npz`` file.
+    """
     from .simulate import Coordinates, Response
 
     try:

@@ -47,13 +47,29 @@ def _positive_number(name: str, value) -> float:
 
 
 def constant_stiffness(pair: GearPair, stiffness: float) -> MeshTable:
-    """A mesh stiffness that does not vary, N/m (shared equally among the pairs in contact)."""
+    """A mesh stiffness that does not vary (shared equally among the pairs in contact).
+
+    Parameters
+    ----------
+    pair : GearPair
+    stiffness : float
+        The mesh stiffness, N/m.
+    """
     k = _positive_number("constant_stiffness stiffness", stiffness)
     return mesh_table(pair, total=lambda phase: np.full_like(phase, k), degree=0)
 
 
 def sinusoidal_stiffness(pair: GearPair, mean: float, amplitude_ratio: float) -> MeshTable:
-    """k(t) = k0 (1 + ε cos ω_m t) for ``pair``: ``mean`` k0 in N/m, ``amplitude_ratio`` ε in [0, 1)."""
+    """k(t) = k0 (1 + ε cos ω_m t) for ``pair``.
+
+    Parameters
+    ----------
+    pair : GearPair
+    mean : float
+        k0, N/m.
+    amplitude_ratio : float
+        ε, dimensionless, in [0, 1).
+    """
     k0 = _positive_number("sinusoidal_stiffness mean", mean)
     if isinstance(amplitude_ratio, bool) or not isinstance(amplitude_ratio, (int, float)) \
             or not 0 <= amplitude_ratio < 1:
@@ -64,8 +80,18 @@ def sinusoidal_stiffness(pair: GearPair, mean: float, amplitude_ratio: float) ->
 
 
 def rectangular_stiffness(pair: GearPair, single: float, double: float) -> MeshTable:
-    """``single`` (N/m) while one pair is in contact and ``double`` while two are: the
-    rectangular wave whose duty the contact ratio sets (phase 0 to ε − 1 is double contact)."""
+    """The rectangular wave whose duty the contact ratio sets (phase 0 to ε − 1 is double
+    contact).
+
+    Parameters
+    ----------
+    pair : GearPair
+        Its contact ratio must lie between 1 and 2.
+    single : float
+        Stiffness while one pair is in contact, N/m.
+    double : float
+        Stiffness while two pairs are, N/m.
+    """
     ks = _positive_number("rectangular_stiffness single", single)
     kd = _positive_number("rectangular_stiffness double", double)
     if not 1 < pair.contact_ratio < 2:
@@ -208,7 +234,14 @@ def read_csv_table(path, headers: list[tuple[str, ...]], what: str):
 def load_stiffness_csv(path: str | os.PathLike | TextIO, pair: GearPair) -> MeshTable:
     """Read a mesh stiffness table (see the module doc): header ``phase,stiffness_N_per_m``
     for the total over one mesh period, or ``position_m,stiffness_N_per_m`` for one tooth pair.
-    ``path`` is a file name or an open text file."""
+
+    Parameters
+    ----------
+    path : str, path-like or text stream
+        A file name or an open text file.
+    pair : GearPair
+        The pair the table belongs to (its path of contact and mesh period).
+    """
     headers = [("phase", "stiffness_N_per_m"), ("position_m", "stiffness_N_per_m")]
     header, x, y = read_csv_table(path, headers, "mesh stiffness file")
     try:
@@ -220,8 +253,16 @@ def load_stiffness_csv(path: str | os.PathLike | TextIO, pair: GearPair) -> Mesh
 def save_stiffness_csv(path: str | os.PathLike, pair: GearPair, n: int = 400, *, per_pair: bool = True) -> None:
     """Write the potential-energy stiffness of ``pair`` as a table :func:`load_stiffness_csv` reads.
 
-    With ``per_pair`` (default) one tooth pair along its path of contact, which keeps the
-    load sharing between pairs; otherwise the total over one mesh period.
+    Parameters
+    ----------
+    path : str or path-like
+        The CSV file to write (atomically).
+    pair : GearPair
+    n : int
+        Rows in the table.
+    per_pair : bool
+        One tooth pair along its path of contact (default; keeps the load sharing between
+        pairs, positions in m), or else the total over one mesh period (phases, dimensionless).
     """
     if per_pair:
         s = np.linspace(*pair.path_of_contact, n)
@@ -276,8 +317,16 @@ class TransmissionErrorTable:
 
 
 def load_te_csv(path: str | os.PathLike | TextIO, period: str = "mesh") -> TransmissionErrorTable:
-    """Read a TE table from ``path``, header ``position,te_m`` (fraction of the ``period``, metres);
-    ``period`` is ``"mesh"``, ``"pinion"`` or ``"gear"``."""
+    """Read a transmission error table, header ``position,te_m``.
+
+    Parameters
+    ----------
+    path : str, path-like or text stream
+        A file name or an open text file; ``position`` is a fraction of the period
+        (dimensionless) and ``te_m`` the transmission error, m.
+    period : str
+        What repeats: ``"mesh"``, ``"pinion"`` or ``"gear"`` (one revolution).
+    """
     _, x, y = read_csv_table(path, [("position", "te_m")], "transmission error file")
     try:
         return TransmissionErrorTable(period, x, y)

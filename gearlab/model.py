@@ -101,7 +101,7 @@ def mesh_table(pair: GearPair, slot_stiffness: Callable | None = None, *,
         mesh phases in [0, 1). It is shared equally among the pairs in contact, which
         is how friction sees it.
     degree : int, optional
-        Degree of the Chebyshev series on each piece (6 per pair, 16 for a total shape).
+        Degree of the Chebyshev series on each piece, an integer (6 per pair, 16 for a total shape).
 
     Examples
     --------
@@ -285,7 +285,8 @@ def kernel_parameters(pair: GearPair, operating: Operating, scenario: Scenario,
         "E_MEAN": scenario.te_mean, "E_AMP": scenario.te_amplitude, "OMEGA_M": 2 * math.pi * f_m,
         "E_PHASE": scenario.te_phase, "MU0": scenario.mu_mean,
         "SEPARATION": scenario.tooth_separation, "TOOTH_PAIR": scenario.model == "tooth-pair",
-        "FRICTION_RATE": (omega_p * (1 + rb.pinion / rb.gear) / scenario.sliding_velocity_scale
+        # (capped: a v0 of a few pm/s or less is Coulomb friction, and must not overflow to inf)
+        "FRICTION_RATE": (min(omega_p * (1 + rb.pinion / rb.gear) / scenario.sliding_velocity_scale, 1e15)
                           if scenario.sliding_velocity_scale > 0 else 0.0),
         "H_P": scenario.waviness_pinion if wavy else 0.0, "H_G": scenario.waviness_gear if wavy else 0.0,
         "KAPPA": waviness_wavenumber(pair, scenario) if wavy else 0.0,

@@ -10,6 +10,7 @@ from __future__ import annotations
 import json
 import os
 from dataclasses import dataclass
+from typing import Callable, Sequence
 
 import numpy as np
 
@@ -76,14 +77,32 @@ def _read_checkpoint(path, speeds) -> dict:
     return done
 
 
-def speed_sweep(pair: GearPair, torque: float, speeds_rpm, scenario: Scenario | None = None,
-                duration: float = 0.05, *, workers: int | None = None, progress=False,
-                scheduler=None, checkpoint=None) -> SpeedSweep:
+def speed_sweep(pair: GearPair, torque: float, speeds_rpm: Sequence[float], scenario: Scenario | None = None,
+                duration: float = 0.05, *, workers: int | None = None,
+                progress: bool | Callable[[int, int], None] = False, scheduler: object = None,
+                checkpoint: str | os.PathLike | None = None) -> SpeedSweep:
     """Run one simulation per pinion speed (rpm) at ``torque`` (N·m), on all cores by default.
 
-    ``scheduler`` runs it on Dask instead (see :mod:`gearlab.parallel`). With ``checkpoint`` (a
-    file name) every finished point is appended to that file as it arrives, and a sweep
-    started again with the same file runs only the points it does not hold yet.
+    Parameters
+    ----------
+    pair : GearPair
+    torque : float
+        Pinion torque, N·m.
+    speeds_rpm : sequence of float
+        Pinion speeds, rpm.
+    scenario : Scenario, optional
+        The randomness and options of every point (default: ``Scenario()``).
+    duration : float
+        Recorded length of each run, s.
+    workers : int, optional
+        Processes (all cores by default).
+    progress : bool or callable
+        Show a progress bar, or call ``progress(done, total)``.
+    scheduler : None, "local", str or distributed.Client
+        Run on Dask instead (see :mod:`gearlab.parallel`).
+    checkpoint : str or path-like, optional
+        A file to which every finished point is appended as it arrives; a sweep started
+        again with the same file runs only the points it does not hold yet.
 
     Examples
     --------

@@ -17,9 +17,13 @@ Every result type has ``.plot()`` (and ``.figure()`` for matplotlib), which come
 from __future__ import annotations
 
 import sys
+from typing import TYPE_CHECKING
 
 from . import views
 from .views import View
+
+if TYPE_CHECKING:
+    import matplotlib.figure
 
 __all__ = ["plot", "views_of", "views", "View", "Panel", "Grid", "figure", "default_backend", "BACKENDS"]
 
@@ -53,14 +57,14 @@ def _kinds():
             MeshStiffness: lambda m, **kw: [views.stiffness(m, **kw)]}
 
 
-def views_of(result, **options) -> list[View]:
+def views_of(result: object, **options) -> list[View]:
     """The standard views of a gearlab result.
 
     Parameters
     ----------
     result : Response, Spectrum, SoundLevels, NoiseSweep, SpeedSweep, MonteCarloResult, MeshTable or MeshStiffness
         What to show (a :class:`View` or a list of views is passed through).
-    **options
+    **options : dict
         Passed to the view functions, e.g. ``coordinate="x"`` for a response.
     """
     if isinstance(result, View):
@@ -85,7 +89,7 @@ def default_backend() -> str:
     return "matplotlib"
 
 
-def plot(result, backend: str | None = None, baseline=None, **options):
+def plot(result: object, backend: str | None = None, baseline: object = None, **options) -> object:
     """Draw a result's standard figure.
 
     Parameters
@@ -97,7 +101,7 @@ def plot(result, backend: str | None = None, baseline=None, **options):
         ``matplotlib.figure.Figure``); by default bqplot in a notebook, matplotlib elsewhere.
     baseline : same type as ``result``, optional
         Drawn in grey underneath, for comparison.
-    **options
+    **options : dict
         Passed to the view functions (see :func:`views_of`).
 
     Returns
@@ -123,8 +127,8 @@ def __getattr__(name):
     raise AttributeError(f"module 'gearlab.plot' has no attribute {name!r}")
 
 
-def figure(views, baseline=None, title: str | None = None, ncols: int | None = None,
-           panel_size: tuple = (5.6, 3.4)):
+def figure(views: list, baseline: list | None = None, title: str | None = None, ncols: int | None = None,
+           panel_size: tuple = (5.6, 3.4)) -> "matplotlib.figure.Figure":
     """A static matplotlib figure with one axes per view (needs ``gearlab[plot]``).
 
     Parameters
@@ -135,7 +139,7 @@ def figure(views, baseline=None, title: str | None = None, ncols: int | None = N
     title : str, optional
         Figure title.
     ncols : int, optional
-        Columns of the grid.
+        Number of columns of the grid.
     panel_size : tuple of float
         Width and height of one panel, inches.
     """

@@ -13,10 +13,22 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field, replace
 
+from typing import TYPE_CHECKING
+
 import numpy as np
 
 from ..analysis import envelope, phase_portrait, poincare_section
 from ..model import COORDINATES
+
+if TYPE_CHECKING:
+    from ..acoustics import NoiseSweep, SoundLevels
+    from ..analysis import Spectrum
+    from ..model import MeshTable
+    from ..montecarlo import MonteCarloResult
+    from ..params import GearPair
+    from ..simulate import Response
+    from ..stiffness import MeshStiffness
+    from ..sweep import SpeedSweep
 
 __all__ = ["Series", "View", "trace", "spectrum", "phase", "stiffness", "sound", "pair_loads",
            "speed_sweep", "noise_sweep", "distribution", "POINTS", "GREY", "COLORS"]
@@ -108,7 +120,7 @@ def _check(name: str, value, options) -> None:
         raise ValueError(f"{name} {value!r} is not one of {', '.join(map(str, options))}")
 
 
-def trace(response, coordinate: str = "y", periods: float | None = 10, points: int = POINTS) -> View:
+def trace(response: "Response", coordinate: str = "y", periods: float | None = 10, points: int = POINTS) -> View:
     """Accelerations of the pinion and the gear in one coordinate against time.
 
     Parameters
@@ -117,8 +129,8 @@ def trace(response, coordinate: str = "y", periods: float | None = 10, points: i
     coordinate : str
         ``"x"``, ``"y"`` or ``"theta"``.
     periods : float or None
-        Show the last this many mesh periods at full resolution; None: the whole run as a
-        min/max envelope.
+        Show the last this number of mesh periods at full resolution; None: the whole run
+        as a min/max envelope.
     points : int
         The most points per series.
     """
@@ -133,7 +145,7 @@ def trace(response, coordinate: str = "y", periods: float | None = 10, points: i
                 f"{coordinate} acceleration ({unit})", series)
 
 
-def spectrum(spec, f_max: float | None = None, points: int = POINTS, sidebands: bool = True) -> View:
+def spectrum(spec: "Spectrum", f_max: float | None = None, points: int = POINTS, sidebands: bool = True) -> View:
     """A power spectral density on a log scale, with the mesh harmonics marked and the
     sidebands at shaft orders shown as ▼.
 
@@ -171,7 +183,7 @@ def spectrum(spec, f_max: float | None = None, points: int = POINTS, sidebands: 
                 xticks=tuple(np.arange(0, f_max + 1e-9, fm)))
 
 
-def phase(response, quantity: str = "dte", points: int = POINTS) -> View:
+def phase(response: "Response", quantity: str = "dte", points: int = POINTS) -> View:
     """The phase portrait of the DTE (or a coordinate) over its last ``points`` samples, with
     the Poincaré section (one point per mesh period) on it.
 
@@ -194,7 +206,7 @@ def phase(response, quantity: str = "dte", points: int = POINTS) -> View:
                  Series(px[-points:], pv[-points:], label="Poincaré", color="black", kind="points", width=12)))
 
 
-def stiffness(mesh, pair=None, n: int = 720) -> View:
+def stiffness(mesh: "MeshStiffness | MeshTable", pair: "GearPair | None" = None, n: int = 720) -> View:
     """Mesh stiffness over one mesh period: the total and each tooth pair slot.
 
     Parameters
@@ -219,7 +231,7 @@ def stiffness(mesh, pair=None, n: int = 720) -> View:
                 "stiffness (N/m)", tuple(series), ylim=(0.0, 1.08 * float(total.max())))
 
 
-def sound(levels, points: int = POINTS) -> View:
+def sound(levels: "SoundLevels", points: int = POINTS) -> View:
     """Sound pressure level of every line and at the mesh harmonics.
 
     Parameters
@@ -242,14 +254,14 @@ def sound(levels, points: int = POINTS) -> View:
                 xticks=tuple(levels.frequencies))
 
 
-def pair_loads(response, periods: float = 3, points: int = POINTS) -> View:
+def pair_loads(response: "Response", periods: float = 3, points: int = POINTS) -> View:
     """Normal load of each tooth pair slot and their total over the last mesh periods.
 
     Parameters
     ----------
     response : Response
     periods : float
-        Mesh periods shown.
+        Number of mesh periods shown.
     points : int
         The most points per series.
     """
@@ -266,7 +278,7 @@ def pair_loads(response, periods: float = 3, points: int = POINTS) -> View:
 _SWEPT = {"rms_dte": ("RMS DTE", "m")}
 
 
-def speed_sweep(sweep, quantity: str = "rms_dte") -> View:
+def speed_sweep(sweep: "SpeedSweep", quantity: str = "rms_dte") -> View:
     """A speed sweep: RMS DTE (or one coordinate's acceleration std) against speed.
 
     Parameters
@@ -288,7 +300,7 @@ def speed_sweep(sweep, quantity: str = "rms_dte") -> View:
                                      Series(sweep.speed_rpm, y, color="#1f77b4", kind="points", width=16)))
 
 
-def noise_sweep(sweep) -> View:
+def noise_sweep(sweep: "NoiseSweep") -> View:
     """Sound pressure levels at each mesh harmonic, and overall, against the swept parameter
     (logarithmic parameter axis in doublings).
 
@@ -306,7 +318,7 @@ def noise_sweep(sweep) -> View:
                 "SPL (dB re 20 µPa)", tuple(series))
 
 
-def distribution(result, coordinate: str = "pinion_y", bins: int = 30) -> View:
+def distribution(result: "MonteCarloResult", coordinate: str = "pinion_y", bins: int = 30) -> View:
     """Histograms of a Monte Carlo ensemble's acceleration std, one per scenario, with the
     ensemble mean (solid) and its 95 % confidence interval (dashed).
 

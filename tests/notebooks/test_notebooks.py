@@ -2,6 +2,7 @@
 lessons are complete: objectives, checked exercises, and links that work."""
 
 import json
+import math
 import pathlib
 import re
 import time
@@ -69,10 +70,43 @@ def test_index_links_every_lesson_in_order():
     assert links == [p.name for p in LESSONS if p.name != "00_index.ipynb"]
 
 
+def _contact_ratio(teeth, module, alpha, tip_radius):
+    """ε of an equal pair from its geometry alone (no gearlab)."""
+    r = teeth * module / 2
+    rb = r * math.cos(alpha)
+    return (2 * math.sqrt(tip_radius**2 - rb**2) - 2 * r * math.sin(alpha)) / (math.pi * module * math.cos(alpha))
+
+
+#: worked answers computed here by hand or taken from the seeds, not by the library
+INDEPENDENT = {
+    "contact-ratio-unity": _contact_ratio(28, 0.0254 / 8, math.radians(20), 0.09495 / 2),
+    "mesh-frequency-3000": 33 * 3000 / 60,
+    "rk4-limit": 2 * math.sqrt(2) / (2 * math.pi * 3878),
+    "ci-half-width": 2.0639 * 10 / 5,                              # t(0.975, 24) = 2.0639
+    "mu-clipped-fraction": 0.5 * math.erfc(0.109 / 0.05 / math.sqrt(2)),
+    "pitch-point-arm": 33 * 0.007 / 2 * math.sin(math.radians(20)),  # r_p sin α = r_bp tan α
+    "lower-gear-sideband": 1100 - 2000 / 60 * 33 / 26,
+    "sideband-owner": "pinion",
+    "step-dependent-model": "step",
+    "poincare-points": 1,
+    "seed-percent": 100 * (15.13 - 9.16) / 9.16,
+    "waves-per-pitch": round(857 * math.pi * 0.0254 / 8 * math.cos(math.radians(20))),
+}
+
+
+@pytest.mark.parametrize("name", sorted(INDEPENDENT))
+def test_worked_solutions_agree_with_independent_values(name):
+    right, expected = solution(name), INDEPENDENT[name]
+    if isinstance(expected, str):
+        assert right == expected
+    else:
+        assert right == pytest.approx(expected, rel=2e-3)
+    assert check(name, expected).ok
+
+
 @pytest.mark.parametrize("name", sorted(EXERCISES))
-def test_check_accepts_the_answer_and_rejects_a_typical_wrong_one(name):
+def test_check_rejects_a_typical_wrong_answer(name):
     right = solution(name)
-    assert check(name, right).ok
     if isinstance(right, str):
         wrong = {"pinion": "gear", "step": "band-limited"}.get(right, "no")
     else:

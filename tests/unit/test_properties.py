@@ -21,6 +21,7 @@ from traitlets import TraitError
 from gearlab import Gear, Operating, Scenario, presets, simulate
 from gearlab.cli import main as cli
 from gearlab.params import MODELS, NOISE_MODELS, PHASE_DISTRIBUTIONS, WAVINESS
+from gearlab.plot import Panel
 from gearlab.ui import Dashboard, NoiseDashboard, NoiseSettings, Settings
 
 ANYTHING = st.one_of(st.none(), st.booleans(), st.integers(-10**12, 10**12), st.text(max_size=5),
@@ -65,9 +66,9 @@ def test_any_valid_run_is_finite_or_refused(speed, torque, random_error, random_
     duration = min(0.02, 20 * 60 / (speed * pair.pinion.teeth))
     try:
         r = simulate(pair, Operating(speed, torque), sc, duration=duration)
-    except (ValueError, FloatingPointError) as exc:
+    except ValueError as exc:                 # refused up front, naming the parameter
         assert str(exc)
-        return
+        return                                # (a FloatingPointError, a run that blew up, fails the test)
     assert np.all(np.isfinite(r.acceleration.array)) and np.all(np.isfinite(r.mesh_force))
     assert r.mesh_force.min() >= 0 or not separation
     assert np.all(np.isfinite(r.pair_loads)) and (r.pair_loads.min() >= 0 or not separation)
@@ -113,13 +114,14 @@ def _dashboards():
 
 
 def _finite_marks(dash):
-    for widget in vars(dash).values():
-        marks = widget if isinstance(widget, (list, dict)) else [widget]
-        for m in (marks.values() if isinstance(marks, dict) else marks):
+    panels = [p for p in vars(dash).values() if isinstance(p, Panel)]
+    assert panels
+    for panel in panels:
+        for m in panel.figure.marks:
             for trait in ("x", "y"):
-                v = getattr(m, trait, None) if hasattr(m, "scales") else None
-                if v is not None and np.size(v) and np.issubdtype(np.asarray(v).dtype, np.number):
-                    assert np.all(np.isfinite(v)), (m, trait)
+                v = np.asarray(getattr(m, trait))
+                if v.size and np.issubdtype(v.dtype, np.number):
+                    assert np.all(np.isfinite(v)), (panel.view.title, trait)
 
 
 @given(which=st.sampled_from([0, 1]), data=st.data())
@@ -134,7 +136,8 @@ def test_any_value_a_page_could_send_is_clamped_refused_or_run(which, data):
         dash.controls[name].value = value
     except (TraitError, TypeError, ValueError):
         assert dash.controls[name].value == before or (isinstance(before, float) and math.isnan(before))
-    assert dash.message.value
+    message = dash.message.value
+    assert "⚠" in message or message.startswith(f"{dash.settings.preset} pair"), message
     _finite_marks(dash)
     dash.set(**vars(dash.defaults))              # back to a good state for the next example
 
