@@ -32,7 +32,7 @@ from gearlab import _kernels as K
 from gearlab.excitation import tooth_table
 from gearlab.model import kernel_parameters, mesh_table, static_state
 
-PAIR, OP = gearlab.presets.seed_pair(), gearlab.presets.seed_operating()
+PAIR, OP = gearlab.presets.study_pair(), gearlab.presets.study_operating()
 SCEN = gearlab.Scenario(tooth_separation=False)   # friction and harmonic TE on; smooth between contact changes
 T_M = 1.0 / PAIR.mesh_frequency(OP)
 PERIODS = 110                                      # 0.1 s of response for the accuracy comparison

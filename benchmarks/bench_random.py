@@ -13,7 +13,7 @@ import time
 import gearlab
 from gearlab import Scenario
 
-PAIR, OP = gearlab.presets.seed_pair(), gearlab.presets.seed_operating()
+PAIR, OP = gearlab.presets.study_pair(), gearlab.presets.study_operating()
 
 
 def best_of(fn, repeat=5):
@@ -36,9 +36,9 @@ def main():
                                                                       noise_model="step")),
                       ("random error (per tooth) + friction", Scenario(random_error=True, random_friction=True,
                                                                         noise_model="per-tooth")),
-                      ("tooth-pair model, smooth flanks", Scenario(model="tooth-pair")),
+                      ("tooth-pair model, smooth flanks", Scenario(mesh_model="tooth-pair")),
                       ("tooth-pair, random waviness, tanh friction", Scenario(
-                          model="tooth-pair", waviness="random", sliding_velocity_scale=0.5))):
+                          mesh_model="tooth-pair", waviness="random", sliding_velocity_scale=0.5))):
         w = best_of(lambda sc=sc: gearlab.simulate(PAIR, OP, sc, duration=0.5))
         print(f"  {label:44s} {w * 1e3:7.1f} ms   {w / base:.2f}x")
 

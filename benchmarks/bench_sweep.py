@@ -16,7 +16,7 @@ from distributed import Client, LocalCluster
 from gearlab import Scenario, presets, warmup
 from gearlab.sweep import speed_sweep
 
-PAIR = presets.seed_pair()
+PAIR = presets.study_pair()
 SPEEDS = np.linspace(1000.0, 8000.0, 40)
 SC = Scenario(random_error=True, seed=1)
 

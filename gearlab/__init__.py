@@ -3,11 +3,11 @@
 Three lines for a demo::
 
     import gearlab
-    r = gearlab.simulate(gearlab.presets.seed_pair(), gearlab.presets.seed_operating())
+    r = gearlab.simulate(gearlab.presets.study_pair(), gearlab.presets.study_operating())
     print(gearlab.std_table(r).to_text())
 """
 
-__version__ = "0.1.0"
+__version__ = "0.2.0"
 
 from . import acoustics, analysis, presets
 from .analysis import (Spectrum, compare, phase_portrait, poincare_section, psd, random_error_effect,
@@ -19,12 +19,12 @@ from .meshdata import (TransmissionErrorTable, constant_stiffness, load_stiffnes
                        stiffness_from_arrays)
 from .model import MeshTable, Modes, mesh_table, modes
 from .montecarlo import MonteCarloResult, monte_carlo
-from .params import Gear, GearPair, Operating, PinionGear, Scenario
+from .params import Gear, GearPair, Operating, PerGear, Scenario
 from .simulate import Response, simulate, warmup
 from .stiffness import MeshStiffness, iso6336_stiffness, mesh_stiffness, tooth_pair_stiffness
 from .sweep import SpeedSweep, speed_sweep
 
-__all__ = ["Gear", "GearPair", "Operating", "PinionGear", "Scenario", "Response", "MeshTable",
+__all__ = ["Gear", "GearPair", "Operating", "PerGear", "Scenario", "Response", "MeshTable",
            "simulate", "warmup", "mesh_stiffness", "tooth_pair_stiffness", "iso6336_stiffness",
            "mesh_table", "modes", "presets", "analysis", "std_table", "compare", "psd",
            "phase_portrait", "poincare_section", "random_error_effect", "random_friction_effect",
@@ -40,4 +40,7 @@ def __getattr__(name):
     if name in ("ui", "plot"):
         import importlib
         return importlib.import_module(f".{name}", __name__)
+    if name == "PinionGear":                            # its old name, kept for one release
+        from . import params
+        return params.PinionGear
     raise AttributeError(f"module 'gearlab' has no attribute {name!r}")

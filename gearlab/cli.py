@@ -1,13 +1,13 @@
 """The ``gearlab`` command line.
 
-    gearlab simulate --preset seed --random-error --duration 0.5 --out run.npz --json
+    gearlab simulate --preset study --random-error --duration 0.5 --out run.npz --json
     gearlab simulate --stiffness my_ldp_stiffness.csv --te measured_te.csv --out run.csv
     gearlab simulate --config run.toml --seed 3 --save-config run3.toml
     gearlab compare --which error --json
     gearlab sweep --from 1000 --to 10000 --points 61 --out sweep.csv --checkpoint sweep.jsonl
     gearlab sweep --monte-carlo 200 --random-error --scheduler tcp://127.0.0.1:8786
-    gearlab noise --preset unity --model tooth-pair --te-amplitude 0 --waviness random
-    gearlab noise --preset unity --model tooth-pair --te-amplitude 0 --sweep torque --values 22.6 45.2 90.4
+    gearlab noise --preset unity --mesh-model tooth-pair --te-amplitude 0 --waviness random
+    gearlab noise --preset unity --mesh-model tooth-pair --te-amplitude 0 --sweep torque --values 22.6 45.2 90.4
     gearlab report --random-error --out report.html
     gearlab demo
 
@@ -45,10 +45,14 @@ from .sweep import speed_sweep
 __all__ = ["main"]
 
 
+#: flags under their old names (deprecated, removed in 0.3) → the Scenario field they set
+_OLD_FLAGS = {"model": "mesh_model"}
+
+
 def _base_flags(parser: argparse.ArgumentParser) -> None:
     """Where the run starts (preset or configuration), the operating point, and one flag per
     Scenario field; a flag left out keeps the configuration's (or the default) value."""
-    parser.add_argument("--preset", choices=list(presets.PRESETS), default="seed")
+    parser.add_argument("--preset", type=presets.canonical_name, choices=list(presets.PRESETS), default="study")
     parser.add_argument("--config", help="TOML run configuration to start from (see gearlab.config)")
     parser.add_argument("--save-config", help="write the configuration actually run to this TOML file")
     parser.add_argument("--speed", type=float, help="pinion speed, rpm")
@@ -56,13 +60,13 @@ def _base_flags(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--duration", type=float, help="recorded length of each run, s")
     group = parser.add_argument_group("scenario (SI units; defaults as gearlab.Scenario)")
     for f in dataclasses.fields(Scenario):
-        flag = "--" + f.name.replace("_", "-")
+        flags = ["--" + f.name.replace("_", "-")] + [f"--{old}" for old, new in _OLD_FLAGS.items() if new == f.name]
         if f.type in ("bool", bool):
-            group.add_argument(flag, action=argparse.BooleanOptionalAction, default=None)
+            group.add_argument(*flags, action=argparse.BooleanOptionalAction, default=None)
         elif "choices" in f.metadata:
-            group.add_argument(flag, choices=f.metadata["choices"], default=None)
+            group.add_argument(*flags, choices=f.metadata["choices"], default=None)
         else:
-            group.add_argument(flag, type=int if f.type in ("int", int) else float, default=None,
+            group.add_argument(*flags, type=int if f.type in ("int", int) else float, default=None,
                                help=f"{f.metadata.get('unit', '')}".strip() or None)
 
 

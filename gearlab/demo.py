@@ -11,7 +11,7 @@ from . import iso6336_stiffness, mesh_stiffness, presets, simulate
 
 
 def main() -> None:
-    pair, op = presets.seed_pair(), presets.seed_operating()
+    pair, op = presets.study_pair(), presets.study_operating()
     k = mesh_stiffness(pair)
     iso = iso6336_stiffness(pair, op)
     print("gearlab demo: the 33/26 seed pair at 2000 rpm, 2340.7 N·m")

@@ -53,17 +53,17 @@ class Feedback:
 
 
 def _seed():
-    return presets.seed_pair(), presets.seed_operating()
+    return presets.study_pair(), presets.study_operating()
 
 
 def _mean_stiffness() -> float:
     from .stiffness import mesh_stiffness
-    return mesh_stiffness(presets.seed_pair()).mean
+    return mesh_stiffness(presets.study_pair()).mean
 
 
 def _torsional_hz(k: float) -> float:
     from .model import equivalent_mass
-    return math.sqrt(k / equivalent_mass(presets.seed_pair())) / (2 * math.pi)
+    return math.sqrt(k / equivalent_mass(presets.study_pair())) / (2 * math.pi)
 
 
 def _t_half_width(n: int, s: float) -> float:
@@ -74,7 +74,7 @@ def _t_half_width(n: int, s: float) -> float:
 def _mesh_mode_hz() -> float:
     from .model import modes
     from .stiffness import mesh_stiffness
-    pair = presets.seed_pair()
+    pair = presets.study_pair()
     return float(modes(pair, mesh_stiffness(pair).stiffness.max()).frequencies.max())
 
 
@@ -110,12 +110,12 @@ EXERCISES: dict[str, Exercise] = {
         hint="ε = (length of the path of contact) / (base pitch π m cos α)."),
     "mesh-frequency-3000": Exercise(
         "Mesh frequency of the seed pair with the pinion at 3000 rpm, in Hz.",
-        lambda: presets.seed_pair().mesh_frequency(Operating(3000.0, 2340.7)),
+        lambda: presets.study_pair().mesh_frequency(Operating(3000.0, 2340.7)),
         rel_tol=0.001, unit="Hz", hint="f_m = z_pinion × (rev/min) / 60."),
     # 02 mesh stiffness
     "double-contact-fraction": Exercise(
         "Fraction of each mesh period the seed pair spends with two pairs in contact.",
-        lambda: presets.seed_pair().contact_ratio - 1, abs_tol=0.005,
+        lambda: presets.study_pair().contact_ratio - 1, abs_tol=0.005,
         hint="With 1 < ε < 2, two pairs share the load for ε − 1 of every period."),
     "mean-stiffness-seed": Exercise(
         "Mean mesh stiffness of the seed pair by the potential-energy method, in N/m.",
@@ -145,13 +145,13 @@ EXERCISES: dict[str, Exercise] = {
         _clipped_fraction, rel_tol=0.03, hint="Φ(−μ0/σ_μ), the normal distribution's tail."),
     "pitch-point-arm": Exercise(
         "Moment arm of the friction force about the pinion centre at the pitch point, in m.",
-        lambda: float(presets.seed_pair().curvature_radius(0.0).pinion), rel_tol=0.002, unit="m",
+        lambda: float(presets.study_pair().curvature_radius(0.0).pinion), rel_tol=0.002, unit="m",
         hint="The flank's radius of curvature, r_bp tan α — not the base radius."),
     # 06 spectra
     "lower-gear-sideband": Exercise(
         "Frequency of the first lower sideband due to the gear's rotation around f_m (seed pair, 2000 rpm), in Hz.",
-        lambda: presets.seed_pair().mesh_frequency(presets.seed_operating())
-        - presets.seed_pair().shaft_frequency(presets.seed_operating()).gear,
+        lambda: presets.study_pair().mesh_frequency(presets.study_operating())
+        - presets.study_pair().shaft_frequency(presets.study_operating()).gear,
         rel_tol=0.001, unit="Hz", hint="f_m − f_gear, with f_gear = f_pinion × 33/26."),
     "sideband-owner": Exercise(
         "A line at 1133.3 Hz next to the 1100 Hz mesh line: is it the 'pinion' or the 'gear' shaft order?",

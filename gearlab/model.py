@@ -108,7 +108,7 @@ def mesh_table(pair: GearPair, slot_stiffness: Callable | None = None, *,
     A constant mesh stiffness of 1 GN/m:
 
     >>> from gearlab import presets
-    >>> t = mesh_table(presets.seed_pair(), total=lambda phase: 1e9 + 0 * phase)
+    >>> t = mesh_table(presets.study_pair(), total=lambda phase: 1e9 + 0 * phase)
     >>> float(t.stiffness(0.3)[0])
     1000000000.0
     """
@@ -284,7 +284,7 @@ def kernel_parameters(pair: GearPair, operating: Operating, scenario: Scenario,
         "T_MESH": 1.0 / f_m, "INV_T_MESH": f_m, "S_START": s0, "P_BASE": pair.base_pitch,
         "E_MEAN": scenario.te_mean, "E_AMP": scenario.te_amplitude, "OMEGA_M": 2 * math.pi * f_m,
         "E_PHASE": scenario.te_phase, "MU0": scenario.mu_mean,
-        "SEPARATION": scenario.tooth_separation, "TOOTH_PAIR": scenario.model == "tooth-pair",
+        "SEPARATION": scenario.tooth_separation, "TOOTH_PAIR": scenario.mesh_model == "tooth-pair",
         # (capped: a v0 of a few pm/s or less is Coulomb friction, and must not overflow to inf)
         "FRICTION_RATE": (min(omega_p * (1 + rb.pinion / rb.gear) / scenario.sliding_velocity_scale, 1e15)
                           if scenario.sliding_velocity_scale > 0 else 0.0),

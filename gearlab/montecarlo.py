@@ -119,7 +119,7 @@ def monte_carlo(pair: GearPair, operating: Operating, scenarios: Scenario | Sequ
     Examples
     --------
     >>> from gearlab import presets, Scenario
-    >>> mc = monte_carlo(presets.seed_pair(), presets.seed_operating(),
+    >>> mc = monte_carlo(presets.study_pair(), presets.study_operating(),
     ...                  [Scenario(), Scenario(random_error=True)], n=4, duration=0.02, workers=1)
     >>> mc.percent_change("pinion_y").mean > 0
     True

@@ -20,13 +20,14 @@ from typing import NamedTuple
 import numpy as np
 
 from . import geometry
+from ._deprecated import renamed_fields, warn
 
-__all__ = ["Gear", "GearPair", "Operating", "PinionGear", "Scenario", "MODELS", "NOISE_MODELS",
+__all__ = ["Gear", "GearPair", "Operating", "PerGear", "Scenario", "MODELS", "NOISE_MODELS",
            "WAVINESS", "PHASE_DISTRIBUTIONS"]
 
 
-class PinionGear(NamedTuple):
-    """A value for each member of the pair (pinion first)."""
+class PerGear(NamedTuple):
+    """One value per gear of the pair: ``.pinion`` and ``.gear`` (e.g. ``pair.base_radius``)."""
 
     pinion: float
     gear: float
@@ -173,24 +174,24 @@ class GearPair:
 
     # -- geometry (all derived from the fields; see gearlab.geometry) -------------
     @property
-    def pitch_radius(self) -> PinionGear:
+    def pitch_radius(self) -> PerGear:
         """Pitch (reference) radii r = m z / 2, m."""
-        return PinionGear(self.module * self.pinion.teeth / 2, self.module * self.gear.teeth / 2)
+        return PerGear(self.module * self.pinion.teeth / 2, self.module * self.gear.teeth / 2)
 
     @property
-    def base_radius(self) -> PinionGear:
+    def base_radius(self) -> PerGear:
         """Base-circle radii r_b = r cos α, m. The normal mesh force acts at this arm."""
-        return PinionGear(*(r * math.cos(self.pressure_angle) for r in self.pitch_radius))
+        return PerGear(*(r * math.cos(self.pressure_angle) for r in self.pitch_radius))
 
     @property
-    def tip_radius(self) -> PinionGear:
+    def tip_radius(self) -> PerGear:
         """Tip (outside) radii r + h_a m, m."""
-        return PinionGear(*(r + self.addendum * self.module for r in self.pitch_radius))
+        return PerGear(*(r + self.addendum * self.module for r in self.pitch_radius))
 
     @property
-    def root_radius(self) -> PinionGear:
+    def root_radius(self) -> PerGear:
         """Root radii r − h_f m, m."""
-        return PinionGear(*(r - self.dedendum * self.module for r in self.pitch_radius))
+        return PerGear(*(r - self.dedendum * self.module for r in self.pitch_radius))
 
     @property
     def centre_distance(self) -> float:
@@ -222,7 +223,7 @@ class GearPair:
         s0, s1 = self.path_of_contact
         return (s1 - s0) / self.base_pitch
 
-    def curvature_radius(self, s) -> PinionGear:
+    def curvature_radius(self, s) -> PerGear:
         """Radius of curvature of each flank at contact position ``s`` (m from the pitch point).
 
         ρ_p = r_bp tan α + s and ρ_g = r_bg tan α − s, m. These are the moment arms
@@ -231,12 +232,12 @@ class GearPair:
         rb = self.base_radius
         t = math.tan(self.pressure_angle)
         s = np.asarray(s, dtype=float)
-        return PinionGear(rb.pinion * t + s, rb.gear * t - s)
+        return PerGear(rb.pinion * t + s, rb.gear * t - s)
 
-    def shaft_frequency(self, operating: Operating) -> PinionGear:
+    def shaft_frequency(self, operating: Operating) -> PerGear:
         """Rotation frequencies of pinion and gear, Hz."""
         fp = operating.speed_rpm / 60.0
-        return PinionGear(fp, fp / self.ratio)
+        return PerGear(fp, fp / self.ratio)
 
     def mesh_frequency(self, operating: Operating) -> float:
         """Mesh frequency f_m = z_p n_p / 60, Hz."""
@@ -279,6 +280,7 @@ WAVINESS = ("smooth", "periodic", "sinusoidal", "random")
 PHASE_DISTRIBUTIONS = ("uniform", "exponential", "chi-square", "poisson", "rayleigh")
 
 
+@renamed_fields(model="mesh_model")
 @dataclass(frozen=True)
 class Scenario:
     """What excites the pair, and how the mesh contact behaves.
@@ -330,7 +332,7 @@ class Scenario:
     seed : int
         Seed of every random draw: the same seed and parameters give the same result
         bit for bit.
-    model : str
+    mesh_model : str
         ``"single-mesh"`` (seeds 000/001, the default): the pairs in contact act as one
         mesh spring with one deflection; they share its load in proportion to their
         stiffness and lose contact together. ``"tooth-pair"`` (seed 002): each pair in
@@ -376,7 +378,7 @@ class Scenario:
     friction_correlation: float = spec(-1, 1, default=0.0)
     accuracy_grade: int = spec(1, 12, integer=True, default=6)
     seed: int = spec(0, 2**63 - 1, integer=True, default=0)
-    model: str = choice(MODELS, "single-mesh")
+    mesh_model: str = choice(MODELS, "single-mesh")
     sliding_velocity_scale: float = spec(0, 100, "m/s", default=0.0)
     waviness: str = choice(WAVINESS, "smooth")
     waviness_pinion: float = spec(0, 1e-4, "m", default=1e-6)
@@ -395,3 +397,10 @@ class Scenario:
     def is_random(self) -> bool:
         """Whether any random process is switched on."""
         return self.random_error or self.random_friction
+
+
+def __getattr__(name):
+    if name == "PinionGear":
+        warn("gearlab.PinionGear", "gearlab.PerGear")
+        return PerGear
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

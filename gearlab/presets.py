@@ -1,6 +1,7 @@
 """The two example pairs of the seed papers, with every assumption stated.
 
-Seed pair (seeds 000/001, Table 1): 33/26 teeth, module 7 mm, 20°, face 69 mm,
+Study pair (the random-error and friction study of seeds 000/001, Table 1; named ``"seed"``
+before 0.2, which clashed with the random seed): 33/26 teeth, module 7 mm, 20°, face 69 mm,
 masses 10.6 / 7.43 kg, inertias 0.14767 / 0.061426 kg·m², 2000 rpm, 2340.7 N·m,
 accuracy grade 6. The seeds give no supports, damping or bores; the defaults here are:
 
@@ -28,10 +29,11 @@ from __future__ import annotations
 
 import math
 
+from ._deprecated import renamed_function, warn
 from .params import Gear, GearPair, Operating, Scenario
 
-__all__ = ["seed_pair", "seed_operating", "unity_pair", "unity_operating", "noise_scenario", "PRESETS",
-           "STEEL_DENSITY"]
+__all__ = ["study_pair", "study_operating", "unity_pair", "unity_operating", "noise_scenario", "PRESETS",
+           "STEEL_DENSITY", "canonical_name"]
 
 STEEL_DENSITY = 7850.0  # kg/m³
 
@@ -44,7 +46,7 @@ def _supported_gear(teeth: int, mass: float, inertia: float, bore_radius: float,
                 damping_x=c, damping_y=c)
 
 
-def seed_pair() -> GearPair:
+def study_pair() -> GearPair:
     """The 33/26 pair of seeds 000/001 (Table 1), with the documented defaults above."""
     return GearPair(
         pinion=_supported_gear(33, 10.6, 0.14767, 0.040, 2e8),
@@ -53,7 +55,7 @@ def seed_pair() -> GearPair:
         mesh_damping_ratio=0.05, youngs_modulus=206e9, poisson_ratio=0.3)
 
 
-def seed_operating() -> Operating:
+def study_operating() -> Operating:
     """2000 rpm pinion speed and 2340.7 N·m input torque (seeds 000/001)."""
     return Operating(speed_rpm=2000.0, torque=2340.7)
 
@@ -81,11 +83,33 @@ def noise_scenario(**changes) -> Scenario:
     error), Coulomb sliding friction μ0 = 0.109 (seed 002 gives no value: this is seeds
     000/001's), smooth flanks unless ``changes`` say otherwise (any Scenario field).
 
-    >>> noise_scenario(waviness="random").model
+    >>> noise_scenario(waviness="random").mesh_model
     'tooth-pair'
     """
-    return Scenario(**{"model": "tooth-pair", "te_amplitude": 0.0, **changes})
+    return Scenario(**{"mesh_model": "tooth-pair", "te_amplitude": 0.0, **changes})
 
 
 #: name → (pair factory, operating factory), for the dashboard and the command line
-PRESETS = {"seed": (seed_pair, seed_operating), "unity": (unity_pair, unity_operating)}
+PRESETS = {"study": (study_pair, study_operating), "unity": (unity_pair, unity_operating)}
+
+#: preset names before 0.2 (deprecated)
+_OLD_NAMES = {"seed": "study"}
+
+
+def canonical_name(name: str) -> str:
+    """The current name of preset ``name``: an old name (``"seed"``) gives its new one with a
+    warning; anything else is returned as it is (and refused where it is used).
+
+    Parameters
+    ----------
+    name : str
+        A preset name.
+    """
+    if name in _OLD_NAMES:
+        warn(f"preset {name!r}", f"{_OLD_NAMES[name]!r}")
+        return _OLD_NAMES[name]
+    return name
+
+
+seed_pair = renamed_function(study_pair, "seed_pair")
+seed_operating = renamed_function(study_operating, "seed_operating")

@@ -183,7 +183,7 @@ def simulate(pair: GearPair, operating: Operating, scenario: Scenario | None = N
     Examples
     --------
     >>> import gearlab
-    >>> r = gearlab.simulate(gearlab.presets.seed_pair(), gearlab.presets.seed_operating(), duration=0.01)
+    >>> r = gearlab.simulate(gearlab.presets.study_pair(), gearlab.presets.study_operating(), duration=0.01)
     >>> round(r.mesh_frequency)
     1100
     """
@@ -287,6 +287,6 @@ def _run(y0, t0, dt, n_steps, stride, P, bp, coef, sign, ext, teeth):
 
 def warmup() -> None:
     """Compile (or load from the cache) the kernel by running a tiny case."""
-    from .presets import seed_operating, seed_pair
+    from .presets import study_operating, study_pair
 
-    simulate(seed_pair(), seed_operating(), duration=1e-3, transient=0.0)
+    simulate(study_pair(), study_operating(), duration=1e-3, transient=0.0)

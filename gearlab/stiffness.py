@@ -242,7 +242,7 @@ def mesh_stiffness(pair: GearPair, n: int = 360) -> MeshStiffness:
     Examples
     --------
     >>> from gearlab import presets, mesh_stiffness
-    >>> k = mesh_stiffness(presets.seed_pair(), n=100)
+    >>> k = mesh_stiffness(presets.study_pair(), n=100)
     >>> bool(k.stiffness.max() > k.stiffness.min())
     True
     """

@@ -107,7 +107,7 @@ def speed_sweep(pair: GearPair, torque: float, speeds_rpm: Sequence[float], scen
     Examples
     --------
     >>> from gearlab import presets
-    >>> s = speed_sweep(presets.seed_pair(), 2340.7, [1000, 2000], duration=0.01, workers=1)
+    >>> s = speed_sweep(presets.study_pair(), 2340.7, [1000, 2000], duration=0.01, workers=1)
     >>> s.mesh_frequency.tolist()
     [550.0, 1100.0]
     """

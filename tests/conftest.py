@@ -16,6 +16,6 @@ settings.load_profile(os.environ.get("HYPOTHESIS_PROFILE", "default"))
 
 
 @pytest.fixture(scope="session")
-def seed():
-    """The seed pair and its operating point."""
-    return presets.seed_pair(), presets.seed_operating()
+def study():
+    """The study pair of seeds 000/001 and its operating point."""
+    return presets.study_pair(), presets.study_operating()

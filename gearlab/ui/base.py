@@ -33,6 +33,7 @@ log = logging.getLogger(__name__)
 
 def preset_pair(name: str):
     """The pair of preset ``name``; raises ``ValueError`` for an unknown name."""
+    name = presets.canonical_name(name)
     if name not in presets.PRESETS:
         raise ValueError(f"preset {name!r} is not one of {', '.join(presets.PRESETS)}")
     return presets.PRESETS[name][0]()
@@ -41,6 +42,7 @@ def preset_pair(name: str):
 def preset_defaults(name: str) -> dict:
     """The operating point a preset starts at, as settings (only the name for an unknown one,
     which the run then refuses with a message)."""
+    name = presets.canonical_name(name)
     if name not in presets.PRESETS:
         return {"preset": name}
     op = presets.PRESETS[name][1]()
@@ -356,7 +358,7 @@ class App(traitlets.HasTraits):
                     raise KeyError(key)
                 default = getattr(cls.settings_class(), key)
                 settings[key] = (value.lower() in ("1", "true", "yes") if isinstance(default, bool)
-                                 else type(default)(value))
+                                 else presets.canonical_name(value) if key == "preset" else type(default)(value))
                 cls.settings_class(**settings).parameters()
             except (KeyError, ValueError, TypeError):
                 settings.pop(key, None)

@@ -30,7 +30,7 @@ STIFFNESS_CHOICES = ("potential energy", "constant", "sinusoidal", "rectangular"
 class Settings:
     """Every control of the dashboard, in SI units (the defaults are the embedded demo)."""
 
-    preset: str = "seed"
+    preset: str = "study"
     speed_rpm: float = 2000.0
     torque: float = 2340.7
     random_error: bool = False

@@ -35,7 +35,7 @@ class NoiseSettings:
     preset: str = "unity"
     speed_rpm: float = 4000.0
     torque: float = 22.6
-    model: str = "tooth-pair"
+    mesh_model: str = "tooth-pair"
     waviness: str = "random"
     waviness_pinion: float = 1e-6
     waviness_gear: float = 0.0
@@ -55,7 +55,7 @@ class NoiseSettings:
         if not (isinstance(self.waviness_per_m, (int, float)) and math.isfinite(self.waviness_per_m)):
             raise ValueError(f"waviness 1/λ = {self.waviness_per_m!r} 1/m must be a finite number")
         scenario = presets.noise_scenario(
-            model=self.model, waviness=self.waviness, waviness_pinion=self.waviness_pinion,
+            mesh_model=self.mesh_model, waviness=self.waviness, waviness_pinion=self.waviness_pinion,
             waviness_gear=self.waviness_gear, waviness_wavenumber=2 * math.pi * self.waviness_per_m,
             waviness_distribution=self.waviness_distribution, mu_mean=self.mu_mean,
             sliding_velocity_scale=self.sliding_velocity_scale, tooth_separation=self.tooth_separation,
@@ -83,7 +83,7 @@ _CONTROLS = {
     "preset": (W.Dropdown, dict(options=list(presets.PRESETS), description="preset")),
     "speed_rpm": _slider(100, 10000, 50, "speed (rpm)"),
     "torque": _slider(0, 6000, 0.1, "torque (N·m)"),
-    "model": (W.Dropdown, dict(options=list(MODELS), description="mesh model")),
+    "mesh_model": (W.Dropdown, dict(options=list(MODELS), description="mesh model")),
     "waviness": (W.Dropdown, dict(options=list(WAVINESS), description="flank waviness")),
     "waviness_pinion": _slider(0, 10e-6, 0.1e-6, "H pinion (m)", ".1e"),
     "waviness_gear": _slider(0, 10e-6, 0.1e-6, "H gear (m)", ".1e"),
@@ -139,7 +139,7 @@ class NoiseDashboard(App):
             W.HTML("<h3 style='margin:4px 0'>gearlab noise: tooth-pair friction, flank waviness "
                    "and radiated sound</h3>"),
             self.message,
-            W.HBox([W.VBox([c[n] for n in ("preset", "speed_rpm", "torque", "duration", "model",
+            W.HBox([W.VBox([c[n] for n in ("preset", "speed_rpm", "torque", "duration", "mesh_model",
                                            "tooth_separation")]),
                     W.VBox([c[n] for n in ("waviness", "waviness_pinion", "waviness_gear", "waviness_per_m",
                                            "waviness_distribution", "seed")]),
@@ -169,7 +169,7 @@ class NoiseDashboard(App):
         note = ("<b>transfer functions: a physical estimate</b> (levels for comparison, not absolute)"
                 if levels.transfer_functions.is_estimate else html.escape(levels.transfer_functions.source))
         return (f"{settings.preset} pair, {settings.speed_rpm:g} rpm, {settings.torque:g} N·m, "
-                f"{settings.model}, {settings.waviness} flanks: f_m = {r.mesh_frequency:.0f} Hz, "
+                f"{settings.mesh_model}, {settings.waviness} flanks: f_m = {r.mesh_frequency:.0f} Hz, "
                 f"overall {levels.overall():.1f} dB; {note}")
 
     def _render(self, result, base):

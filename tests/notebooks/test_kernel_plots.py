@@ -8,7 +8,7 @@ CELLS = [
     """import gearlab
 from gearlab import Scenario, presets
 from gearlab.acoustics import sound_pressure_levels
-pair, op = presets.seed_pair(), presets.seed_operating()
+pair, op = presets.study_pair(), presets.study_operating()
 r = gearlab.simulate(pair, op, duration=0.05)
 w = gearlab.simulate(presets.unity_pair(), presets.unity_operating(), presets.noise_scenario(), duration=0.05)""",
     "r.plot()",

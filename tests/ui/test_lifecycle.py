@@ -5,7 +5,7 @@ import gc
 import threading
 import weakref
 
-import ipywidgets as W
+from ipywidgets.widgets.widget import _instances
 
 from gearlab.ui import Dashboard, NoiseDashboard
 from gearlab.ui.base import App
@@ -22,7 +22,7 @@ def test_fifty_dashboards_created_and_closed_leave_nothing_alive():
         assert d.wait(120)
         d.close()
     del d
-    threads, apps, widgets = threading.active_count(), _live_apps(), len(W.Widget.widgets)
+    threads, apps, widgets = threading.active_count(), _live_apps(), len(_instances)
     refs = []
     for i in range(50):
         d = (Dashboard if i % 2 else NoiseDashboard)(duration=0.02)
@@ -37,7 +37,7 @@ def test_fifty_dashboards_created_and_closed_leave_nothing_alive():
         threading.Event().wait(0.05)
     assert threading.active_count() == threads
     assert _live_apps() == apps and not any(r() for r in refs)
-    assert len(W.Widget.widgets) == widgets
+    assert len(_instances) == widgets
 
 
 def test_result_is_observable_and_wait_shows_the_newest():

@@ -23,11 +23,11 @@ def test_first_run_fills_every_panel_and_says_the_levels_are_an_estimate(dash):
 
 
 def test_every_control_reaches_the_scenario(dash):
-    dash.set(model="single-mesh", waviness="periodic", waviness_pinion=2e-6, waviness_gear=1e-6,
+    dash.set(mesh_model="single-mesh", waviness="periodic", waviness_pinion=2e-6, waviness_gear=1e-6,
              waviness_per_m=650.0, waviness_distribution="rayleigh", mu_mean=0.05,
              sliding_velocity_scale=0.5, tooth_separation=False, seed=4, member="both")
     sc = dash.response.scenario
-    assert (sc.model, sc.waviness, sc.waviness_pinion, sc.waviness_gear, sc.waviness_distribution,
+    assert (sc.mesh_model, sc.waviness, sc.waviness_pinion, sc.waviness_gear, sc.waviness_distribution,
             sc.mu_mean, sc.sliding_velocity_scale, sc.tooth_separation, sc.seed) == \
         ("single-mesh", "periodic", 2e-6, 1e-6, "rayleigh", 0.05, 0.5, False, 4)
     assert sc.waviness_wavenumber == pytest.approx(2 * np.pi * 650)

@@ -10,8 +10,8 @@ from gearlab.model import COORDINATES
 
 
 @pytest.fixture(scope="module")
-def runs(seed):
-    pair, op = seed
+def runs(study):
+    pair, op = study
     return (simulate(pair, op, duration=0.3),
             simulate(pair, op, Scenario(random_error=True), duration=0.3))
 
@@ -32,8 +32,8 @@ def test_comparison_percent_change(runs):
     assert "with" in c.to_text() and "%" in c.to_text()
 
 
-def test_seed_comparisons_point_the_seeds_way(seed):
-    pair, op = seed
+def test_seed_comparisons_point_the_seeds_way(study):
+    pair, op = study
     err = random_error_effect(pair, op, duration=0.3)
     assert all(v > 5 for v in err.percent_change.values())
     fr = random_friction_effect(pair, op, duration=0.3)
@@ -59,11 +59,11 @@ def test_psd_integrates_to_the_variance(runs):
     assert s.unit == "m/s²" and psd(rnd, "gear_theta").unit == "rad/s²"
 
 
-def test_phase_portrait_velocity_is_the_derivative(seed, runs):
+def test_phase_portrait_velocity_is_the_derivative(study, runs):
     det, _ = runs
     # a fine step: the velocity has kinks where pairs enter contact, which central
     # differences straddle (13 % at the automatic step, 1.4 % at an eighth of it)
-    fine = simulate(*seed, duration=0.05, dt=det.dt / 8)
+    fine = simulate(*study, duration=0.05, dt=det.dt / 8)
     x, v = phase_portrait(fine, "dte")
     dxdt = np.gradient(x, fine.t)
     assert np.max(np.abs(dxdt[5:-5] - v[5:-5])) < 0.03 * np.abs(v).max()
@@ -89,8 +89,8 @@ def test_bad_quantities_are_refused(runs):
         psd(det, "dte", resolution=-1.0)
 
 
-def test_monte_carlo_is_the_same_on_one_or_two_processes(seed):
-    pair, op = seed
+def test_monte_carlo_is_the_same_on_one_or_two_processes(study):
+    pair, op = study
     scen = [Scenario(), Scenario(random_error=True)]
     calls = []
     one = monte_carlo(pair, op, scen, n=6, duration=0.02, workers=1, progress=lambda d, n: calls.append(d))
@@ -103,8 +103,8 @@ def test_monte_carlo_is_the_same_on_one_or_two_processes(seed):
     assert np.ptp(one.samples[1, :, 1]) > 0 and np.ptp(one.samples[0, :, 1]) == 0
 
 
-def test_monte_carlo_rejects(seed):
-    pair, op = seed
+def test_monte_carlo_rejects(study):
+    pair, op = study
     with pytest.raises(ValueError, match="monte_carlo n"):
         monte_carlo(pair, op, Scenario(), n=1)
     with pytest.raises(TypeError, match="scenarios"):

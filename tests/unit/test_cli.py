@@ -22,7 +22,7 @@ def test_simulate_to_npz_round_trips(tmp_path):
     out = tmp_path / "r.npz"
     assert main(["simulate", "--duration", "0.02", "--random-error", "--seed", "4", "--out", str(out)]) == 0
     r = gearlab.load_response(out)
-    ref = simulate(presets.seed_pair(), presets.seed_operating(), Scenario(random_error=True, seed=4), duration=0.02)
+    ref = simulate(presets.study_pair(), presets.study_operating(), Scenario(random_error=True, seed=4), duration=0.02)
     assert np.array_equal(r.acceleration.array, ref.acceleration.array)
     assert r.scenario == ref.scenario and r.pair == ref.pair and r.version == gearlab.__version__
 
@@ -41,7 +41,7 @@ def test_simulate_to_csv_and_json(tmp_path, capsys):
 
 
 def test_stiffness_and_te_tables_from_the_command_line(tmp_path):
-    pair = presets.seed_pair()
+    pair = presets.study_pair()
     k = tmp_path / "k.csv"
     gearlab.save_stiffness_csv(k, pair)
     te = tmp_path / "te.csv"
@@ -81,7 +81,7 @@ def test_corrupt_response_file_is_refused(tmp_path):
 
 
 def test_noise_levels_and_torque_sweep_as_json(tmp_path, capsys):
-    flags = ["--preset", "unity", "--model", "tooth-pair", "--te-amplitude", "0", "--duration", "0.05"]
+    flags = ["--preset", "unity", "--mesh-model", "tooth-pair", "--te-amplitude", "0", "--duration", "0.05"]
     assert main(["noise", *flags, "--waviness", "random", "--json"]) == 0
     out = json.loads(capsys.readouterr().out)
     assert len(out["total_dB"]) == 5 and out["frequencies_Hz"][0] == pytest.approx(1866.67, abs=0.01)

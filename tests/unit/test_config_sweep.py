@@ -39,7 +39,7 @@ def test_bad_configs_are_refused(tmp_path, text, match):
 
 def test_config_with_an_out_of_range_value_names_it(tmp_path):
     path = tmp_path / "c.toml"
-    save_config(path, RunConfig(presets.seed_pair(), presets.seed_operating(), Scenario()))
+    save_config(path, RunConfig(presets.study_pair(), presets.study_operating(), Scenario()))
     path.write_text(path.read_text().replace("mu_mean = 0.109", "mu_mean = -1.0"))
     with pytest.raises(ValueError, match=r"c.toml.*Scenario.mu_mean = -1.0"):
         load_config(path)
@@ -57,14 +57,14 @@ def test_cli_config_then_flags_override(tmp_path, capsys):
 def test_cli_compare_matches_the_library(capsys):
     assert main(["compare", "--which", "friction", "--duration", "0.05", "--json"]) == 0
     out = json.loads(capsys.readouterr().out)
-    ref = gearlab.random_friction_effect(presets.seed_pair(), presets.seed_operating(), duration=0.05)
+    ref = gearlab.random_friction_effect(presets.study_pair(), presets.study_operating(), duration=0.05)
     assert out["percent_change"] == pytest.approx(ref.percent_change)
 
 
 def test_speed_sweep_peaks_where_the_mesh_frequency_meets_the_mesh_mode():
     """Linear mesh (no separation): the RMS DTE peaks within 5 % of the core's mesh-mode frequency
     at the mean stiffness (measured: 3520 Hz against 3567 Hz)."""
-    pair = presets.seed_pair()
+    pair = presets.study_pair()
     f_mode = gearlab.modes(pair, mesh_stiffness(pair).mean).frequencies.max()
     s = speed_sweep(pair, 2340.7, np.linspace(1000, 10000, 61), Scenario(tooth_separation=False), duration=0.05)
     f_peak, _ = s.peak()
@@ -73,7 +73,7 @@ def test_speed_sweep_peaks_where_the_mesh_frequency_meets_the_mesh_mode():
 
 
 def test_sweep_is_the_same_on_one_or_two_processes():
-    pair = presets.seed_pair()
+    pair = presets.study_pair()
     speeds = [1500.0, 3000.0, 4500.0, 6000.0]
     sc = Scenario(random_error=True, seed=3)
     a = speed_sweep(pair, 2340.7, speeds, sc, duration=0.02, workers=1)

@@ -13,7 +13,7 @@ from gearlab import Scenario, monte_carlo, presets
 from gearlab.cli import main
 from gearlab.sweep import speed_sweep
 
-PAIR = presets.seed_pair()
+PAIR = presets.study_pair()
 SPEEDS = np.linspace(1500.0, 6000.0, 8)
 SC = Scenario(random_error=True, seed=11)
 
@@ -40,8 +40,8 @@ def test_sweep_on_dask_is_identical_to_local(client, reference):
 
 def test_monte_carlo_on_dask_is_identical_to_local(client):
     scen = [Scenario(), Scenario(random_error=True)]
-    a = monte_carlo(PAIR, presets.seed_operating(), scen, n=6, duration=0.02, workers=1)
-    b = monte_carlo(PAIR, presets.seed_operating(), scen, n=6, duration=0.02, scheduler=client)
+    a = monte_carlo(PAIR, presets.study_operating(), scen, n=6, duration=0.02, workers=1)
+    b = monte_carlo(PAIR, presets.study_operating(), scen, n=6, duration=0.02, scheduler=client)
     assert np.array_equal(a.samples, b.samples)
 
 

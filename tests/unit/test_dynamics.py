@@ -23,9 +23,9 @@ def energy(pair, k_mesh, y):
     return 0.5 * (v**2 @ m) + 0.5 * (q**2 @ ks) + 0.5 * k_mesh * delta**2
 
 
-def test_energy_is_conserved_undamped_unforced_constant_stiffness(seed):
+def test_energy_is_conserved_undamped_unforced_constant_stiffness(study):
     """Energy is constant to RK4's own dissipation, which falls as dt⁵ over a fixed time."""
-    pair, op = seed
+    pair, op = study
     pair = with_supports(pair, 2e8, damping=0.0, mesh_damping_ratio=0.0)
     y0 = np.zeros(12)
     y0[[0, 1, 2, 3, 4, 5]] = [2e-6, 1e-6, 3e-5, -1e-6, 2e-6, 1e-5]
@@ -39,8 +39,8 @@ def test_energy_is_conserved_undamped_unforced_constant_stiffness(seed):
     assert drift[1] < drift[0] / 25       # 2⁵ = 32 in the asymptotic limit
 
 
-def test_torsional_frequency_is_sqrt_k_over_me(seed):
-    pair, op = seed
+def test_torsional_frequency_is_sqrt_k_over_me(study):
+    pair, op = study
     pair = with_supports(pair, 1e13, damping=0.0, mesh_damping_ratio=0.0)
     k = 1.2e9
     f_expected = math.sqrt(k / equivalent_mass(pair)) / (2 * math.pi)
@@ -59,8 +59,8 @@ def test_torsional_frequency_is_sqrt_k_over_me(seed):
     assert np.min(np.abs(f_modes - f_expected)) < 1e-3 * f_expected
 
 
-def test_mean_mesh_deflection_is_static_load_over_stiffness(seed):
-    pair, op = seed
+def test_mean_mesh_deflection_is_static_load_over_stiffness(study):
+    pair, op = study
     k = 1.3e9
     y, _, f = free_run(pair, op, np.zeros(12), 1e-5, 40000, table=constant_table(pair, k))
     rb = pair.base_radius
@@ -70,17 +70,17 @@ def test_mean_mesh_deflection_is_static_load_over_stiffness(seed):
     assert np.mean(f[tail]) == pytest.approx(op.torque / rb.pinion, rel=1e-4)
 
 
-def test_mean_mesh_force_balances_the_torque_with_varying_stiffness(seed):
-    pair, op = seed
+def test_mean_mesh_force_balances_the_torque_with_varying_stiffness(study):
+    pair, op = study
     tm = mesh_period(pair, op)
     # the force jumps with the stiffness: a sample mean needs a fine step to be a good integral
     r = simulate(pair, op, Scenario(mu_mean=0.0), duration=20 * tm, dt=tm / 1000)
     assert np.mean(r.mesh_force[:20000]) == pytest.approx(op.torque / pair.base_radius.pinion, rel=1e-3)
 
 
-def test_rk4_global_error_falls_as_dt4_with_the_real_stiffness(seed):
+def test_rk4_global_error_falls_as_dt4_with_the_real_stiffness(study):
     """Friction reverses at the pitch point and pairs enter and leave: still fourth order."""
-    pair, op = seed
+    pair, op = study
     tm = mesh_period(pair, op)
     sc = Scenario(tooth_separation=False)           # friction and harmonic TE on
     final = {}
@@ -94,8 +94,8 @@ def test_rk4_global_error_falls_as_dt4_with_the_real_stiffness(seed):
     assert abs(orders[-1] - 4) < 0.4 and orders[-1] < orders[0]
 
 
-def test_seed_time_step_is_refused_with_the_limit_and_mode(seed):
-    pair, op = seed
+def test_seed_time_step_is_refused_with_the_limit_and_mode(study):
+    pair, op = study
     with pytest.raises(ValueError) as exc:
         simulate(pair, op, dt=1.5e-4, duration=0.01)
     msg = str(exc.value)
@@ -104,11 +104,11 @@ def test_seed_time_step_is_refused_with_the_limit_and_mode(seed):
     assert 1.0e-4 < limit < 1.5e-4
 
 
-def test_stability_limit_separates_bounded_from_growing(seed):
+def test_stability_limit_separates_bounded_from_growing(study):
     """Undamped, the limit is 2√2/ω_max; just inside it RK4 stays bounded, just past it and at
     the seeds' 1.5e-4 s step it blows up. (A slow shaft, so that the sub-steps the kernel
     takes at contact changes do not shorten the steps being tested.)"""
-    pair, _ = seed
+    pair, _ = study
     op = Operating(50.0, 0.0)
     pair = with_supports(pair, 2e8, damping=0.0, mesh_damping_ratio=0.0)
     r = simulate(pair, op, duration=0.002)
@@ -128,8 +128,8 @@ def test_stability_limit_separates_bounded_from_growing(seed):
         free_run(pair, op, y0, 1.5e-4, 100000, table=table, scenario=QUIET)
 
 
-def test_deterministic_spectrum_has_lines_only_at_mesh_harmonics(seed):
-    pair, op = seed
+def test_deterministic_spectrum_has_lines_only_at_mesh_harmonics(study):
+    pair, op = study
     tm = mesh_period(pair, op)
     r = simulate(pair, op, duration=100 * tm)
     n = round(tm / r.dt) * 100                       # exactly 100 mesh periods
@@ -141,13 +141,13 @@ def test_deterministic_spectrum_has_lines_only_at_mesh_harmonics(seed):
         assert spec[harmonic].sum() / spec.sum() > 0.999
 
 
-def test_dte_and_displacements_peak_at_fm_and_2fm(seed):
+def test_dte_and_displacements_peak_at_fm_and_2fm(study):
     """The DTE and the LOA displacements have their two largest lines at f_m and 2 f_m.
 
     (Accelerations weight power by f⁴ and the 3.9 kHz mesh mode amplifies 3 f_m and 4 f_m,
     so in acceleration those lines lead: a difference from the seeds worth teaching.)
     """
-    pair, op = seed
+    pair, op = study
     tm = mesh_period(pair, op)
     r = simulate(pair, op, duration=100 * tm)
     n = round(tm / r.dt) * 100
@@ -157,8 +157,8 @@ def test_dte_and_displacements_peak_at_fm_and_2fm(seed):
         assert set(np.round(top)) == {1100.0, 2200.0}
 
 
-def test_automatic_step_and_transient(seed):
-    pair, op = seed
+def test_automatic_step_and_transient(study):
+    pair, op = study
     r = simulate(pair, op, duration=0.01)
     tm = mesh_period(pair, op)
     steps = tm / r.dt
@@ -168,30 +168,30 @@ def test_automatic_step_and_transient(seed):
     assert r.dt < r.stability_limit / 4
 
 
-def test_tooth_separation_near_resonance_and_never_pulls(seed):
+def test_tooth_separation_near_resonance_and_never_pulls(study):
     """Near the mesh mode (f_m ≈ 3.9 kHz at 6800 rpm) a 20 µm TE unloads the teeth; at
     2000 rpm the gears follow the same TE quasi-statically and stay in contact."""
-    pair, _ = seed
+    pair, _ = study
     near = Operating(6800.0, 2340.7)
     on = simulate(pair, near, Scenario(te_amplitude=20e-6), duration=0.02)
     off = simulate(pair, near, Scenario(te_amplitude=20e-6, tooth_separation=False), duration=0.02)
     assert on.mesh_force.min() == 0.0 and np.all(on.mesh_force[on.mesh_deflection <= 0] == 0.0)
     assert 0.1 < np.mean(on.mesh_force == 0.0) < 0.9
     assert off.mesh_force.min() < 0
-    slow = simulate(pair, seed[1], Scenario(te_amplitude=20e-6), duration=0.02)
+    slow = simulate(pair, study[1], Scenario(te_amplitude=20e-6), duration=0.02)
     assert slow.mesh_force.min() > 0
 
 
-def test_friction_drives_the_off_line_of_action_motion(seed):
-    pair, op = seed
+def test_friction_drives_the_off_line_of_action_motion(study):
+    pair, op = study
     without = simulate(pair, op, Scenario(mu_mean=0.0), duration=0.01)
     with_ = simulate(pair, op, duration=0.01)
     assert np.all(without.displacement["pinion_x"] == 0.0)
     assert with_.acceleration["pinion_x"].std() > 1.0
 
 
-def test_rigid_body_rotation_is_removed(seed):
-    pair, op = seed
+def test_rigid_body_rotation_is_removed(study):
+    pair, op = study
     r = simulate(pair, op, duration=0.01)
     ratio = pair.base_radius.pinion / pair.base_radius.gear
     momentum = pair.pinion.inertia * r.velocity["pinion_theta"] + pair.gear.inertia * ratio * r.velocity["gear_theta"]
@@ -199,15 +199,15 @@ def test_rigid_body_rotation_is_removed(seed):
     assert np.abs(momentum).max() < 1e-9 * scale
 
 
-def test_same_inputs_same_result_bit_for_bit(seed):
-    pair, op = seed
+def test_same_inputs_same_result_bit_for_bit(study):
+    pair, op = study
     a, b = simulate(pair, op, duration=0.005), simulate(pair, op, duration=0.005)
     assert np.array_equal(a.acceleration.array, b.acceleration.array)
     assert np.array_equal(a.mesh_force, b.mesh_force)
 
 
-def test_response_carries_its_inputs_and_units(seed):
-    pair, op = seed
+def test_response_carries_its_inputs_and_units(study):
+    pair, op = study
     r = simulate(pair, op, duration=0.005)
     assert tuple(r.acceleration) == COORDINATES
     assert r.pair is pair and r.operating is op and r.scenario == Scenario()
@@ -221,8 +221,8 @@ def test_response_carries_its_inputs_and_units(seed):
     assert r.version
 
 
-def test_sample_rate_decimates(seed):
-    pair, op = seed
+def test_sample_rate_decimates(study):
+    pair, op = study
     r = simulate(pair, op, duration=0.01, sample_rate=10_000)
     assert r.sample_rate == pytest.approx(1 / (r.dt * round(1 / (10_000 * r.dt))))
 
@@ -234,14 +234,14 @@ def test_sample_rate_decimates(seed):
     ({"duration": 7e-268, "dt": 7e-268}, "RK4 steps"),          # found by hypothesis: overflowed
     ({"duration": 5e3, "sample_rate": 1.0}, "RK4 steps"),
 ])
-def test_simulate_rejects(seed, kwargs, match):
-    pair, op = seed
+def test_simulate_rejects(study, kwargs, match):
+    pair, op = study
     with pytest.raises((ValueError, TypeError), match=match):
         simulate(pair, op, **kwargs)
 
 
-def test_simulate_rejects_wrong_types(seed):
-    pair, op = seed
+def test_simulate_rejects_wrong_types(study):
+    pair, op = study
     with pytest.raises(TypeError, match="operating must be a gearlab.Operating"):
         simulate(pair, {"speed_rpm": 2000})
     with pytest.raises(TypeError, match="scenario must be a gearlab.Scenario"):

@@ -24,7 +24,7 @@ pair, op = presets.unity_pair(), presets.unity_operating()
 runs = {}
 for name, sc in {
     "options off": Scenario(te_amplitude=2e-6),
-    "options on": Scenario(model="tooth-pair", random_error=True, noise_model="per-tooth", random_friction=True,
+    "options on": Scenario(mesh_model="tooth-pair", random_error=True, noise_model="per-tooth", random_friction=True,
                            waviness="random", waviness_pinion=1e-6, waviness_gear=5e-7,
                            sliding_velocity_scale=0.3, seed=3),
     "band-limited noise": Scenario(random_error=True, random_friction=True, seed=4),
@@ -56,9 +56,9 @@ def test_kernel_parameters_fills_every_slot_exactly_once():
     literal = next(n for n in ast.walk(ast.parse(source)) if isinstance(n, ast.Dict))
     keys = [k.value for k in literal.keys]
     assert sorted(keys) == sorted(row[0] for row in K.PARAMETERS)        # each once, none missing
-    P = kernel_parameters(presets.seed_pair(), presets.seed_operating(), presets.noise_scenario(), 1e9)
+    P = kernel_parameters(presets.study_pair(), presets.study_operating(), presets.noise_scenario(), 1e9)
     assert P.shape == (K.N_PARAMS,) and np.all(np.isfinite(P))
-    assert P[K.RB_P] == presets.seed_pair().base_radius.pinion and P[K.TOOTH_PAIR] == 1.0
+    assert P[K.RB_P] == presets.study_pair().base_radius.pinion and P[K.TOOTH_PAIR] == 1.0
 
 
 def test_a_missing_or_unknown_slot_is_refused():

@@ -10,7 +10,7 @@ import sys
 CODE = """
 import gearlab
 from gearlab import presets
-r = gearlab.simulate(presets.seed_pair(), gearlab.Operating(10000.0, 0.0), duration=1.0)
+r = gearlab.simulate(presets.study_pair(), gearlab.Operating(10000.0, 0.0), duration=1.0)
 print(r.t[-1] * r.mesh_frequency)
 """
 

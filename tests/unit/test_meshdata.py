@@ -15,8 +15,8 @@ def rel(a, b):
     return np.max(np.abs(a - b)) / np.max(np.abs(b))
 
 
-def test_potential_energy_stiffness_round_trips_through_csv(seed, tmp_path):
-    pair, op = seed
+def test_potential_energy_stiffness_round_trips_through_csv(study, tmp_path):
+    pair, op = study
     path = tmp_path / "k.csv"
     save_stiffness_csv(path, pair)
     ref = simulate(pair, op, duration=0.05)
@@ -25,9 +25,9 @@ def test_potential_energy_stiffness_round_trips_through_csv(seed, tmp_path):
     assert back.mesh is not ref.mesh
 
 
-def test_total_stiffness_table_round_trips_without_friction(seed, tmp_path):
+def test_total_stiffness_table_round_trips_without_friction(study, tmp_path):
     """A total table cannot say how double contact shares the load, which only friction feels."""
-    pair, op = seed
+    pair, op = study
     path = tmp_path / "kt.csv"
     save_stiffness_csv(path, pair, n=360, per_pair=False)
     sc = Scenario(mu_mean=0.0)
@@ -38,8 +38,8 @@ def test_total_stiffness_table_round_trips_without_friction(seed, tmp_path):
     assert rel(load_stiffness_csv(path, pair).stiffness(k.phase), k.stiffness) < 1e-5
 
 
-def test_shapes(seed):
-    pair, _ = seed
+def test_shapes(study):
+    pair, _ = study
     phase = np.linspace(0, 1, 500, endpoint=False)
     assert np.allclose(constant_stiffness(pair, 1e9).stiffness(phase), 1e9)
     s = sinusoidal_stiffness(pair, 1.2e9, 0.3).stiffness(phase)
@@ -54,9 +54,9 @@ def test_shapes(seed):
     (sinusoidal_stiffness, (1e9, 1.5), "amplitude_ratio = 1.5"),
     (rectangular_stiffness, (1e9, float("nan")), "double = nan"),
 ])
-def test_shapes_reject(seed, fn, args, match):
+def test_shapes_reject(study, fn, args, match):
     with pytest.raises(ValueError, match=match):
-        fn(seed[0], *args)
+        fn(study[0], *args)
 
 
 def _write(tmp_path, text):
@@ -82,26 +82,26 @@ GOOD = "phase,stiffness_N_per_m\n0,1e9\n0.25,1.1e9\n0.5,1.2e9\n0.75,1.1e9\n"
     ("position_m,stiffness_N_per_m\n0,1e9\n0.001,1e9\n0.002,1e9\n0.003,1e9\n", r"must cover \[-0.0167"),
     ("", "empty file"),
 ])
-def test_malformed_stiffness_files_are_refused(seed, tmp_path, text, match):
+def test_malformed_stiffness_files_are_refused(study, tmp_path, text, match):
     with pytest.raises(ValueError, match=match):
-        load_stiffness_csv(_write(tmp_path, text), seed[0])
+        load_stiffness_csv(_write(tmp_path, text), study[0])
 
 
-def test_good_file_and_unreadable_files(seed, tmp_path):
-    table = load_stiffness_csv(_write(tmp_path, GOOD), seed[0])
+def test_good_file_and_unreadable_files(study, tmp_path):
+    table = load_stiffness_csv(_write(tmp_path, GOOD), study[0])
     assert table.stiffness(0.5)[0] == pytest.approx(1.2e9)
     with pytest.raises(ValueError, match="cannot read it"):
-        load_stiffness_csv(tmp_path / "missing.csv", seed[0])
+        load_stiffness_csv(tmp_path / "missing.csv", study[0])
     binary = tmp_path / "b.csv"
     binary.write_bytes(b"\xff\xfe\x00\x81" * 10)
     with pytest.raises(ValueError, match="not a text CSV"):
-        load_stiffness_csv(binary, seed[0])
+        load_stiffness_csv(binary, study[0])
     with pytest.raises(ValueError, match="equal length"):
-        stiffness_from_arrays(seed[0], [0, 0.5], [1e9])
+        stiffness_from_arrays(study[0], [0, 0.5], [1e9])
 
 
-def test_measured_te_table_acts_like_the_harmonic_te(seed, tmp_path):
-    pair, op = seed
+def test_measured_te_table_acts_like_the_harmonic_te(study, tmp_path):
+    pair, op = study
     phase = np.linspace(0, 1, 4001)
     path = tmp_path / "te.csv"
     path.write_text("position,te_m\n" + "\n".join(f"{float(p)!r},{5e-6 * math.sin(2 * math.pi * p)!r}" for p in phase))
@@ -151,13 +151,13 @@ def _series_edges(eps):
     return lower, upper
 
 
-def test_first_mathieu_tongue(seed):
+def test_first_mathieu_tongue(study):
     """Inside b1(q) < a < a1(q) the undamped response grows; outside it stays bounded.
 
     Edges found by bisection agree with the series to within 0.001 in a (measured 0.00025; the growth
     criterion, x100 over 1000 mesh periods, sets a slightly narrower tongue).
     """
-    pair = with_supports(seed[0], 1e12, damping=0.0, mesh_damping_ratio=0.0)
+    pair = with_supports(study[0], 1e12, damping=0.0, mesh_damping_ratio=0.0)
     k0 = 1.2e9
     md = modes(pair, k0)
     energy = md.mass_diagonal[:, None] * np.abs(md.shapes) ** 2

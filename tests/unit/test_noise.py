@@ -30,7 +30,7 @@ def test_tooth_pair_equals_single_mesh_when_nothing_tells_the_pairs_apart():
     models are the same equations (the load shares are k_i / Σk in both)."""
     sc = presets.noise_scenario(tooth_separation=False)
     a = run(sc)
-    b = run(dataclasses.replace(sc, model="single-mesh"))
+    b = run(dataclasses.replace(sc, mesh_model="single-mesh"))
     assert np.allclose(a.acceleration.array, b.acceleration.array, rtol=1e-9, atol=1e-9 * np.abs(b.acceleration.array).max())
     assert np.allclose(a.pair_loads, b.pair_loads, rtol=1e-9, atol=1e-6)
 
@@ -86,7 +86,7 @@ def test_each_pairs_own_displacement_input_quasi_static(source, model):
     errors. Computed here from the geometry, not from the kernel."""
     op = Operating(100.0, 22.6)
     mesh = constant_stiffness(UNITY, 4e8)                     # equal shares: k_i = k / pairs
-    sc = presets.noise_scenario(model=model, mu_mean=0.0, tooth_separation=False, seed=3, **source)
+    sc = presets.noise_scenario(mesh_model=model, mu_mean=0.0, tooth_separation=False, seed=3, **source)
     excited = run(sc, duration=0.1, op=op, mesh=mesh)
     plain = run(dataclasses.replace(sc, waviness="smooth", random_error=False), duration=0.1, op=op, mesh=mesh)
     periods = excited.t * excited.mesh_frequency
@@ -173,10 +173,10 @@ def test_waviness_phases_are_reproducible_and_leave_other_draws_alone():
     assert np.array_equal(run(noisy, 0.01).te, run(dataclasses.replace(noisy, waviness="smooth"), 0.01).te)
 
 
-@pytest.mark.parametrize("field,value", [("model", "lumped"), ("waviness", "rough"),
+@pytest.mark.parametrize("field,value", [("mesh_model", "lumped"), ("waviness", "rough"),
                                          ("waviness_distribution", "normal"), ("waviness_pinion", -1e-6),
                                          ("waviness_wavenumber", 0.0), ("sliding_velocity_scale", -1.0),
-                                         ("model", 3)])
+                                         ("mesh_model", 3)])
 def test_bad_waviness_and_model_settings_are_refused_by_name(field, value):
     with pytest.raises((ValueError, TypeError), match=f"Scenario.{field}"):
         Scenario(**{field: value})

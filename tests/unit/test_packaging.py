@@ -2,8 +2,8 @@
 no widget, Voila, Dask or plotting stack in the environment."""
 
 import pathlib
+import shutil
 import subprocess
-import sys
 import venv
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
@@ -11,7 +11,7 @@ SCRIPT = """
 import importlib.util, sys
 import gearlab
 from gearlab import presets
-r = gearlab.simulate(presets.seed_pair(), presets.seed_operating(), duration=0.01)
+r = gearlab.simulate(presets.study_pair(), presets.study_operating(), duration=0.01)
 absent = [m for m in ("ipywidgets", "bqplot", "voila", "dask", "distributed", "anywidget", "matplotlib")
           if importlib.util.find_spec(m) is not None]
 assert not absent, absent
@@ -20,10 +20,13 @@ print("core ok", len(r.t))
 
 
 def test_the_core_installs_and_simulates_without_the_extras(tmp_path):
+    source = tmp_path / "source"                  # a copy: the build leaves nothing in the work tree
+    shutil.copytree(ROOT, source, ignore=shutil.ignore_patterns(".venv", ".git", "build", "test-output",
+                                                                 "*.egg-info", "__pycache__", ".hypothesis"))
     env = tmp_path / "venv"
     venv.create(env, with_pip=True)
     python = env / "bin" / "python"
-    subprocess.run([python, "-m", "pip", "install", "--quiet", "--disable-pip-version-check", str(ROOT)],
+    subprocess.run([python, "-m", "pip", "install", "--quiet", "--disable-pip-version-check", str(source)],
                    check=True, timeout=900, cwd=tmp_path)
     out = subprocess.run([python, "-c", SCRIPT], capture_output=True, text=True, timeout=600, cwd=tmp_path)
     assert out.returncode == 0, out.stderr[-2000:]

@@ -9,12 +9,12 @@ from gearlab import Gear, Operating, Scenario, presets
 
 
 def test_presets_are_valid_and_documented_values():
-    p = presets.seed_pair()
+    p = presets.study_pair()
     assert (p.pinion.teeth, p.gear.teeth) == (33, 26)
     assert p.module == 0.007 and p.face_width == 0.069
     assert (p.pinion.mass, p.gear.mass) == (10.6, 7.43)
     assert (p.pinion.inertia, p.gear.inertia) == (0.14767, 0.061426)
-    o = presets.seed_operating()
+    o = presets.study_operating()
     assert (o.speed_rpm, o.torque) == (2000.0, 2340.7)
 
 
@@ -34,14 +34,14 @@ GEAR_BAD = [("teeth", 5), ("teeth", 33.0), ("mass", -1.0), ("mass", 0.0), ("mass
 
 @pytest.mark.parametrize("field,value", GEAR_BAD)
 def test_gear_rejects(field, value):
-    good = dataclasses.asdict(presets.seed_pair().pinion)
+    good = dataclasses.asdict(presets.study_pair().pinion)
     good[field] = value
     with pytest.raises((ValueError, TypeError), match=rf"Gear\.{field}"):
         Gear(**good)
 
 
 def test_error_states_value_and_range():
-    good = dataclasses.asdict(presets.seed_pair().pinion)
+    good = dataclasses.asdict(presets.study_pair().pinion)
     with pytest.raises(ValueError) as exc:
         Gear(**{**good, "mass": -2.5})
     msg = str(exc.value)
@@ -55,23 +55,23 @@ def test_error_states_value_and_range():
 ])
 def test_pair_rejects(field, value):
     with pytest.raises((ValueError, TypeError), match=rf"GearPair\.{field}"):
-        dataclasses.replace(presets.seed_pair(), **{field: value})
+        dataclasses.replace(presets.study_pair(), **{field: value})
 
 
 def test_pair_rejects_contact_ratio_below_one():
     with pytest.raises(ValueError, match=r"contact ratio 0\.\d+: must be at least 1"):
-        dataclasses.replace(presets.seed_pair(), addendum=0.5, pressure_angle=math.radians(30))
+        dataclasses.replace(presets.study_pair(), addendum=0.5, pressure_angle=math.radians(30))
 
 
 def test_pair_rejects_bore_outside_root_circle():
-    p = presets.seed_pair()
+    p = presets.study_pair()
     with pytest.raises(ValueError, match=r"GearPair\.gear\.bore_radius = 0\.09 m .*below the root"):
         dataclasses.replace(p, gear=dataclasses.replace(p.gear, bore_radius=0.09))
 
 
 def test_pair_rejects_non_gear_members():
     with pytest.raises(TypeError, match="GearPair.pinion must be a gearlab.Gear"):
-        dataclasses.replace(presets.seed_pair(), pinion={"teeth": 33})
+        dataclasses.replace(presets.study_pair(), pinion={"teeth": 33})
 
 
 @pytest.mark.parametrize("kwargs,field", [
@@ -95,7 +95,7 @@ def test_scenario_rejects(kwargs, field):
 
 def test_parameters_are_frozen():
     with pytest.raises(dataclasses.FrozenInstanceError):
-        presets.seed_pair().module = 0.01
+        presets.study_pair().module = 0.01
 
 
 def test_the_largest_seeds_are_accepted():

@@ -17,7 +17,7 @@ UNIT = r"\((?:[^()]|\([^()]*\))+\)"        # "(m/s²)", "((m/s²)²/Hz)", "(1)"
 
 @pytest.fixture(scope="module")
 def results():
-    pair, op = presets.seed_pair(), presets.seed_operating()
+    pair, op = presets.study_pair(), presets.study_operating()
     unity, uop = presets.unity_pair(), presets.unity_operating()
     r = gearlab.simulate(pair, op, Scenario(random_error=True, noise_model="per-tooth"), duration=0.25)
     w = gearlab.simulate(unity, uop, presets.noise_scenario(waviness="random"), duration=0.05)
@@ -71,7 +71,7 @@ def test_a_baseline_is_drawn_in_grey_underneath(results):
 
 
 def test_views_keep_the_extremes_and_the_point_cap():
-    r = gearlab.simulate(presets.seed_pair(), presets.seed_operating(), duration=0.5)
+    r = gearlab.simulate(presets.study_pair(), presets.study_operating(), duration=0.5)
     v = views.trace(r, "y", periods=None)
     a = r.acceleration["pinion_y"]
     pinion = v.series[0]

@@ -29,7 +29,7 @@ ANYTHING = st.one_of(st.none(), st.booleans(), st.integers(-10**12, 10**12), st.
 DOCUMENTED = (ValueError, TypeError)
 @given(field=st.sampled_from([f.name for f in dataclasses.fields(Gear)]), value=ANYTHING)
 def test_any_gear_field_value_is_accepted_or_refused_clearly(field, value):
-    good = dataclasses.asdict(presets.seed_pair().pinion)
+    good = dataclasses.asdict(presets.study_pair().pinion)
     try:
         Gear(**{**good, field: value})
     except DOCUMENTED as exc:
@@ -47,7 +47,7 @@ def test_any_scenario_field_value_is_accepted_or_refused_clearly(field, value):
 @given(speed=st.floats(50.0, 1e4), torque=st.floats(0.0, 1e4), random_error=st.booleans(),
        random_friction=st.booleans(), model=st.sampled_from(NOISE_MODELS), te=st.floats(0, 1e-4),
        amplitude=st.floats(0, 1e-4), mu=st.floats(0, 1), mu_std=st.floats(0, 1),
-       separation=st.booleans(), seed=st.integers(0, 2**63 - 1), preset=st.sampled_from(["seed", "unity"]),
+       separation=st.booleans(), seed=st.integers(0, 2**63 - 1), preset=st.sampled_from(["study", "unity"]),
        mesh_model=st.sampled_from(MODELS), waviness=st.sampled_from(WAVINESS),
        phases=st.sampled_from(PHASE_DISTRIBUTIONS), h=st.floats(0, 1e-4), kappa=st.floats(1, 1e7),
        v0=st.floats(0, 100))
@@ -59,7 +59,7 @@ def test_any_valid_run_is_finite_or_refused(speed, torque, random_error, random_
     pair = presets.PRESETS[preset][0]()
     sc = Scenario(random_error=random_error, random_friction=random_friction, noise_model=model,
                   te_noise_std=te, te_amplitude=amplitude, mu_mean=mu, mu_std=mu_std,
-                  tooth_separation=separation, seed=seed, model=mesh_model, waviness=waviness,
+                  tooth_separation=separation, seed=seed, mesh_model=mesh_model, waviness=waviness,
                   waviness_distribution=phases, waviness_pinion=h, waviness_gear=h / 2,
                   waviness_wavenumber=kappa, sliding_velocity_scale=v0)
     # a few mesh periods, whatever the speed
@@ -77,7 +77,7 @@ def test_any_valid_run_is_finite_or_refused(speed, torque, random_error, random_
 @given(duration=ANYTHING, dt=ANYTHING)
 def test_simulate_arguments_of_any_type(duration, dt):
     try:
-        simulate(presets.seed_pair(), presets.seed_operating(), duration=duration, dt=dt)
+        simulate(presets.study_pair(), presets.study_operating(), duration=duration, dt=dt)
     except DOCUMENTED as exc:
         assert "simulate" in str(exc)
 
@@ -87,7 +87,7 @@ TEXT_VALUES = st.one_of(st.sampled_from(["nan", "inf", "-inf", "-1", "0", "1e300
                                          "true", "0x10", "1_000", "--", "🙂"]),
                         st.floats(allow_nan=True, allow_infinity=True).map(repr), st.text(max_size=6))
 FLAGS = ["--speed", "--torque", "--dt", "--preset", "--seed", "--te-noise-std", "--noise-model", "--mu-mean",
-         "--mu-std", "--accuracy-grade", "--model", "--waviness", "--waviness-pinion", "--waviness-wavenumber",
+         "--mu-std", "--accuracy-grade", "--mesh-model", "--waviness", "--waviness-pinion", "--waviness-wavenumber",
          "--waviness-distribution", "--sliding-velocity-scale", "--noise-bandwidth", "--stiffness", "--te"]
 
 
@@ -161,12 +161,12 @@ def test_any_settings_give_parameters_or_a_clear_error(cls, data):
     (2000.0, 1e-6, {"tooth_separation": True}),             # a tiny load: the teeth rattle
     (2000.0, 2340.7, {"random_error": True, "te_noise_std": 1e-3}),          # huge noise
     (2000.0, 2340.7, {"random_friction": True, "mu_std": 1.0, "mu_mean": 1.0}),
-    (2000.0, 2340.7, {"model": "tooth-pair", "waviness": "random", "waviness_pinion": 1e-4}),
+    (2000.0, 2340.7, {"mesh_model": "tooth-pair", "waviness": "random", "waviness_pinion": 1e-4}),
     (1.0, 2340.7, {}),                                      # so slow the transient is long
 ])
 def test_extreme_but_valid_values_give_a_result_or_a_clear_refusal(speed, torque, changes):
     try:
-        r = simulate(presets.seed_pair(), Operating(speed, torque), Scenario(**changes), duration=0.01)
+        r = simulate(presets.study_pair(), Operating(speed, torque), Scenario(**changes), duration=0.01)
     except ValueError as exc:
         assert "simulate" in str(exc) and ("limit" in str(exc) or "range" in str(exc))
         return

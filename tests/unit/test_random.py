@@ -14,8 +14,8 @@ MODELS = ("band-limited", "step", "per-tooth")
 
 
 @pytest.mark.parametrize("model", MODELS)
-def test_same_seed_same_result_other_seed_other_realisation(seed, model):
-    pair, op = seed
+def test_same_seed_same_result_other_seed_other_realisation(study, model):
+    pair, op = study
     sc = Scenario(random_error=True, random_friction=True, noise_model=model, seed=7)
     a, b = simulate(pair, op, sc, duration=0.01), simulate(pair, op, sc, duration=0.01)
     assert np.array_equal(a.acceleration.array, b.acceleration.array)
@@ -23,8 +23,8 @@ def test_same_seed_same_result_other_seed_other_realisation(seed, model):
     assert not np.array_equal(a.acceleration.array, c.acceleration.array)
 
 
-def test_spawned_seeds_are_distinct_and_their_noises_uncorrelated(seed):
-    pair, op = seed
+def test_spawned_seeds_are_distinct_and_their_noises_uncorrelated(study):
+    pair, op = study
     seeds = spawn_seeds(1, 20)
     assert len(set(seeds)) == 20 and spawn_seeds(1, 20) == seeds
     table = mesh_table(pair)
@@ -43,8 +43,8 @@ def test_band_limited_noise_has_its_stated_std_and_correlation_time():
         assert np.corrcoef(x[:-lag], x[lag:])[0, 1] == pytest.approx(math.exp(-1), abs=0.02)
 
 
-def test_band_limited_response_statistics_do_not_depend_on_dt(seed):
-    pair, op = seed
+def test_band_limited_response_statistics_do_not_depend_on_dt(study):
+    pair, op = study
     sc = Scenario(random_error=True)
     a = simulate(pair, op, sc, duration=0.5)
     b = simulate(pair, op, sc, duration=0.5, dt=a.dt / 2)
@@ -52,9 +52,9 @@ def test_band_limited_response_statistics_do_not_depend_on_dt(seed):
     assert abs(ratio - 1) < 0.05                                  # measured 0.7 %
 
 
-def test_step_noise_response_depends_on_dt(seed):
+def test_step_noise_response_depends_on_dt(study):
     """The seeds' per-step white noise: halving dt halves its spectral density."""
-    pair, op = seed
+    pair, op = study
     sc = Scenario(random_error=True, noise_model="step")
     a = simulate(pair, op, sc, duration=0.5)
     b = simulate(pair, op, sc, duration=0.5, dt=a.dt / 2)
@@ -62,16 +62,16 @@ def test_step_noise_response_depends_on_dt(seed):
     assert ratio < 0.92                                           # measured 0.87
 
 
-def test_te_noise_size(seed):
-    pair, op = seed
+def test_te_noise_size(study):
+    pair, op = study
     det = simulate(pair, op, duration=0.2)
     r = simulate(pair, op, Scenario(random_error=True, te_noise_std=3e-6), duration=0.2)
     assert np.std(r.te - det.te) == pytest.approx(3e-6, rel=0.05)
 
 
-def test_random_error_raises_every_acceleration_and_random_friction_raises_further(seed):
+def test_random_error_raises_every_acceleration_and_random_friction_raises_further(study):
     """Seeds' Tables 3 and 5, in direction."""
-    pair, op = seed
+    pair, op = study
     det = simulate(pair, op, duration=0.5)
     err = simulate(pair, op, Scenario(random_error=True), duration=0.5)
     both = simulate(pair, op, Scenario(random_error=True, random_friction=True), duration=0.5)
@@ -82,8 +82,8 @@ def test_random_error_raises_every_acceleration_and_random_friction_raises_furth
         assert both.acceleration[c].std() > 1.05 * err.acceleration[c].std()
 
 
-def test_friction_coefficient_is_never_negative(seed):
-    pair, op = seed
+def test_friction_coefficient_is_never_negative(study):
+    pair, op = study
     r = simulate(pair, op, Scenario(random_friction=True, mu_std=0.2), duration=0.05)
     assert r.mu.min() == 0.0 and np.mean(r.mu == 0) > 0.1         # clipped, not negative
     r = simulate(pair, op, Scenario(random_friction=True), duration=0.2)
@@ -91,8 +91,8 @@ def test_friction_coefficient_is_never_negative(seed):
     assert np.all(simulate(pair, op, duration=0.01).mu == 0.109)
 
 
-def test_contact_noise_acts_only_through_friction_arms(seed):
-    pair, op = seed
+def test_contact_noise_acts_only_through_friction_arms(study):
+    pair, op = study
     base = dict(random_friction=True, mu_std=0.0, mu_mean=0.0)
     a = simulate(pair, op, Scenario(contact_noise_std=0.0, **base), duration=0.01)
     b = simulate(pair, op, Scenario(contact_noise_std=2e-3, **base), duration=0.01)
@@ -101,16 +101,16 @@ def test_contact_noise_acts_only_through_friction_arms(seed):
     assert not np.array_equal(a.acceleration.array, c.acceleration.array)
 
 
-def test_friction_noise_can_follow_the_te_noise(seed):
-    pair, op = seed
+def test_friction_noise_can_follow_the_te_noise(study):
+    pair, op = study
     det = simulate(pair, op, duration=0.1)
     r = simulate(pair, op, Scenario(random_error=True, random_friction=True, friction_correlation=1.0,
                                     mu_std=0.01), duration=0.1)
     assert np.corrcoef(r.mu, r.te - det.te)[0, 1] > 0.999
 
 
-def test_toggling_friction_randomness_keeps_the_te_realisation(seed):
-    pair, op = seed
+def test_toggling_friction_randomness_keeps_the_te_realisation(study):
+    pair, op = study
     a = simulate(pair, op, Scenario(random_error=True), duration=0.02)
     b = simulate(pair, op, Scenario(random_error=True, random_friction=True), duration=0.02)
     assert np.array_equal(a.te, b.te)
@@ -127,8 +127,8 @@ def test_iso1328_grade6_seed_pinion_by_hand():
         iso1328_tolerances(0.007, 0.231, 13)
 
 
-def test_tooth_errors_lie_within_their_grade_and_close_around_the_gear(seed):
-    pair, _ = seed
+def test_tooth_errors_lie_within_their_grade_and_close_around_the_gear(study):
+    pair, _ = study
     e = tooth_errors(pair, 6, np.random.default_rng(3))
     tol = iso1328_tolerances(pair.module, 2 * pair.pitch_radius.pinion, 6)
     pitches = np.diff(np.r_[e.pinion_position, e.pinion_position[0]])
@@ -137,8 +137,8 @@ def test_tooth_errors_lie_within_their_grade_and_close_around_the_gear(seed):
     assert abs(e.pinion_position.mean()) < 1e-15 and len(e.gear_position) == 26
 
 
-def test_per_tooth_te_repeats_when_the_same_teeth_meet_again(seed):
-    pair, op = seed
+def test_per_tooth_te_repeats_when_the_same_teeth_meet_again(study):
+    pair, op = study
     errors = tooth_errors(pair, 6, np.random.default_rng(0))
     t_m = 1 / pair.mesh_frequency(op)
     t = np.linspace(0, 5 * t_m, 200) + 0.3 * t_m
@@ -154,8 +154,8 @@ def _shaft_sidebands(response, quantity, kind):
             if "f_pinion" in p.label or "f_gear" in p.label}
 
 
-def test_per_tooth_errors_put_shaft_order_sidebands_about_the_mesh_frequency(seed):
-    pair, op = seed
+def test_per_tooth_errors_put_shaft_order_sidebands_about_the_mesh_frequency(study):
+    pair, op = study
     det = simulate(pair, op, duration=1.0)
     teeth = simulate(pair, op, Scenario(random_error=True, noise_model="per-tooth"), duration=1.0)
     first = {"− 1×f_pinion", "− 1×f_gear", "+ 1×f_pinion", "+ 1×f_gear"}   # 1100 ± 33.3, ± 42.3 Hz

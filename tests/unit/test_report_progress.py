@@ -12,7 +12,7 @@ from gearlab.report import report_html
 
 
 def test_report_is_self_contained_and_regenerates_its_run(tmp_path):
-    r = simulate(presets.seed_pair(), presets.seed_operating(), Scenario(random_error=True, seed=2), duration=0.05)
+    r = simulate(presets.study_pair(), presets.study_operating(), Scenario(random_error=True, seed=2), duration=0.05)
     text = report_html(r)
     assert text.count("<svg") == 1 and "<script" not in text
     for label in ("t (s)", "f (Hz)", "PSD ((m/s²)²/Hz)", "DTE velocity (m/s)"):      # matplotlib's SVG keeps text

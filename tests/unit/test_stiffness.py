@@ -64,8 +64,8 @@ def test_fillet_foundation_by_hand():
     assert fillet_foundation_compliance(0.006, 0.004, th, h, 0.0, E, L) > got
 
 
-def test_every_term_is_positive_and_tooth_is_stiffest_mid_path(seed):
-    pair, _ = seed
+def test_every_term_is_positive_and_tooth_is_stiffest_mid_path(study):
+    pair, _ = study
     s0, s1 = pair.path_of_contact
     s = np.array([s0, 0.0, s1])
     for name, c in tooth_pair_compliances(pair, s).items():
@@ -79,8 +79,8 @@ def test_every_term_is_positive_and_tooth_is_stiffest_mid_path(seed):
     assert c["gear_bending"][0] > c["gear_bending"][2]
 
 
-def test_double_contact_is_stiffer_than_single(seed):
-    pair, _ = seed
+def test_double_contact_is_stiffer_than_single(study):
+    pair, _ = study
     k = mesh_stiffness(pair, n=400)
     double = k.phase < pair.contact_ratio - 1
     assert np.all((k.pairs > 0).sum(axis=0)[double] == 2)
@@ -88,8 +88,8 @@ def test_double_contact_is_stiffer_than_single(seed):
     assert k.stiffness[double].min() > 1.4 * k.stiffness[~double].max()
 
 
-def test_mean_mesh_stiffness_is_of_the_iso_order(seed):
-    pair, op = seed
+def test_mean_mesh_stiffness_is_of_the_iso_order(study):
+    pair, op = study
     iso = iso6336_stiffness(pair, op)
     ratio = mesh_stiffness(pair).mean / iso.mesh_total
     assert 0.7 < ratio < 1.3
@@ -97,8 +97,8 @@ def test_mean_mesh_stiffness_is_of_the_iso_order(seed):
     assert 0.7 < single / iso.single_total < 1.3
 
 
-def test_iso6336_by_hand(seed):
-    pair, _ = seed
+def test_iso6336_by_hand(study):
+    pair, _ = study
     q = 0.04723 + 0.15551 / 33 + 0.25791 / 26
     c1 = 1 / q * 0.8 * (1 + 0.5 * (1.2 - 1.25))       # N/(mm·µm)
     iso = iso6336_stiffness(pair)
@@ -114,14 +114,14 @@ def test_iso6336_light_load_correction():
     assert light.single == pytest.approx(iso6336_stiffness(u).single * (line_load / 100) ** 0.25)
 
 
-def test_kernel_table_reproduces_the_stiffness(seed):
-    pair, _ = seed
+def test_kernel_table_reproduces_the_stiffness(study):
+    pair, _ = study
     k = mesh_stiffness(pair, n=997)
     table = mesh_table(pair)
     assert np.max(np.abs(table.stiffness(k.phase) - k.stiffness)) < 1e-6 * k.stiffness.max()
 
 
 @pytest.mark.parametrize("n", [0, 3, 2.5, True])
-def test_mesh_stiffness_rejects_bad_n(seed, n):
+def test_mesh_stiffness_rejects_bad_n(study, n):
     with pytest.raises(ValueError, match="mesh_stiffness n"):
-        mesh_stiffness(seed[0], n=n)
+        mesh_stiffness(study[0], n=n)
