@@ -40,7 +40,6 @@ GREY = "#b0b0b0"
 #: colours of the pinion, the gear, and further series in turn
 COLORS = {"pinion": "#1f77b4", "gear": "#d62728"}
 _CYCLE = ("#1f77b4", "#ff7f0e", "#2ca02c", "#9467bd", "#8c564b", "#e377c2")
-_COORDINATE_NAMES = {"x": "x (off the line of action)", "y": "y (along the line of action)", "theta": "θ"}
 
 
 @dataclass(frozen=True)
@@ -141,7 +140,7 @@ def trace(response: "Response", coordinate: str = "y", periods: float | None = 1
     series = tuple(Series(*envelope(t[-n:], response.acceleration[f"{m}_{coordinate}"][-n:], points // 2),
                           label=m, color=COLORS[m]) for m in ("pinion", "gear"))
     span = "whole run" if periods is None else f"last {periods:g} mesh periods"
-    return View(f"{_COORDINATE_NAMES[coordinate]} acceleration, {span}", "t (s)",
+    return View(f"{coordinate.replace('theta', 'θ')} acceleration, {span}", "t (s)",
                 f"{coordinate} acceleration ({unit})", series)
 
 
@@ -178,7 +177,7 @@ def spectrum(spec: "Spectrum", f_max: float | None = None, points: int = POINTS,
                                  label="sidebands (shaft orders)", color="#ff7f0e", kind="points", width=30,
                                  marker="triangle-down"))
     name = spec.quantity.replace("_theta", " θ").replace("_", " ")
-    return View(f"spectrum of the {name} {spec.kind} (Welch)", "f (Hz)", f"PSD (({spec.unit})²/Hz)",
+    return View(f"{name} {spec.kind} spectrum (Welch)", "f (Hz)", f"PSD (({spec.unit})²/Hz)",
                 tuple(series), log_y=True, xlim=(0.0, f_max), ylim=(bottom, top * 30),
                 xticks=tuple(np.arange(0, f_max + 1e-9, fm)))
 
@@ -200,7 +199,7 @@ def phase(response: "Response", quantity: str = "dte", points: int = POINTS) -> 
     px, pv = poincare_section(response, quantity)
     unit = "rad" if quantity.endswith("theta") else "m"
     name = "DTE" if quantity == "dte" else quantity.replace("_", " ")
-    return View(f"phase portrait of the {name} (•: Poincaré, once per mesh period)",
+    return View(f"{name} phase portrait (•: once per mesh period)",
                 f"{name} ({unit})", f"{name} velocity ({unit}/s)",
                 (Series(x[-points:], v[-points:], label="trajectory", color="#9467bd", width=0.8),
                  Series(px[-points:], pv[-points:], label="Poincaré", color="black", kind="points", width=12)))
@@ -245,7 +244,7 @@ def sound(levels: "SoundLevels", points: int = POINTS) -> View:
     top = float(max(levels.line_total.max(), levels.total.max()))
     f_m = levels.mesh_frequency
     estimate = " — estimate" if levels.transfer_functions.is_estimate else ""
-    return View(f"sound pressure level ({levels.member}, LOA + OLOA){estimate}", "f (Hz)",
+    return View(f"SPL of the {levels.member} (LOA + OLOA){estimate}", "f (Hz)",
                 "SPL (dB re 20 µPa)",
                 (Series(f, y, label="all lines", color="#2ca02c", width=1.0),
                  Series(levels.frequencies, levels.total, label="mesh harmonics", color="#d62728",
@@ -271,7 +270,7 @@ def pair_loads(response: "Response", periods: float = 3, points: int = POINTS) -
                      color=_CYCLE[i % len(_CYCLE)]) for i in range(response.pair_loads.shape[1])]
     series.append(Series(*envelope(t, response.mesh_force[-n:], points // 2), label="total", color="black",
                          dashed=True, width=1.0))
-    return View(f"normal load of each tooth pair slot, last {periods:g} mesh periods", "t (s)",
+    return View(f"tooth pair loads, last {periods:g} mesh periods", "t (s)",
                 "normal load (N)", tuple(series))
 
 
