@@ -14,7 +14,9 @@ CHROMIUM := /usr/bin/chromium
 # the same flags as gearlab.ui.serve.VOILA_FLAGS
 VOILA_FLAGS := --no-browser --Voila.ip=127.0.0.1 --show_tracebacks=False --strip_sources=True
 
-.PHONY: app noise serve lessons demo test test-all properties-long bench load-test clean
+LAB    := $(VENV)/.lab
+
+.PHONY: app noise serve lessons lab demo test test-all properties-long bench load-test clean
 
 $(STAMP): pyproject.toml
 	test -x $(PY) || $(PYTHON) -m venv $(VENV)
@@ -44,6 +46,15 @@ serve: $(STAMP)
 lessons: $(STAMP)
 	@echo "gearlab lessons: open http://127.0.0.1:$(PORT)/voila/render/00_index.ipynb (Ctrl-C stops it)"
 	cd lessons && ../$(VENV)/bin/voila --port=$(PORT) $(VOILA_FLAGS)
+
+# the lessons in JupyterLab (JupyterLab is installed for this target only: the [lab] extra)
+$(LAB): $(STAMP)
+	$(PY) -m pip install --quiet -e '.[all,lab]'
+	touch $(LAB)
+
+lab: $(LAB)
+	@echo "gearlab lessons in JupyterLab: open the URL below (Ctrl-C stops it)"
+	$(VENV)/bin/jupyter lab --no-browser --ServerApp.ip=127.0.0.1 --port=$(PORT) lessons/00_index.ipynb
 
 demo: $(STAMP)
 	$(PY) -m gearlab.demo

@@ -273,7 +273,9 @@ class Spectrum(Plottable):
         max_sidebands : int
             Keep at most this many sidebands per harmonic (the strongest).
         orders : int
-            Shaft orders k = 1 … orders tried when labelling an offset.
+            Sets the default window: up to this shaft order of the faster shaft. An offset
+            is labelled with any order of either shaft that fits inside the window (so the
+            slower shaft's higher orders are named too: 6 × 33.3 Hz, not "200 Hz").
         """
         window = (orders + 0.5) * max(self.shaft_frequencies) if window is None else window
         level = 10 * np.log10(np.maximum(self.density, np.finfo(float).tiny))
@@ -297,7 +299,7 @@ class Spectrum(Plottable):
                 off = float(self.frequency[i] - centre)
                 label = f"{name} {'+' if off > 0 else '−'} {abs(off):.1f} Hz"
                 best = min(((abs(abs(off) - k * f), k, n) for f, n in zip(self.shaft_frequencies, names)
-                            for k in range(1, orders + 1)))
+                            for k in range(1, int(window / f) + 2)))
                 if best[0] <= tol:
                     label = f"{name} {'+' if off > 0 else '−'} {best[1]}×f_{best[2]}"
                 found.append(Peak(float(self.frequency[i]), float(self.density[i]), h, off, label))

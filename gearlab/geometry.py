@@ -11,7 +11,8 @@ import math
 
 import numpy as np
 
-__all__ = ["involute", "path_of_contact", "half_tooth_angle_at_base", "tooth_profile"]
+__all__ = ["involute", "path_of_contact", "half_tooth_angle_at_base", "tooth_profile", "gear_outline",
+           "contact_angles"]
 
 
 def involute(angle):
@@ -63,3 +64,66 @@ def tooth_profile(roll, base_radius: float, alpha2: float):
     dr_du = base_radius * u / np.sqrt(1 + u * u)
     dpsi_du = -u * u / (1 + u * u)
     return r * np.cos(psi), r * np.sin(psi), dr_du * np.cos(psi) - r * np.sin(psi) * dpsi_du
+
+
+def gear_outline(teeth: int, base_radius: float, tip_radius: float, root_radius: float, pressure_angle: float,
+                 points: int = 8) -> tuple[np.ndarray, np.ndarray]:
+    """The closed outline of a whole standard gear at rotation 0 (tooth 0 centred on +x), m.
+
+    Each flank is its involute from the base (or root) circle to the tip, a radial line below
+    the base circle when the root lies inside it, with tip lands and root arcs between.
+
+    Parameters
+    ----------
+    teeth : int
+        Number of teeth z.
+    base_radius, tip_radius, root_radius : float
+        r_b, r_a, r_f, m.
+    pressure_angle : float
+        α, rad.
+    points : int
+        Points per flank.
+    """
+    psi_b = half_tooth_angle_at_base(teeth, pressure_angle)
+    r_low = max(base_radius, root_radius)
+    radii = np.linspace(r_low, tip_radius, points)
+    psi = psi_b - involute(np.arccos(np.minimum(base_radius / radii, 1.0)))    # half angle at each radius
+    if root_radius < base_radius:
+        radii, psi = np.concatenate([[root_radius], radii]), np.concatenate([[psi_b], psi])
+    xs, ys = [], []
+    for k in range(teeth):
+        c = 2 * math.pi * k / teeth
+        angle = np.concatenate([c - psi, c + psi[::-1]])                      # up one flank, down the other
+        r = np.concatenate([radii, radii[::-1]])
+        gap = np.linspace(c + psi[0], c + 2 * math.pi / teeth - psi[0], 5)[1:-1]   # the root arc
+        xs.append(np.concatenate([r * np.cos(angle), root_radius * np.cos(gap)]))
+        ys.append(np.concatenate([r * np.sin(angle), root_radius * np.sin(gap)]))
+    return np.concatenate(xs), np.concatenate(ys)
+
+
+def contact_angles(teeth: tuple[int, int], base_radius: tuple[float, float], pressure_angle: float,
+                   s: float) -> tuple[float, float]:
+    """Rotations of the pinion and the gear (outlines of :func:`gear_outline`) that put a
+    pinion tooth and a gear tooth in contact at ``s`` on the line of action, rad.
+
+    The frame: pinion centre at the origin, gear centre on +x, the line of action from the
+    pinion's base circle (below the centre line) up through the pitch point to the gear's;
+    the pinion turns anticlockwise and drives. A flank of tooth 0 touches the line of action
+    at roll length r_b (β + α + ψ_b) from its tangent point, β the rotation.
+
+    Parameters
+    ----------
+    teeth : tuple of int
+        (z_p, z_g).
+    base_radius : tuple of float
+        (r_bp, r_bg), m.
+    pressure_angle : float
+        α, rad.
+    s : float
+        Contact position from the pitch point, m (positive towards the pinion tip).
+    """
+    t = math.tan(pressure_angle)
+    (zp, zg), (rbp, rbg) = teeth, base_radius
+    pinion = (s + rbp * t) / rbp - half_tooth_angle_at_base(zp, pressure_angle) - pressure_angle
+    gear = math.pi + (rbg * t - s) / rbg - half_tooth_angle_at_base(zg, pressure_angle) - pressure_angle
+    return pinion, gear

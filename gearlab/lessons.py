@@ -1,46 +1,209 @@
-"""Answer checking for the lesson notebooks in ``lessons/``.
+"""The course's questions: exercises with answers computed by gearlab, and predictions.
 
-Every exercise has a name, a question, and a solution *computed by gearlab itself* (not
-typed in), with the tolerance a careful answer meets. In a lesson::
+Every exercise has a name, a question, a solution *computed by gearlab itself* (not typed in)
+with the tolerance a careful answer meets, a one-line *why* shown with a right answer, and a
+worked solution. An answer may carry its unit (``"1.65 kHz"``, ``"116 µs"``, ``"7.1e3 rpm"``);
+a bare number is read in the exercise's unit. A wrong answer is diagnosed: a power of 1000, a
+percentage for a fraction, rad/s for Hz, rpm for Hz, 10 log for 20 log, or the exercise's own
+usual slips (the damped limit for the undamped one, the other gear) are named.
+
+In a lesson page the questions are widgets (:func:`gearlab.ui.exercise`,
+:func:`gearlab.ui.predict`); in a script::
 
     from gearlab.lessons import check
-    check("contact-ratio-unity", 1.57)
+    check("mesh-frequency-3000", "1.65 kHz")
 
-says whether the answer is right, and if not, what is off. Instructors see every worked
-answer with :func:`solution` (or ``python -m gearlab.lessons``).
+Instructors see every worked answer with :func:`solution` (or ``python -m gearlab.lessons``).
 """
 
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+import re
+from dataclasses import dataclass, field
 from functools import lru_cache
 from typing import Callable
 
 from . import presets
-from .params import Operating
+from .params import Operating, Scenario
 
-__all__ = ["Exercise", "Feedback", "EXERCISES", "check", "solution"]
+__all__ = ["Exercise", "Prediction", "Feedback", "EXERCISES", "PREDICTIONS", "check", "solution",
+           "parse_answer", "si", "poincare_gallery", "GALLERY"]
+
+_PREFIXES = {"p": 1e-12, "n": 1e-9, "µ": 1e-6, "μ": 1e-6, "u": 1e-6, "m": 1e-3, "k": 1e3, "M": 1e6, "G": 1e9}
+_TWO_PI = 2 * math.pi
+#: for each answer unit, the units an answer may be written in and their factor to it
+_UNITS = {
+    "Hz": {"Hz": 1.0, "1/s": 1.0, "rad/s": 1 / _TWO_PI, "rpm": 1 / 60, "rev/min": 1 / 60},
+    "rpm": {"rpm": 1.0, "rev/min": 1.0, "Hz": 60.0, "rev/s": 60.0, "rad/s": 60 / _TWO_PI},
+    "s": {"s": 1.0},
+    "m": {"m": 1.0},
+    "N/m": {"N/m": 1.0, "N/mm": 1e3, "N/µm": 1e6, "N/um": 1e6},
+    "%": {"%": 1.0},
+    "dB": {"dB": 1.0},
+    "m/s²": {"m/s²": 1.0, "m/s^2": 1.0, "m/s2": 1.0},
+    "": {"": 1.0, "%": 0.01},
+}
+#: the units :func:`si` writes with a prefix
+_PREFIXED = ("Hz", "s", "m", "N", "N/m", "Pa", "J")
+_NUMBER = re.compile(r"^\s*([-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?)\s*(.*?)\s*$")
+
+
+def si(value: float, unit: str, digits: int = 3) -> str:
+    """``value`` (SI) written with a prefix that keeps 1–3 digits before the point, e.g.
+    ``si(1.143e9, "N/m") == "1.14 GN/m"``, ``si(1.16e-4, "s") == "116 µs"``.
+
+    Parameters
+    ----------
+    value : float
+        In SI units.
+    unit : str
+        The SI unit (no prefix); ``""`` for a dimensionless number.
+    digits : int
+        Significant digits.
+    """
+    if value == 0 or not math.isfinite(value) or unit not in _PREFIXED:
+        return f"{float(f'{value:.{digits}g}'):g}" + (f" {unit}" if unit else "")      # 6480, not 6.48e+03
+    exponent = min(max(int(math.floor(math.log10(abs(value)) / 3)) * 3, -12), 9)
+    prefix = {-12: "p", -9: "n", -6: "µ", -3: "m", 0: "", 3: "k", 6: "M", 9: "G"}[exponent]
+    return f"{value / 10 ** exponent:.{digits}g} {prefix}{unit}"
+
+
+def parse_answer(text: str, unit: str) -> float:
+    """A typed answer as a number in ``unit``: ``"1.65 kHz"`` → 1650.0 for ``unit="Hz"``.
+
+    Parameters
+    ----------
+    text : str
+        A number, optionally followed by a unit with or without an SI prefix.
+    unit : str
+        The unit the exercise asks for (``"Hz"``, ``"s"``, ``"N/m"``, ``"rpm"``, ``"%"``,
+        ``"dB"``, ``"m"``, ``"m/s²"``, or ``""`` for a dimensionless number).
+
+    Raises
+    ------
+    ValueError
+        Saying what could not be read, and in which units the answer may be written.
+    """
+    if not isinstance(text, (str, int, float)) or isinstance(text, bool):
+        raise ValueError(f"the answer should be a number{' in ' + unit if unit else ''}")
+    match = _NUMBER.match(str(text).replace("−", "-").replace(",", ""))
+    if not match:
+        raise ValueError(f"could not read {str(text)[:40]!r} as a number"
+                         f"{' (in ' + unit + ', or with its unit)' if unit else ''}")
+    number, written = float(match.group(1)), match.group(2).replace(" ", "")
+    known = _UNITS.get(unit, {unit: 1.0})
+    if not written:                                   # a bare number is in the asked unit
+        return number
+    if written in known:
+        return number * known[written]
+    if written[:1] in _PREFIXES and written[1:] in known and written[1:]:
+        return number * _PREFIXES[written[:1]] * known[written[1:]]
+    accepted = ", ".join(u for u in known if u) or "no unit"
+    raise ValueError(f"{written!r} is not a unit this answer can be in: write it in {accepted}"
+                     f" (with a prefix such as k, M, m or µ if you like)")
 
 
 @dataclass(frozen=True)
 class Exercise:
-    """One exercise: its question, how to compute the answer, and how close is right."""
+    """One exercise.
 
-    question: str
+    Attributes
+    ----------
+    question : str or callable
+        The question (a callable returns it, for questions that quote computed numbers).
+    answer : callable
+        Computes the right answer with gearlab, in ``unit``.
+    rel_tol, abs_tol : float
+        How close is right.
+    hint : str
+        Shown with a wrong answer.
+    unit : str
+        The answer's unit (see :func:`parse_answer`).
+    why : str
+        One line shown with a right answer.
+    worked : callable, optional
+        The worked solution as text (computed), revealed after three wrong attempts.
+    slips : tuple of (str, callable)
+        Usual wrong answers of this exercise: (what the slip is, its value).
+    choices : tuple of str
+        For a categorical answer, the options offered.
+    """
+
+    question: str | Callable[[], str]
     answer: Callable[[], object]
     rel_tol: float = 0.01
     abs_tol: float = 0.0
     hint: str = ""
     unit: str = ""
+    why: str = ""
+    worked: Callable[[], str] | None = None
+    slips: tuple = ()
+    choices: tuple = ()
+
+    @property
+    def text(self) -> str:
+        """The question as shown."""
+        return self.question() if callable(self.question) else self.question
+
+    def worked_solution(self) -> str:
+        """The worked solution (the computed answer, and how)."""
+        right = self.answer()
+        value = right if isinstance(right, str) else si(float(right), self.unit, 4)
+        return (self.worked() + " " if self.worked else "") + f"Answer: {value}."
+
+
+@dataclass(frozen=True)
+class Prediction:
+    """A question asked before an interactive: the student commits, then reads what happens.
+
+    Attributes
+    ----------
+    question : str
+    choices : tuple of str
+        The options (a prediction is a choice; ``()`` with a ``unit`` asks for a number).
+    explanation : str or callable
+        Shown once the prediction is committed (HTML allowed).
+    expected : callable, optional
+        What the model gives (a choice, or a number in ``unit``), to say how the prediction did.
+    unit : str
+        For a numeric prediction.
+    rel_tol : float
+        How close a numeric prediction counts as right.
+    """
+
+    question: str
+    choices: tuple = ()
+    explanation: str | Callable[[], str] = ""
+    expected: Callable[[], object] | None = None
+    unit: str = ""
+    rel_tol: float = 0.05
+
+    @property
+    def text(self) -> str:
+        """The question as shown."""
+        return self.question
+
+    def explain(self) -> str:
+        """The explanation shown after the commitment."""
+        return self.explanation() if callable(self.explanation) else self.explanation
 
 
 @dataclass(frozen=True)
 class Feedback:
-    """The verdict on one answer; shows itself as a sentence in a notebook."""
+    """The verdict on one answer; shows itself as a sentence in a notebook.
+
+    Attributes
+    ----------
+    ok : bool
+    message : str
+    slip : str
+        The named slip a wrong answer shows (empty if none was recognised).
+    """
 
     ok: bool
     message: str
+    slip: str = field(default="")
 
     def _repr_markdown_(self) -> str:
         return ("✅ " if self.ok else "❌ ") + self.message
@@ -52,18 +215,29 @@ class Feedback:
         return self.ok
 
 
-def _seed():
+# -- computed answers -----------------------------------------------------------------------
+
+def _study():
     return presets.study_pair(), presets.study_operating()
 
 
-def _mean_stiffness() -> float:
+@lru_cache(maxsize=None)
+def _stiffness_values() -> tuple[float, float, float, float]:
+    """Single-contact, double-contact and mean stiffness of the study pair (N/m), and ε."""
     from .stiffness import mesh_stiffness
-    return mesh_stiffness(presets.study_pair()).mean
+    pair = presets.study_pair()
+    k = mesh_stiffness(pair)
+    return float(k.stiffness.min()), float(k.stiffness.max()), k.mean, pair.contact_ratio
+
+
+def _rectangle_mean() -> float:
+    ks, kd, _, eps = _stiffness_values()
+    return ks * (2 - eps) + kd * (eps - 1)
 
 
 def _torsional_hz(k: float) -> float:
     from .model import equivalent_mass
-    return math.sqrt(k / equivalent_mass(presets.study_pair())) / (2 * math.pi)
+    return math.sqrt(k / equivalent_mass(presets.study_pair())) / _TWO_PI
 
 
 def _t_half_width(n: int, s: float) -> float:
@@ -71,17 +245,35 @@ def _t_half_width(n: int, s: float) -> float:
     return float(t.ppf(0.975, n - 1) * s / math.sqrt(n))
 
 
-def _mesh_mode_hz() -> float:
+def _mesh_mode_hz(stiffness: str) -> float:
+    """Highest natural frequency of the study pair at its mean or its largest stiffness, Hz."""
     from .model import modes
-    from .stiffness import mesh_stiffness
-    pair = presets.study_pair()
-    return float(modes(pair, mesh_stiffness(pair).stiffness.max()).frequencies.max())
+    ks, kd, mean, _ = _stiffness_values()
+    return float(modes(presets.study_pair(), mean if stiffness == "mean" else kd).frequencies.max())
 
 
 @lru_cache(maxsize=None)
-def _random_error_percent() -> float:
-    from .analysis import random_error_effect
-    return random_error_effect(*_seed(), duration=0.5).percent_change["pinion_y"]
+def _noise_stds() -> tuple[float, float, float]:
+    """Pinion y-acceleration std of the study pair (teeth kept in contact) without random
+    error, with σ_e = 5 µm and with 10 µm band-limited noise, m/s²."""
+    from .simulate import simulate
+    pair, op = _study()
+    out = []
+    for on, sigma in ((False, 5e-6), (True, 5e-6), (True, 10e-6)):
+        sc = Scenario(random_error=on, te_noise_std=sigma, tooth_separation=False, seed=1)
+        out.append(float(simulate(pair, op, sc, duration=0.5).acceleration["pinion_y"].std()))
+    return tuple(out)
+
+
+def _linear_doubling() -> float:
+    a, b, _ = _noise_stds()
+    return math.sqrt(a * a + 4 * (b * b - a * a))
+
+
+def _sigma_for(percent: float) -> float:
+    """σ_e (m) that a linear response needs for a rise of ``percent`` in the pinion y std."""
+    a, b, _ = _noise_stds()
+    return 5e-6 * math.sqrt(((1 + percent / 100) ** 2 - 1) / ((b / a) ** 2 - 1))
 
 
 def _clipped_fraction() -> float:
@@ -91,10 +283,9 @@ def _clipped_fraction() -> float:
 
 def _waves_per_base_pitch() -> int:
     from .model import waviness_wavenumber
-    from .params import Scenario
     pair = presets.unity_pair()
-    kappa = waviness_wavenumber(pair, Scenario(waviness="sinusoidal", waviness_wavenumber=2 * math.pi * 857))
-    return round(kappa * pair.base_pitch / (2 * math.pi))
+    kappa = waviness_wavenumber(pair, Scenario(waviness="sinusoidal", waviness_wavenumber=_TWO_PI * 857))
+    return round(kappa * pair.base_pitch / _TWO_PI)
 
 
 def _level_of_one_ms2() -> float:
@@ -102,121 +293,344 @@ def _level_of_one_ms2() -> float:
     return 20 * math.log10(float(radiator_estimate().loa[0]) * 1.0 / P_REF)
 
 
+def _stability_limits() -> tuple[float, float]:
+    """(undamped 2√2/ω, damped limit) of the study pair's highest mode, s."""
+    from .simulate import simulate
+    r = simulate(*_study(), duration=0.01)
+    return 2 * math.sqrt(2) / (_TWO_PI * 3878), r.stability_limit
+
+
+#: the kinds of motion of :func:`poincare_gallery`, by section label
+GALLERY = {"A": "random", "B": "period-2", "C": "repeats each revolution", "D": "period-1"}
+
+
+@lru_cache(maxsize=None)
+def poincare_gallery() -> dict:
+    """Four runs whose Poincaré sections show the four kinds of motion of :data:`GALLERY`
+    (lesson 07): band-limited random error; period-2 motion of a ±30 % sinusoidal stiffness
+    with 2 % damping at 13000 rpm, inside the first parametric tongue (f_m ≈ 2 f_n), held by
+    tooth separation; per-tooth errors of the 28/28 unity pair, teeth in contact (the state
+    repeats every revolution: 28 points); and the settled deterministic study pair.
+
+    Returns
+    -------
+    dict
+        Section label → Response.
+    """
+    import dataclasses
+
+    from .meshdata import sinusoidal_stiffness
+    from .simulate import simulate
+    from .stiffness import mesh_stiffness
+    pair, op = _study()
+    soft = dataclasses.replace(pair, mesh_damping_ratio=0.02)
+    unity = presets.unity_pair()
+    return {
+        "A": simulate(pair, op, Scenario(random_error=True, seed=2), duration=0.1),
+        "B": simulate(soft, Operating(13000.0, op.torque), Scenario(te_amplitude=0.0, mu_mean=0.0), duration=0.05,
+                      mesh=sinusoidal_stiffness(soft, mesh_stiffness(soft).mean, 0.3)),
+        "C": simulate(unity, presets.unity_operating(), Scenario(random_error=True, noise_model="per-tooth",
+                                                                 tooth_separation=False, seed=4), duration=0.1),
+        "D": simulate(pair, op, duration=0.1),
+    }
+
+
+def _q(template: str, *values: Callable[[], str]):
+    return lambda: template.format(*(v() for v in values))
+
+
 EXERCISES: dict[str, Exercise] = {
     # 01 the spur pair
     "contact-ratio-unity": Exercise(
-        "Transverse contact ratio of the 28/28 unity pair (outside diameter 94.95 mm).",
+        "Compute the transverse contact ratio of the 28/28 unity pair of seed 002 (module 3.175 mm, 20°, "
+        "outside diameter 94.95 mm) from its radii and base pitch.",
         lambda: presets.unity_pair().contact_ratio, rel_tol=0.005,
-        hint="ε = (length of the path of contact) / (base pitch π m cos α)."),
+        hint="ε = (length of the path of contact) / (base pitch π m cos α).",
+        why="about 1.57 pairs are in contact on average: one pair 43 % of the time, two pairs 57 %.",
+        worked=lambda: "r = m z/2 = 44.45 mm, r_b = r cos α = 41.77 mm, r_a = 47.475 mm; path of contact "
+                       "2√(r_a² − r_b²) − 2 r sin α = 14.73 mm; p_b = π m cos α = 9.373 mm; ε = 14.73/9.373."),
     "mesh-frequency-3000": Exercise(
-        "Mesh frequency of the seed pair with the pinion at 3000 rpm, in Hz.",
+        "What is the mesh frequency of the study pair (33-tooth pinion) with the pinion at 3000 rpm?",
         lambda: presets.study_pair().mesh_frequency(Operating(3000.0, 2340.7)),
-        rel_tol=0.001, unit="Hz", hint="f_m = z_pinion × (rev/min) / 60."),
+        rel_tol=0.001, unit="Hz", hint="f_m = z_pinion × (rev/min) / 60.",
+        why="a tooth pair enters contact each time the pinion turns by one tooth: z_p n_p / 60 per second.",
+        worked=lambda: "f_m = 33 × 3000 / 60."),
     # 02 mesh stiffness
     "double-contact-fraction": Exercise(
-        "Fraction of each mesh period the seed pair spends with two pairs in contact.",
+        "What fraction of each mesh period does the study pair spend with two tooth pairs in contact?",
         lambda: presets.study_pair().contact_ratio - 1, abs_tol=0.005,
-        hint="With 1 < ε < 2, two pairs share the load for ε − 1 of every period."),
-    "mean-stiffness-seed": Exercise(
-        "Mean mesh stiffness of the seed pair by the potential-energy method, in N/m.",
-        _mean_stiffness, rel_tol=0.02, unit="N/m",
-        hint="gearlab.mesh_stiffness(pair).mean; it should be of the order of ISO's c_γα b."),
+        hint="With 1 < ε < 2, two pairs share the load for ε − 1 of every period.",
+        why="a new pair enters every base pitch; the old one leaves ε − 1 base pitches later.",
+        worked=lambda: f"ε = {presets.study_pair().contact_ratio:.4f}, so ε − 1 of the period."),
+    "mean-stiffness-estimate": Exercise(
+        _q("The study pair's mesh stiffness is about k_s = {} in single and k_d = {} in double contact, "
+           "and its contact ratio is ε = {}. Estimate the mean mesh stiffness from these three numbers.",
+           lambda: si(_stiffness_values()[0], "N/m"), lambda: si(_stiffness_values()[1], "N/m"),
+           lambda: f"{_stiffness_values()[3]:.3f}"),
+        _rectangle_mean, rel_tol=0.01, unit="N/m",
+        hint="Double contact lasts ε − 1 of the period and single contact 2 − ε: weight each value by its share.",
+        why="k̄ ≈ k_s (2 − ε) + k_d (ε − 1); the potential-energy mean differs from it by under 1 %, because "
+            "k also varies within each zone.",
+        worked=lambda: "k̄ ≈ k_s (2 − ε) + k_d (ε − 1) = {} (the potential-energy mean is {}).".format(
+            si(_rectangle_mean(), "N/m", 4), si(_stiffness_values()[2], "N/m", 4)),
+        slips=(("the single- and double-contact shares swapped",
+                lambda: _stiffness_values()[0] * (_stiffness_values()[3] - 1)
+                + _stiffness_values()[1] * (2 - _stiffness_values()[3])),
+               ("a plain average of k_s and k_d, which ignores how long each lasts",
+                lambda: (_stiffness_values()[0] + _stiffness_values()[1]) / 2))),
     # 03 the time step
     "torsional-frequency": Exercise(
-        "Torsional natural frequency sqrt(k/m_e)/2π of the seed pair for k = 1.2e9 N/m, in Hz.",
-        lambda: _torsional_hz(1.2e9),
-        rel_tol=0.005, unit="Hz", hint="1/m_e = r_bp²/I_p + r_bg²/I_g, with the base radii."),
+        "Compute the torsional natural frequency √(k/m_e)/2π of the study pair for k = 1.2 GN/m.",
+        lambda: _torsional_hz(1.2e9), rel_tol=0.005, unit="Hz",
+        hint="1/m_e = r_bp²/I_p + r_bg²/I_g, with the base radii.",
+        why="the two inertias act through their base radii as one equivalent mass on the mesh spring.",
+        worked=lambda: "1/m_e = r_bp²/I_p + r_bg²/I_g with r_bp = 108.5 mm, r_bg = 85.5 mm, I_p = 0.14767, "
+                       "I_g = 0.061426 kg·m²; f = √(k/m_e)/2π.",
+        slips=(("ω in rad/s instead of f in Hz", lambda: _torsional_hz(1.2e9) * _TWO_PI),)),
     "rk4-limit": Exercise(
-        "Largest stable RK4 step for an undamped mode at 3878 Hz, in s.",
-        lambda: 2 * math.sqrt(2) / (2 * math.pi * 3878), rel_tol=0.005, unit="s",
-        hint="On the imaginary axis RK4 is stable for |ω dt| ≤ 2√2."),
+        "What is the largest stable RK4 step for an undamped mode at 3878 Hz?",
+        lambda: _stability_limits()[0], rel_tol=0.005, unit="s",
+        hint="On the imaginary axis RK4 is stable for |ω dt| ≤ 2√2, with ω = 2π f.",
+        why="RK4's stability region meets the imaginary axis at ±2√2 i; damping moves the eigenvalue left, "
+            "which lets a damped mode take a slightly longer step.",
+        worked=lambda: "dt = 2√2 / (2π · 3878 Hz).",
+        slips=(("the damped limit the cell above prints — the question asks for the undamped mode",
+                lambda: _stability_limits()[1]),
+               ("2√2 divided by f in Hz, not by ω = 2π f", lambda: 2 * math.sqrt(2) / 3878))),
     # 04 random transmission error
-    "random-error-percent": Exercise(
-        "Percentage rise of the pinion's y-acceleration std when band-limited random error "
-        "(default Scenario) is switched on, for the seed pair over 0.5 s.",
-        _random_error_percent, abs_tol=5.0, unit="%",
-        hint="gearlab.random_error_effect(pair, op).percent_change['pinion_y']."),
+    "sigma-doubled": Exercise(
+        _q("With the teeth kept in contact (a linear model), the pinion's y-acceleration std of the study pair is "
+           "{} without random error and {} with band-limited noise of σ_e = 5 µm. Predict it for σ_e = 10 µm.",
+           lambda: si(_noise_stds()[0], "m/s²", 4), lambda: si(_noise_stds()[1], "m/s²", 4)),
+        _linear_doubling, rel_tol=0.03, unit="m/s²",
+        hint="Independent parts of a linear response add in variance, not in std: std² = a² + c σ².",
+        why="the random part's variance grows as σ², so doubling σ quadruples it; the deterministic part stays.",
+        worked=lambda: "std(10 µm) = √(a² + 4 (b² − a²)) (the model gives {}).".format(
+            si(_noise_stds()[2], "m/s²", 4)),
+        slips=(("the whole std doubled — the deterministic part does not grow with σ", lambda: 2 * _noise_stds()[1]),
+               ("the variance doubled — the noise's variance grows as σ², four times",
+                lambda: math.sqrt(_noise_stds()[0] ** 2 + 2 * (_noise_stds()[1] ** 2 - _noise_stds()[0] ** 2))))),
     "step-dependent-model": Exercise(
-        "Which noise model makes the response change when dt is halved: 'band-limited', 'step' or 'per-tooth'?",
-        lambda: "step", hint="A fresh value every step has a spectral density proportional to dt."),
+        "Which noise model makes the response change when dt is halved?",
+        lambda: "step", choices=("step", "band-limited", "per-tooth"),
+        hint="Which model draws a fresh value every step?",
+        why="a fresh value each step is white noise of spectral density σ² dt: it halves with the step."),
     # 05 random friction
     "mu-clipped-fraction": Exercise(
-        "Fraction of the time μ0 + σ_μ ξ would be negative for μ0 = 0.109, σ_μ = 0.05 (Gaussian ξ).",
-        _clipped_fraction, rel_tol=0.03, hint="Φ(−μ0/σ_μ), the normal distribution's tail."),
+        "For μ0 = 0.109 and σ_μ = 0.05 (Gaussian ξ), what fraction of the time would μ0 + σ_μ ξ be negative?",
+        _clipped_fraction, rel_tol=0.03, hint="Φ(−μ0/σ_μ), the normal distribution's lower tail.",
+        why="μ0 is 2.18 standard deviations above zero; 1.46 % of a Gaussian lies below that.",
+        worked=lambda: "Φ(−0.109/0.05) = Φ(−2.18)."),
     "pitch-point-arm": Exercise(
-        "Moment arm of the friction force about the pinion centre at the pitch point, in m.",
+        "What is the moment arm of the friction force about the pinion centre at the pitch point?",
         lambda: float(presets.study_pair().curvature_radius(0.0).pinion), rel_tol=0.002, unit="m",
-        hint="The flank's radius of curvature, r_bp tan α — not the base radius."),
+        hint="Friction acts along the flank's tangent: its arm is the radius of curvature r_bp tan α, not r_bp.",
+        why="the arm is the distance from the centre to the friction force's line, r_bp tan α = r_p sin α.",
+        worked=lambda: "r_bp tan α = 108.5 mm × tan 20°.",
+        slips=(("the base radius — friction acts across the line of action, not along it",
+                lambda: float(presets.study_pair().base_radius.pinion)),
+               ("the gear's arm — the question asks for the pinion",
+                lambda: float(presets.study_pair().curvature_radius(0.0).gear)))),
     # 06 spectra
     "lower-gear-sideband": Exercise(
-        "Frequency of the first lower sideband due to the gear's rotation around f_m (seed pair, 2000 rpm), in Hz.",
+        "At what frequency is the first lower sideband due to the gear's rotation around f_m "
+        "(study pair, 2000 rpm)?",
         lambda: presets.study_pair().mesh_frequency(presets.study_operating())
         - presets.study_pair().shaft_frequency(presets.study_operating()).gear,
-        rel_tol=0.001, unit="Hz", hint="f_m − f_gear, with f_gear = f_pinion × 33/26."),
-    "sideband-owner": Exercise(
-        "A line at 1133.3 Hz next to the 1100 Hz mesh line: is it the 'pinion' or the 'gear' shaft order?",
-        lambda: "pinion", hint="1133.3 − 1100 = 33.3 Hz = 2000/60."),
+        rel_tol=0.001, unit="Hz", hint="f_m − f_gear, with f_gear = f_pinion × 33/26.",
+        why="an error on one gear tooth returns once per gear revolution and modulates the mesh excitation.",
+        worked=lambda: "f_gear = (2000/60) × 33/26 = 42.3 Hz below f_m = 1100 Hz.",
+        slips=(("the pinion's sideband — the question asks for the gear's",
+                lambda: 1100 - 2000 / 60),)),
+    "sideband-spacing": Exercise(
+        "A spectrum of the study pair at 2000 rpm shows a line at 1133.3 Hz beside the 1100 Hz mesh line. "
+        "Whose shaft order is it?",
+        lambda: "pinion", choices=("pinion", "gear", "neither"),
+        hint="Compare the spacing with f_pinion = n/60 and f_gear = f_pinion × 33/26.",
+        why="1133.3 − 1100 = 33.3 Hz = 2000/60, the pinion's rotation frequency."),
     # 07 phase space
-    "poincare-points": Exercise(
-        "How many distinct points does the once-per-mesh-period Poincaré section of a periodic "
-        "(deterministic, settled) response have?",
-        lambda: 1, abs_tol=0, hint="The state repeats every mesh period."),
+    "classify-poincare": Exercise(
+        "Section C above is the once-per-mesh-period Poincaré section of one of the four runs (its title counts its "
+        "distinct points). Which kind of motion is it?",
+        lambda: GALLERY["C"], choices=("period-1", "period-2", "repeats each revolution", "random"),
+        hint="Compare the number of distinct points with the number of periods: one point, two, z of them "
+             "visited in turn, or as many as there are periods (nothing ever repeats).",
+        why="with per-tooth errors the state repeats once per revolution of the gear (28 mesh periods for a "
+            "28/28 pair): the section is a ring of 28 points, visited in turn."),
     "resonance-speed": Exercise(
-        "Pinion speed (rpm) at which the seed pair's mesh frequency meets its highest natural "
-        "frequency (the mesh mode at the stiffest instant).",
-        lambda: _mesh_mode_hz() * 60 / 33, rel_tol=0.02, unit="rpm",
-        hint="n = 60 f_mode / z_pinion; gearlab.modes(pair, k_max).frequencies.max()."),
+        "At what pinion speed does the mesh frequency of the study pair meet its mesh mode at the <i>mean</i> stiffness?",
+        lambda: _mesh_mode_hz("mean") * 60 / 33, rel_tol=0.02, unit="rpm",
+        hint="n = 60 f_mode / z_pinion, with f_mode = gearlab.modes(pair, k_mean).frequencies.max().",
+        why="the response peaks where f_m meets the mode of the mean stiffness (≈ 6480 rpm; 6300–6400 rpm in a "
+            "sweep with the teeth kept in contact); with separation the softening jump comes near 5000 rpm.",
+        worked=lambda: "f_mode(k̄) = {} so n = 60 f / 33.".format(si(_mesh_mode_hz("mean"), "Hz", 4)),
+        slips=(("the mode at the stiffest instant (double contact), not at the mean stiffness",
+                lambda: _mesh_mode_hz("max") * 60 / 33),)),
     # 08 Monte Carlo
     "ci-half-width": Exercise(
-        "95 % confidence half-width of a mean from n = 25 samples with sample std 10 (Student t).",
+        "What is the 95 % confidence half-width of a mean of n = 25 samples whose sample std is 10 (Student t)?",
         lambda: _t_half_width(25, 10.0), rel_tol=0.005,
-        hint="t_{0.975, n−1} s / √n."),
-    "seed-percent": Exercise(
-        "The percentage rise of the pinion's y-acceleration std with random error that the seeds "
-        "report (Table 3).", lambda: 65.2, abs_tol=0.5, unit="%",
-        hint="(15.13 − 9.16) / 9.16 in the seeds' own units."),
+        hint="t_{0.975, n−1} s / √n.",
+        why="the mean of n samples scatters as s/√n; Student's t widens it for an estimated s.",
+        worked=lambda: "t(0.975, 24) = 2.064; 2.064 × 10 / 5.",
+        slips=(("1.96 (the normal quantile) instead of Student's t for n − 1 = 24", lambda: 1.96 * 10 / 5),
+               ("s/√n without the quantile", lambda: 10 / 5))),
+    "sigma-for-seed-rise": Exercise(
+        _q("Keeping the teeth in contact, σ_e = 5 µm raises the pinion's y-acceleration std of the study pair from "
+           "{} to {}. What σ_e would give the seeds' +65 % (their Table 3), if the response is linear?",
+           lambda: si(_noise_stds()[0], "m/s²", 4), lambda: si(_noise_stds()[1], "m/s²", 4)),
+        lambda: _sigma_for(65.2), rel_tol=0.03, unit="m",
+        hint="std² = a² + (σ/σ0)² (b² − a²): solve for σ when std = 1.652 a.",
+        why="variances add: the random part must supply (1.652² − 1) a² of variance.",
+        worked=lambda: "σ = 5 µm × √((1.652² − 1)/((b/a)² − 1)) = {}.".format(si(_sigma_for(65.2), "m")),
+        slips=(("a linear scaling of the std rise — it is the variance that grows as σ²",
+                lambda: 5e-6 * 65.2 / (100 * (_noise_stds()[1] / _noise_stds()[0] - 1))),)),
     # 09 waviness and sound
     "waves-per-pitch": Exercise(
-        "How many whole waves of seed 002's sinusoidal waviness (κ = 2π·857 rad/m) fit in one base "
-        "pitch of the unity pair?", _waves_per_base_pitch, abs_tol=0, rel_tol=0,
-        hint="p_b = π m cos α; count κ p_b / 2π and round to a whole number."),
+        "Seed 002 makes its sinusoidal waviness complete whole cycles per mesh period with κ = 2π·857 rad/m. "
+        "How many whole waves is that in one base pitch of the unity pair?",
+        _waves_per_base_pitch, abs_tol=0, rel_tol=0,
+        hint="p_b = π m cos α; count κ p_b / 2π and round to a whole number.",
+        why="the contact moves one base pitch along each flank per mesh period, so whole waves per pitch "
+            "make the waviness repeat every mesh period.",
+        worked=lambda: "p_b = π × 3.175 mm × cos 20° = 9.373 mm; 857 /m × 9.373 mm = 8.03."),
     "level-one-ms2": Exercise(
-        "Sound pressure level (dB re 20 µPa) of a line whose RMS acceleration is 1 m/s², through "
-        "gearlab's default transfer-function estimate.", _level_of_one_ms2, abs_tol=0.1, unit="dB",
-        hint="L = 20 log10(|Γ| a_rms / 20 µPa), |Γ| = ρ0 S / (2π r) ≈ 0.063 Pa/(m/s²)."),
+        "What level (dB re 20 µPa) does a line of 1 m/s² RMS acceleration give through gearlab's default "
+        "transfer-function estimate?",
+        _level_of_one_ms2, abs_tol=0.1, unit="dB",
+        hint="L = 20 log10(|Γ| a_rms / 20 µPa), with |Γ| from gearlab.acoustics.radiator_estimate().",
+        why="a pressure is an amplitude: its level is 20 log10 of the ratio (10 log10 is for powers).",
+        worked=lambda: "|Γ| = {:.4g} Pa/(m/s²); L = 20 log10(|Γ| × 1 / 20e-6).".format(
+            float(__import__("gearlab.acoustics", fromlist=["x"]).radiator_estimate().loa[0]))),
+}
+
+#: the predictions asked before the main interactive of lessons 03 on
+PREDICTIONS: dict[str, Prediction] = {
+    "03-torque-doubling": Prediction(
+        "Before you move the torque slider: if the torque doubles, what happens to the vibration "
+        "(the acceleration std) of this linear model?",
+        ("it doubles", "it grows by √2", "it stays the same", "it halves"),
+        "It <b>doubles</b> while the teeth stay in contact: every excitation — the stiffness variation "
+        "acting on the static deflection, and friction — is proportional to the load, and the model is "
+        "linear. Try 1170 and 2340 N·m with “keep as baseline”.",
+        expected=lambda: "it doubles"),
+    "04-halving-dt": Prediction(
+        "When the time step dt is halved, what happens to the y-acceleration std with the <b>step</b> noise "
+        "model (a fresh random value every step), and with <b>band-limited</b> noise?",
+        ("step: falls, band-limited: unchanged", "both unchanged", "step: unchanged, band-limited: falls",
+         "both fall"),
+        "Step noise has a spectral density σ² dt: halving dt halves the noise power the gears feel, so its "
+        "effect falls. Band-limited noise is the same physical process at any step. The cell below measures "
+        "both. (The default random error also makes the teeth lose contact part of the time — see the "
+        "separated fraction it prints.)",
+        expected=lambda: "step: falls, band-limited: unchanged"),
+    "05-friction-direction": Prediction(
+        "Random friction parameters on: which acceleration direction rises most?",
+        ("x (off the line of action)", "y (along the line of action)", "θ (torsion)"),
+        "<b>x</b>: friction acts along the flank's tangent, which is perpendicular to the line of action; "
+        "only it drives x. y and θ feel friction only through its small moments.",
+        expected=lambda: "x (off the line of action)"),
+    "06-sideband-spacing": Prediction(
+        "With per-tooth errors on the 33/26 study pair at 2000 rpm, how far from f_m (in Hz) do you expect the "
+        "nearest sideband of the <b>pinion</b>'s teeth?",
+        (), "The pinion turns at 2000/60 = 33.3 Hz, so its errors repeat every 30 ms and put lines at "
+            "f_m ± 33.3 Hz (and the gear's at ± 42.3 Hz). Find them in the spectrum below.",
+        expected=lambda: 2000 / 60, unit="Hz", rel_tol=0.05),
+    "07-poincare": Prediction(
+        "Deterministic, settled run: is its Poincaré section (the state once per mesh period) one point, "
+        "a few points, or a cloud? And with random error on?",
+        ("one point; a cloud with random error", "a cloud; a cloud", "one point; one point",
+         "a closed curve; a cloud"),
+        "A periodic response repeats every mesh period, so the section is <b>one point</b>; random error "
+        "never repeats, so it spreads into a <b>cloud</b>. Toggle random error in the explorer to see it.",
+        expected=lambda: "one point; a cloud with random error"),
+    "08-ensemble-width": Prediction(
+        "Twelve realisations give a confidence interval for the random-error rise. With 48 realisations, how "
+        "much narrower is it?",
+        ("half as wide", "a quarter as wide", "the same", "√2 narrower"),
+        "The interval scales as 1/√n: four times the realisations, <b>half</b> the width.",
+        expected=lambda: "half as wide"),
+    "09-waviness-lines": Prediction(
+        "Random waviness phases (each tooth its own): where do new spectral lines appear?",
+        ("between the mesh harmonics, at shaft orders", "only at the mesh harmonics", "nowhere: only a broadband floor"),
+        "Each tooth's waviness returns once per revolution, so lines appear at every <b>shaft order</b> "
+        "k f_m / 28 between the harmonics (seed 002, Fig. 5).",
+        expected=lambda: "between the mesh harmonics, at shaft orders"),
 }
 
 
 def solution(name: str):
-    """The worked answer to exercise ``name`` (for instructors)."""
+    """The worked answer to exercise ``name`` (for instructors).
+
+    Parameters
+    ----------
+    name : str
+        A key of :data:`EXERCISES`.
+    """
     if name not in EXERCISES:
         raise KeyError(f"no exercise {name!r}; the exercises are: {', '.join(EXERCISES)}")
     return EXERCISES[name].answer()
 
 
-def check(name: str, answer) -> Feedback:
-    """Compare ``answer`` with the exercise's worked solution; say what is off if wrong."""
+#: (slip, factor): a bare number off by one of these factors is that slip
+_FACTOR_SLIPS = (("a percentage where a fraction is asked (×100)", 100.0),
+                 ("a fraction where a percentage is asked (÷100)", 0.01),
+                 ("rad/s where Hz is asked (×2π)", _TWO_PI), ("Hz where rad/s is meant (÷2π)", 1 / _TWO_PI),
+                 ("rpm where Hz is asked (×60)", 60.0), ("Hz where rpm is asked (÷60)", 1 / 60))
+
+
+def _diagnose(ex: Exercise, value: float, right: float) -> str:
+    """The named slip that ``value`` shows, or ''."""
+    def near(a, b):
+        return b != 0 and math.isclose(a, b, rel_tol=max(ex.rel_tol, 1e-3), abs_tol=ex.abs_tol)
+    for slip, fn in ex.slips:
+        if near(value, fn()):
+            return slip
+    if ex.unit == "dB" and (near(value, 2 * right) or near(value, right / 2)):
+        return "10 log10 and 20 log10 confused: a pressure level is 20 log10 of the pressure ratio"
+    for k in (1e3, 1e-3, 1e6, 1e-6, 1e9, 1e-9):
+        if near(value, right * k):
+            return f"a power of 1000 (×{k:g}): check the unit prefix (k, M, m, µ…)"
+    for slip, factor in _FACTOR_SLIPS:
+        for k in (1.0, 1e3, 1e-3):
+            if near(value, right * factor * k):
+                return slip + (" and a power of 1000" if k != 1 else "")
+    return ""
+
+
+def check(name: str, answer: object) -> Feedback:
+    """Compare ``answer`` with the exercise's worked solution; say what is off if wrong.
+
+    Parameters
+    ----------
+    name : str
+        A key of :data:`EXERCISES`.
+    answer : str or float
+        A number (in the exercise's unit), a text with its unit (``"1.65 kHz"``), or for a
+        categorical exercise one of its choices.
+    """
     if name not in EXERCISES:
         return Feedback(False, f"there is no exercise called {name!r}")
     ex = EXERCISES[name]
     right = ex.answer()
     if isinstance(right, str):
-        ok = isinstance(answer, str) and answer.strip().lower() == right
-        return Feedback(ok, f"{answer!r} is right." if ok else f"{answer!r} is not it. Hint: {ex.hint}")
+        ok = isinstance(answer, str) and answer.strip().lower() == right.lower()
+        return Feedback(ok, f"“{answer}” is right: {ex.why}" if ok
+                        else f"“{answer}” is not it. Hint: {ex.hint}")
     try:
-        value = float(answer)
-    except (TypeError, ValueError):
-        return Feedback(False, f"the answer should be a number{' in ' + ex.unit if ex.unit else ''}, "
-                               f"got {answer!r}")
+        value = parse_answer(answer, ex.unit)
+    except ValueError as exc:
+        return Feedback(False, str(exc))
+    shown = si(value, ex.unit, 4)
     if math.isclose(value, right, rel_tol=ex.rel_tol, abs_tol=ex.abs_tol):
-        return Feedback(True, f"{value:.4g}{' ' + ex.unit if ex.unit else ''} is right.")
-    if right and any(math.isclose(value, right * f, rel_tol=ex.rel_tol) for f in (1e3, 1e-3, 1e6, 1e-6, 1e9, 1e-9)):
-        return Feedback(False, f"{value:.4g} is off by a power of 1000: check your units"
-                               f"{' (' + ex.unit + ')' if ex.unit else ''}.")
+        return Feedback(True, f"{shown} is right: {ex.why}")
+    slip = _diagnose(ex, value, right)
+    if slip:
+        return Feedback(False, f"{shown} is not it — it looks like {slip}.", slip)
     direction = "too large" if value > right else "too small"
-    return Feedback(False, f"{value:.4g} is {direction}. Hint: {ex.hint}")
+    return Feedback(False, f"{shown} is {direction}. Hint: {ex.hint}")
 
 
 if __name__ == "__main__":
     for key, ex in EXERCISES.items():
-        print(f"{key}: {ex.question}\n    answer: {solution(key)!r} {ex.unit}")
+        print(f"{key}: {ex.text}\n    {ex.worked_solution()}")

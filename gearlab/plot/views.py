@@ -339,8 +339,11 @@ def distribution(result: "MonteCarloResult", coordinate: str = "pinion_y", bins:
         counts, _ = np.histogram(samples[k], edges)
         colour = _CYCLE[k % len(_CYCLE)]
         est = result.std(coordinate, k)
+        sc = result.scenarios[k]
+        what = " + ".join(n for n, on in (("random error", sc.random_error), ("random friction", sc.random_friction))
+                          if on) or "deterministic"
         series.append(Series(np.repeat(edges, 2), np.concatenate([[0], np.repeat(counts, 2), [0]]),
-                             label=f"scenario {k}: {est}", color=colour))
+                             label=f"{what}: {est}", color=colour))
         series.append(Series(np.array([est.mean]), np.zeros(1), color=colour, kind="vline"))
         if np.isfinite(est.low):
             series.append(Series(np.array([est.low, est.high]), np.zeros(2), color=colour, kind="vline", dashed=True))

@@ -1,6 +1,10 @@
 """Widgets for notebooks and Voila: ``Dashboard`` is the explorer (``apps/explorer.ipynb``),
-``NoiseDashboard`` the tooth-pair, waviness and sound dashboard (``apps/noise.ipynb``)."""
+``NoiseDashboard`` the tooth-pair, waviness and sound dashboard (``apps/noise.ipynb``);
+``exercise`` and ``predict`` the course's answer widgets."""
 from .dashboard import TRACE_POINTS, Dashboard, Settings
 from .noise import NoiseDashboard, NoiseSettings
+from .meshview import MeshView
+from .question import Question, exercise, predict
 
-__all__ = ["Dashboard", "Settings", "NoiseDashboard", "NoiseSettings", "TRACE_POINTS"]
+__all__ = ["Dashboard", "Settings", "NoiseDashboard", "NoiseSettings", "TRACE_POINTS", "Question", "exercise",
+           "predict", "MeshView"]

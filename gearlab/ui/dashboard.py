@@ -18,7 +18,8 @@ from ..params import NOISE_MODELS, Operating, Scenario
 from ..simulate import simulate
 from ..stiffness import mesh_stiffness
 from ..plot import Panel, views
-from .base import TRACE_POINTS, App, preset_pair
+from .base import TRACE_POINTS, App, close_widgets, preset_pair
+from .meshview import MeshView
 
 __all__ = ["Dashboard", "Settings", "TRACE_POINTS", "STIFFNESS_CHOICES"]
 
@@ -146,6 +147,7 @@ class Dashboard(App):
             W.GridBox([self.trace_panel.widget, self.psd_panel.widget, self.phase_panel.widget, self.stats],
                       layout=W.Layout(grid_template_columns="repeat(auto-fit, minmax(420px, 1fr))",
                                       grid_gap="6px")),
+            self.mesh_box,
         ])
 
     # -- construction --------------------------------------------------------------------
@@ -154,6 +156,19 @@ class Dashboard(App):
         self.psd_panel = Panel("spectrum")
         self.phase_panel = Panel("phase portrait")
         self.stats = W.HTML(layout=W.Layout(padding="8px"))
+        # the gears themselves, drawn when the student opens the panel (and redrawn with each run)
+        self.mesh_box = W.Accordion(children=[W.HTML("opening…")], titles=("the gears in mesh (animated)",),
+                                    selected_index=None)
+        self.mesh_box.observe(lambda _: self._show_mesh(), names="selected_index")
+        self.observe(lambda _: self._show_mesh(), names="result")
+
+    def _show_mesh(self) -> None:
+        if self.mesh_box.selected_index is None or self.response is None:
+            return
+        old = self.mesh_box.children[0]
+        r = self.response
+        self.mesh_box.children = [MeshView(r.pair, r.operating, r)]
+        close_widgets(old)
 
     def _run(self, settings, custom):
         pair, op, scenario, duration = settings.parameters()

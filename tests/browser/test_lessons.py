@@ -1,8 +1,16 @@
-"""The lessons in Voila: the navigation links work, and lesson 1's interactive appears."""
+"""The course in Voila as a student with only a browser meets it (sources stripped, as
+`make lessons` serves): navigation, answering exercises, predictions, the mesh animation."""
 
+import json
 import time
 
 from helpers import OUTPUT
+
+OUT = OUTPUT / "browser"
+
+
+def _question(page, label):
+    return page.locator(".gearlab-question", has_text=label)
 
 
 def test_lesson_links_work_in_voila_and_time_to_the_first_interactive(lessons_server, browser):
@@ -14,13 +22,126 @@ def test_lesson_links_work_in_voila_and_time_to_the_first_interactive(lessons_se
     page.wait_for_selector(".widget-slider", timeout=90_000)            # the interactive is up
     first_interactive = time.perf_counter() - t0
     assert "contact ratio 1.648" in page.inner_text("body")
-    (OUTPUT / "browser").mkdir(parents=True, exist_ok=True)
-    with open(OUTPUT / "browser" / "lesson_times.txt", "w") as fh:
+    OUT.mkdir(parents=True, exist_ok=True)
+    with open(OUT / "lesson_times.txt", "a") as fh:
         fh.write(f"index -> lesson 1 first interactive: {first_interactive:.1f} s\n")
-    page.screenshot(path=str(OUTPUT / "browser" / "lesson01.png"), full_page=True)
     page.get_by_role("link", name="02 Mesh stiffness by the potential-energy method →").first.click()
     page.wait_for_selector("text=One tooth as a cantilever", timeout=90_000)
     assert "Traceback" not in page.inner_text("body")
     page.get_by_role("link", name="Index").first.click()
     page.wait_for_selector("text=a self-paced course", timeout=60_000)
     page.close()
+
+
+def test_an_exercise_is_answered_in_the_page_and_survives_a_reload(lessons_server, browser):
+    context = browser.new_context(viewport={"width": 1200, "height": 1000})
+    page = context.new_page()
+    t0 = time.perf_counter()
+    page.goto(lessons_server + "voila/render/01_spur_pair.ipynb")
+    q = _question(page, "Exercise 1.2.")
+    q.wait_for(timeout=90_000)
+    feedback = q.locator(".gearlab-feedback")
+    assert feedback.inner_text() == "" and q.get_attribute("data-state") == "unanswered"   # no verdict yet
+    answer, check = q.locator("input.gearlab-answer"), q.locator("button.gearlab-check")
+    answer.fill("99 kHz")                                  # rpm read as Hz: f_m × 60
+    check.click()
+    page.wait_for_function("q => q.dataset.attempts === '1'", arg=q.element_handle(), timeout=30_000)
+    assert "rpm where Hz is asked" in feedback.inner_text()
+    answer.fill("1.65 kHz")
+    check.click()
+    page.wait_for_function("q => q.dataset.state === 'right'", arg=q.element_handle(), timeout=30_000)
+    answered = time.perf_counter() - t0
+    text = feedback.inner_text()
+    assert "is right" in text and "z_p n_p / 60" in text
+    page.screenshot(path=str(OUT / "lesson01_answered.png"), full_page=True)
+    with open(OUT / "lesson_times.txt", "a") as fh:
+        fh.write(f"lesson 1 opened -> exercise 1.2 answered right: {answered:.1f} s\n")
+
+    # three wrong attempts open the worked solution
+    q1 = _question(page, "Exercise 1.1.")
+    for wrong in ("2", "1.9", "3"):
+        q1.locator("input.gearlab-answer").fill(wrong)
+        q1.locator("button.gearlab-check").click()
+        page.wait_for_function(f"q => q.dataset.attempts === '{['2', '1.9', '3'].index(wrong) + 1}'",
+                               arg=q1.element_handle(), timeout=30_000)
+    reveal = q1.locator("button.gearlab-reveal")
+    assert reveal.is_visible()
+    reveal.click()
+    q1.locator(".gearlab-solution", has_text="Answer: 1.571").wait_for(timeout=30_000)
+
+    # a reload (a new kernel) replays the answers from the browser's storage
+    page.reload()
+    q = _question(page, "Exercise 1.2.")
+    q.wait_for(timeout=90_000)
+    page.wait_for_function("q => q.dataset.state === 'right'", arg=q.element_handle(), timeout=60_000)
+    assert q.locator("input.gearlab-answer").input_value() == "1.65 kHz"
+    q1 = _question(page, "Exercise 1.1.")
+    q1.locator(".gearlab-solution", has_text="Answer: 1.571").wait_for(timeout=30_000)
+    context.close()
+
+
+def test_a_prediction_hides_its_explanation_until_committed(lessons_server, browser):
+    page = browser.new_page(viewport={"width": 1200, "height": 1000})
+    page.goto(lessons_server + "voila/render/05_random_friction.ipynb")
+    q = _question(page, "Predict first.")
+    q.wait_for(timeout=90_000)
+    explanation = q.locator(".gearlab-explanation")
+    assert not explanation.is_visible()
+    q.get_by_label("y (along the line of action)").check()
+    q.locator("button.gearlab-check").click()
+    explanation.wait_for(state="visible", timeout=30_000)
+    assert "friction acts along the flank" in explanation.inner_text()
+    assert "The model says: x (off the line of action)" in q.locator(".gearlab-feedback").inner_text()
+    page.close()
+
+
+def test_the_mesh_animation_moves_in_step_with_its_stiffness(lessons_server, browser):
+    from gearlab import mesh_stiffness, presets
+    k = mesh_stiffness(presets.study_pair(), n=360)
+    page = browser.new_page(viewport={"width": 1200, "height": 1000})
+    page.goto(lessons_server + "voila/render/02_mesh_stiffness.ipynb")
+    view = page.locator(".gearlab-mesh").first
+    view.wait_for(timeout=90_000)
+    seen = []
+    for _ in range(12):
+        state = page.evaluate("""el => ({phase: Number(el.dataset.phase), pairs: Number(el.dataset.pairs),
+            cursor: Number(el.dataset.cursor), dots: Array.from(el.querySelectorAll('circle'))
+            .filter(c => Number(c.getAttribute('r')) > 0 && c.getAttribute('fill') === '#d62728')
+            .map(c => c.getAttribute('cx'))})""", view.element_handle())
+        seen.append(state)
+        time.sleep(0.25)
+    phases = [s["phase"] for s in seen]
+    assert len(set(phases)) > 6                                     # it moves
+    for s in seen:
+        i = min(359, int(s["phase"] * 360))
+        assert s["pairs"] == int((k.pairs[:, i] > 0).sum())         # the pairs shown follow k(t)
+        assert abs(s["cursor"] - (40 + s["phase"] * 390)) < 0.05    # the cursor is at the same phase
+        assert len(s["dots"]) == 2 * s["pairs"]                     # two views, one dot per pair in contact
+    assert len({tuple(s["dots"]) for s in seen}) > 6                # the contact points travel
+    assert {1, 2} <= {s["pairs"] for s in seen} or len(seen) < 12
+    time.sleep(1.5)
+    fps = float(view.get_attribute("data-fps"))
+    with open(OUT / "lesson_times.txt", "a") as fh:
+        fh.write(f"mesh animation in Chromium: {fps:.0f} frames per second\n")
+    assert fps > 10
+    page.screenshot(path=str(OUT / "lesson02_mesh.png"), full_page=True)
+    page.close()
+
+
+def test_every_lesson_renders_without_an_error(lessons_server, browser):
+    """Each page as a student opens it, kept as a screenshot to look at."""
+    import pathlib
+    times = {}
+    for path in sorted(pathlib.Path(__file__).resolve().parents[2].joinpath("lessons").glob("*.ipynb")):
+        page = browser.new_page(viewport={"width": 1280, "height": 1000})
+        t0 = time.perf_counter()
+        page.goto(lessons_server + f"voila/render/{path.name}", timeout=120_000)
+        page.wait_for_selector("text=Index" if path.name != "00_index.ipynb" else "text=Prerequisites",
+                               timeout=120_000)
+        page.wait_for_load_state("networkidle", timeout=120_000)
+        times[path.name] = round(time.perf_counter() - t0, 1)
+        body = page.inner_text("body")
+        assert "Traceback" not in body and "There was an error" not in body, path.name
+        page.screenshot(path=str(OUT / f"lesson_{path.stem}.png"), full_page=True)
+        page.close()
+    (OUT / "lesson_page_times.json").write_text(json.dumps(times, indent=1))

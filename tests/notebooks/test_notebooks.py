@@ -11,7 +11,7 @@ import nbformat
 import pytest
 from nbclient import NotebookClient
 
-from gearlab.lessons import EXERCISES, check, solution
+from gearlab.lessons import EXERCISES, PREDICTIONS, check, solution
 from helpers import OUTPUT
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
@@ -46,17 +46,40 @@ def test_notebook_is_committed_without_outputs(path):
         assert not cell.get("outputs") and not cell.get("execution_count")
 
 
-@pytest.mark.parametrize("path", [p for p in LESSONS if p.name != "00_index.ipynb"], ids=lambda p: p.name)
+NUMBERED = [p for p in LESSONS if p.name[:2].isdigit() and 1 <= int(p.name[:2]) <= 98]
+
+
+@pytest.mark.parametrize("path", NUMBERED, ids=lambda p: p.name)
 def test_lesson_has_objectives_exercises_and_navigation(path):
     text = _text(path)
     assert "## Learning objectives" in text and "## Exercises" in text
-    names = re.findall(r"check\('([^']+)'", text)
+    names = re.findall(r"exercise\('([^']+)'", text)
     assert len(names) >= 2 and all(n in EXERCISES for n in names)
     links = re.findall(r"\]\(([^)]+\.ipynb)\)", _text(path, "markdown"))
     assert "00_index.ipynb" in links
     number = int(path.name[:2])
-    neighbours = {p.name for p in LESSONS if abs(int(p.name[:2]) - number) == 1 and p.name != "00_index.ipynb"}
+    neighbours = {p.name for p in NUMBERED if abs(int(p.name[:2]) - number) == 1}
     assert neighbours <= set(links)
+    if path == NUMBERED[-1]:
+        assert "99_wrap_up.ipynb" in links
+
+
+def test_every_exercise_is_an_answer_widget_used_once():
+    used = [n for p in NUMBERED for n in re.findall(r"exercise\('([^']+)'", _text(p, "code"))]
+    assert sorted(used) == sorted(EXERCISES) and len(used) == len(set(used))
+    for p in NUMBERED:                        # nothing left to edit by hand in a page
+        assert "check(" not in _text(p, "code") and "answer = None" not in _text(p, "code"), p.name
+
+
+@pytest.mark.parametrize("path", [p for p in NUMBERED if int(p.name[:2]) >= 3], ids=lambda p: p.name)
+def test_a_prediction_comes_before_the_main_interactive(path):
+    cells = [c for c in json.loads(path.read_text())["cells"] if c["cell_type"] == "code"]
+    sources = ["".join(c["source"]) for c in cells]
+    interactive = next(i for i, s in enumerate(sources) if re.search(r"Dashboard\(|monte_carlo\(", s))
+    predictions = [i for i, s in enumerate(sources) if re.search(r"predict\('([^']+)'\)", s)]
+    assert predictions and predictions[0] < interactive
+    for i in predictions:
+        assert re.search(r"predict\('([^']+)'\)", sources[i]).group(1) in PREDICTIONS
 
 
 @pytest.mark.parametrize("path", LESSONS, ids=lambda p: p.name)
@@ -86,10 +109,8 @@ INDEPENDENT = {
     "mu-clipped-fraction": 0.5 * math.erfc(0.109 / 0.05 / math.sqrt(2)),
     "pitch-point-arm": 33 * 0.007 / 2 * math.sin(math.radians(20)),  # r_p sin α = r_bp tan α
     "lower-gear-sideband": 1100 - 2000 / 60 * 33 / 26,
-    "sideband-owner": "pinion",
+    "sideband-spacing": "pinion",
     "step-dependent-model": "step",
-    "poincare-points": 1,
-    "seed-percent": 100 * (15.13 - 9.16) / 9.16,
     "waves-per-pitch": round(857 * math.pi * 0.0254 / 8 * math.cos(math.radians(20))),
 }
 

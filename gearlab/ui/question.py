@@ -1,0 +1,246 @@
+"""The course's questions as widgets a student answers in the page (Voila or JupyterLab).
+
+:func:`exercise` shows an exercise of :data:`gearlab.lessons.EXERCISES`: a text field that takes
+a number with or without its unit (or a choice), a **Check** button, and feedback that names
+the usual slips; nothing is judged before the first attempt, a right answer gets its *why*, and
+after three wrong attempts the worked solution (computed by gearlab) can be revealed.
+:func:`predict` asks a question of :data:`gearlab.lessons.PREDICTIONS` before an interactive: the
+explanation appears once the student has committed to a prediction.
+
+Answers are kept in the browser's storage (per question), so a reload or a new kernel replays
+them; the checking itself is always done here, in Python.
+"""
+
+from __future__ import annotations
+
+import html
+
+import anywidget
+import traitlets
+
+from ..lessons import EXERCISES, PREDICTIONS, Feedback, check, parse_answer, si
+
+__all__ = ["Question", "exercise", "predict"]
+
+#: the longest answer taken from a page, characters
+MAX_ANSWER = 200
+#: wrong attempts before the worked solution may be revealed
+ATTEMPTS_BEFORE_SOLUTION = 3
+
+_ESM = """
+function render({ model, el }) {
+  const key = "gearlab:v1:" + model.get("key");
+  const load = () => { try { return JSON.parse(localStorage.getItem(key)) || {answers: []}; }
+                       catch (e) { return {answers: []}; } };
+  const save = (s) => { try { localStorage.setItem(key, JSON.stringify(s)); } catch (e) {} };
+  const box = document.createElement("div");
+  box.className = "gearlab-question";
+  box.style.cssText = "border:1px solid #c8d3e0;border-left:4px solid #3b6ea5;border-radius:4px;" +
+                      "padding:8px 12px;margin:6px 0;max-width:820px;font-size:14px;background:#fbfcfe";
+  const head = document.createElement("div");
+  head.innerHTML = "<b>" + model.get("label") + "</b> " + model.get("question");
+  box.appendChild(head);
+  const row = document.createElement("div");
+  row.style.cssText = "margin:8px 0;display:flex;flex-wrap:wrap;gap:8px;align-items:center";
+  let read;
+  const choices = model.get("choices");
+  if (choices.length) {
+    const name = key + ":" + Math.random();
+    const inputs = choices.map((c) => {
+      const label = document.createElement("label");
+      label.style.cssText = "margin-right:12px;cursor:pointer";
+      const r = document.createElement("input");
+      r.type = "radio"; r.name = name; r.value = c;
+      label.appendChild(r); label.appendChild(document.createTextNode(" " + c));
+      row.appendChild(label);
+      return r;
+    });
+    read = () => { const r = inputs.find((i) => i.checked); return r ? r.value : ""; };
+    read.set = (v) => inputs.forEach((i) => { i.checked = (i.value === v); });
+  } else {
+    const input = document.createElement("input");
+    input.type = "text"; input.className = "gearlab-answer";
+    input.placeholder = model.get("placeholder");
+    input.style.cssText = "width:220px;padding:3px 6px;font-size:14px";
+    input.addEventListener("keydown", (e) => { if (e.key === "Enter") button.click(); });
+    row.appendChild(input);
+    read = () => input.value;
+    read.set = (v) => { input.value = v; };
+  }
+  const button = document.createElement("button");
+  button.className = "gearlab-check";
+  button.textContent = model.get("button");
+  button.style.cssText = "padding:3px 14px;font-size:14px;cursor:pointer";
+  row.appendChild(button);
+  box.appendChild(row);
+  const feedback = document.createElement("div");
+  feedback.className = "gearlab-feedback";
+  box.appendChild(feedback);
+  const reveal = document.createElement("button");
+  reveal.className = "gearlab-reveal";
+  reveal.textContent = "Show the worked solution";
+  reveal.style.cssText = "margin-top:6px;padding:2px 10px;cursor:pointer";
+  box.appendChild(reveal);
+  const solution = document.createElement("div");
+  solution.className = "gearlab-solution";
+  solution.style.cssText = "margin-top:6px;padding:6px;background:#f3f6fa";
+  box.appendChild(solution);
+  const explanation = document.createElement("div");
+  explanation.className = "gearlab-explanation";
+  explanation.style.cssText = "margin-top:6px;padding:6px 8px;background:#eef6ee;border-radius:3px";
+  box.appendChild(explanation);
+  el.appendChild(box);
+
+  const draw = () => {
+    feedback.innerHTML = model.get("feedback");
+    reveal.style.display = model.get("can_reveal") && !model.get("solution") ? "inline-block" : "none";
+    solution.innerHTML = model.get("solution");
+    solution.style.display = model.get("solution") ? "block" : "none";
+    explanation.innerHTML = model.get("explanation");
+    explanation.style.display = model.get("explanation") ? "block" : "none";
+    box.dataset.state = model.get("state");
+    box.dataset.attempts = model.get("attempts");
+  };
+  ["feedback", "can_reveal", "solution", "explanation", "state", "attempts"].forEach(
+    (t) => model.on("change:" + t, draw));
+  draw();
+  button.addEventListener("click", () => {
+    const value = read();
+    if (!value.trim()) return;
+    const s = load(); s.answers.push(value); save(s);
+    model.send({ answer: value });
+  });
+  reveal.addEventListener("click", () => {
+    const s = load(); s.revealed = true; save(s);
+    model.send({ reveal: true });
+  });
+  const saved = load();
+  if (saved.answers.length && model.get("attempts") === 0) {
+    read.set(saved.answers[saved.answers.length - 1]);
+    model.send({ restore: saved.answers.slice(-20), revealed: !!saved.revealed });
+  }
+}
+export default { render };
+"""
+
+
+class Question(anywidget.AnyWidget):
+    """One exercise or prediction in the page (see the module doc).
+
+    Parameters
+    ----------
+    name : str
+        A key of :data:`~gearlab.lessons.EXERCISES` or, with ``kind="prediction"``, of
+        :data:`~gearlab.lessons.PREDICTIONS`.
+    label : str
+        Shown in bold before the question, e.g. ``"Exercise 1.2."``.
+    kind : str
+        ``"exercise"`` or ``"prediction"``.
+    """
+
+    _esm = _ESM
+    key = traitlets.Unicode().tag(sync=True)
+    label = traitlets.Unicode().tag(sync=True)
+    question = traitlets.Unicode().tag(sync=True)
+    choices = traitlets.List(traitlets.Unicode()).tag(sync=True)
+    placeholder = traitlets.Unicode().tag(sync=True)
+    button = traitlets.Unicode("Check").tag(sync=True)
+    feedback = traitlets.Unicode().tag(sync=True)
+    state = traitlets.Unicode("unanswered").tag(sync=True)
+    attempts = traitlets.Int(0).tag(sync=True)
+    can_reveal = traitlets.Bool(False).tag(sync=True)
+    solution = traitlets.Unicode().tag(sync=True)
+    explanation = traitlets.Unicode().tag(sync=True)
+
+    def __init__(self, name: str, label: str = "", kind: str = "exercise"):
+        table = EXERCISES if kind == "exercise" else PREDICTIONS
+        if kind not in ("exercise", "prediction"):
+            raise ValueError(f"kind {kind!r} is not one of exercise, prediction")
+        if name not in table:
+            raise KeyError(f"no {kind} {name!r}; there are: {', '.join(table)}")
+        self.name, self.kind, self.item = name, kind, table[name]
+        unit = self.item.unit
+        super().__init__(
+            key=f"{kind}:{name}", label=label or ("Predict first." if kind == "prediction" else ""),
+            question=self.item.text, choices=list(self.item.choices),
+            placeholder=(f"a number in {unit} (or with its unit)" if unit else "a number"),
+            button="Check" if kind == "exercise" else "Commit my prediction")
+        self.on_msg(self._message)
+
+    def _message(self, _, content, buffers) -> None:
+        if not isinstance(content, dict):
+            return
+        if "answer" in content:
+            self.submit(str(content["answer"]))
+        elif isinstance(content.get("restore"), list):
+            for answer in content["restore"][-20:]:
+                self.submit(str(answer))
+            if content.get("revealed"):
+                self.reveal()
+        elif content.get("reveal"):
+            self.reveal()
+
+    def submit(self, answer: str) -> Feedback:
+        """Judge one answer as the page would (the typed text, with or without its unit).
+
+        Parameters
+        ----------
+        answer : str
+            What the student typed or chose.
+        """
+        answer = answer[:MAX_ANSWER]
+        self.attempts += 1
+        verdict = check(self.name, answer) if self.kind == "exercise" else self._predicted(answer)
+        mark = "✅" if verdict.ok else ("❌" if self.kind == "exercise" else "🔎")
+        self.feedback = f"{mark} {html.escape(verdict.message)}"
+        if self.kind == "prediction":
+            self.explanation = self.item.explain()
+            self.state = "committed"
+        else:
+            self.state = "right" if verdict.ok else "wrong"
+            self.can_reveal = self.can_reveal or (not verdict.ok and self.attempts >= ATTEMPTS_BEFORE_SOLUTION)
+        return verdict
+
+    def _predicted(self, answer: str) -> Feedback:
+        expected = self.item.expected() if self.item.expected else None
+        if expected is None:
+            return Feedback(True, f"You predicted: {answer}.")
+        if isinstance(expected, str):
+            ok = answer.strip() == expected
+            return Feedback(ok, f"You predicted: {answer}. " + ("The model agrees." if ok
+                                                                 else f"The model says: {expected}."))
+        try:
+            value = parse_answer(answer, self.item.unit)
+        except ValueError as exc:
+            return Feedback(False, f"You predicted: {answer} ({exc}).")
+        ok = abs(value - expected) <= self.item.rel_tol * abs(expected)
+        return Feedback(ok, f"You predicted {si(value, self.item.unit)}; the model gives {si(expected, self.item.unit)}.")
+
+    def reveal(self) -> None:
+        """Show the worked solution (allowed after three wrong attempts)."""
+        if self.kind == "exercise" and self.can_reveal:
+            self.solution = html.escape(self.item.worked_solution())
+
+
+def exercise(name: str, label: str = "") -> Question:
+    """The answer widget of exercise ``name`` (:data:`gearlab.lessons.EXERCISES`).
+
+    Parameters
+    ----------
+    name : str
+        The exercise.
+    label : str
+        E.g. ``"Exercise 1.2."``.
+    """
+    return Question(name, label)
+
+
+def predict(name: str) -> Question:
+    """The prediction widget ``name`` (:data:`gearlab.lessons.PREDICTIONS`): commit first, then read.
+
+    Parameters
+    ----------
+    name : str
+        The prediction.
+    """
+    return Question(name, kind="prediction")

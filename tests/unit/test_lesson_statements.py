@@ -1,0 +1,95 @@
+"""What the lessons state, computed with the library (issue: every corrected statement is tested)."""
+
+import math
+
+import numpy as np
+import pytest
+
+import gearlab
+from gearlab import Operating, Scenario, presets
+from gearlab.acoustics import sound_pressure_levels
+from gearlab.lessons import GALLERY, _noise_stds, poincare_gallery, solution
+
+
+@pytest.fixture(scope="module")
+def study():
+    return presets.study_pair(), presets.study_operating()
+
+
+def test_the_response_peaks_at_the_mean_stiffness_mode_and_jumps_earlier_with_separation(study):
+    """Lesson 07: ≈ 6480 rpm from the mode at the mean stiffness, 6300–6400 rpm in a sweep with the
+    teeth in contact; with separation the peak comes near 5000 rpm."""
+    pair, op = study
+    speeds = np.arange(5800, 7001, 100)
+    linear = gearlab.speed_sweep(pair, op.torque, speeds, Scenario(tooth_separation=False), duration=0.05)
+    peak = linear.peak()[1]
+    assert 6250 <= peak <= 6450 and peak == pytest.approx(solution("resonance-speed"), rel=0.035)
+    separated = gearlab.speed_sweep(pair, op.torque, np.arange(4000, 7001, 250), duration=0.05)
+    assert 4750 <= separated.peak()[1] <= 5250
+
+
+def test_the_magnitude_argument_uses_the_fluctuating_deflection(study):
+    """Lesson 08: ω² × the fluctuating DTE amplitude (≈ 14 µm) is several hundred m/s², the order
+    of the model's accelerations; the seeds' few mm/s² are five orders of magnitude below."""
+    r = gearlab.simulate(*study, duration=0.2)
+    w = 2 * math.pi * r.mesh_frequency
+    amplitude = r.dte.std() * math.sqrt(2)
+    assert 10e-6 < amplitude < 18e-6
+    estimate = w**2 * amplitude
+    assert 300 < estimate < 1000 and 0.5 < estimate / r.acceleration["pinion_y"].std() < 3
+
+
+def test_random_waviness_lines_rise_six_db_per_doubling_in_the_linear_model():
+    """Lesson 09: between the harmonics, +6 dB per doubling of random waviness with the teeth in contact."""
+    pair, op = presets.unity_pair(), presets.unity_operating()
+    levels = []
+    for h in (1e-6, 2e-6, 4e-6):
+        r = gearlab.simulate(pair, op, presets.noise_scenario(waviness="random", waviness_pinion=h,
+                                                              tooth_separation=False), duration=0.1)
+        lv = sound_pressure_levels(r)
+        levels.append(lv.line_total[lv.non_mesh()].max())
+    assert np.diff(levels) == pytest.approx([6.02, 6.02], abs=0.5)
+
+
+def test_shaft_orders_past_five_are_named(study):
+    """Lesson 06: the line 200 Hz below f_m is the pinion's 6th order."""
+    r = gearlab.simulate(*study, Scenario(random_error=True, noise_model="per-tooth"), duration=1.0)
+    labels = {round(p.offset): p.label for p in gearlab.psd(r, "dte", "displacement").peaks(harmonics=(1,))}
+    assert labels.get(-200) == "f_m − 6×f_pinion" and labels.get(200) == "f_m + 6×f_pinion"
+    assert not [label for label in labels.values() if label.endswith(" Hz")]        # every line named
+
+
+def test_the_default_random_error_separates_the_teeth_part_of_the_time(study):
+    """Lesson 04."""
+    r = gearlab.simulate(*study, Scenario(random_error=True), duration=0.3)
+    assert 0.01 < np.mean(r.mesh_force == 0) < 0.9
+
+
+def test_variances_add_in_the_linear_model():
+    """Exercise 4.1: √(a² + 4(b² − a²)) predicts the std at twice the noise, teeth in contact."""
+    a, b, c = _noise_stds()
+    assert math.sqrt(a * a + 4 * (b * b - a * a)) == pytest.approx(c, rel=0.02)
+
+
+def test_the_poincare_gallery_shows_its_four_kinds():
+    counts = {}
+    for name, r in poincare_gallery().items():
+        x, _ = gearlab.poincare_section(r, "dte")
+        x = x[len(x) // 2:]
+        counts[GALLERY[name]] = len(np.unique(np.round((x - x.mean()) / abs(x.mean()), 6)))
+    assert counts["period-1"] == 1 and counts["period-2"] == 2 and counts["repeats each revolution"] == 28
+    assert counts["random"] == len(x) or counts["random"] > 40
+
+
+def test_the_stability_limit_of_the_damped_mode_is_longer(study):
+    """Lesson 03 / exercise 3.2: the damped limit the page prints exceeds the undamped 2√2/ω."""
+    r = gearlab.simulate(*study, duration=0.01)
+    assert 2 * math.sqrt(2) / (2 * math.pi * 3878) < r.stability_limit < 1.1 * 2 * math.sqrt(2) / (2 * math.pi * 3878)
+
+
+def test_the_seed_inertia_exceeds_what_its_mass_allows(study):
+    """Lesson 01: the pinion's radius of gyration is larger than its pitch radius."""
+    pair, _ = study
+    assert math.sqrt(pair.pinion.inertia / pair.pinion.mass) > pair.pitch_radius.pinion
+    assert pair.pinion.inertia > pair.pinion.mass * pair.tip_radius.pinion**2 / 2
+    assert Operating(2000.0, 1.0)                      # (the operating point itself is ordinary)
