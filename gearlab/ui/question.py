@@ -16,11 +16,12 @@ from __future__ import annotations
 import html
 
 import anywidget
+import ipywidgets as W
 import traitlets
 
 from ..lessons import EXERCISES, PREDICTIONS, Feedback, check, parse_answer, si
 
-__all__ = ["Question", "exercise", "predict"]
+__all__ = ["Question", "Predict", "exercise", "predict"]
 
 #: the longest answer taken from a page, characters
 MAX_ANSWER = 200
@@ -235,12 +236,35 @@ def exercise(name: str, label: str = "") -> Question:
     return Question(name, label)
 
 
-def predict(name: str) -> Question:
-    """The prediction widget ``name`` (:data:`gearlab.lessons.PREDICTIONS`): commit first, then read.
+class Predict(W.VBox):
+    """A prediction and what it hides until the student commits: the question, then an
+    ``observation`` output area (code run ``with p.observation:`` prints there) that appears
+    with the explanation once a prediction is committed.
+
+    Parameters
+    ----------
+    name : str
+        A key of :data:`~gearlab.lessons.PREDICTIONS`.
+    """
+
+    def __init__(self, name: str):
+        self.question = Question(name, kind="prediction")
+        self.observation = W.Output(layout=W.Layout(display="none"))
+        super().__init__([self.question, self.observation])
+        self.question.observe(self._committed, names="state")
+
+    def _committed(self, change) -> None:
+        if change["new"] == "committed":
+            self.observation.layout.display = None
+
+
+def predict(name: str) -> Predict:
+    """The prediction ``name`` (:data:`gearlab.lessons.PREDICTIONS`): commit first, then read
+    the explanation and whatever was printed ``with p.observation:``.
 
     Parameters
     ----------
     name : str
         The prediction.
     """
-    return Question(name, kind="prediction")
+    return Predict(name)

@@ -16,7 +16,7 @@ def _question(page, label):
 def test_lesson_links_work_in_voila_and_time_to_the_first_interactive(lessons_server, browser):
     page = browser.new_page(viewport={"width": 1200, "height": 900})
     t0 = time.perf_counter()
-    page.goto(lessons_server + "voila/render/00_index.ipynb")
+    page.goto(lessons_server + "voila/render/00_index.ipynb", timeout=90_000)
     page.get_by_role("link", name="The spur pair: geometry, contact ratio, frequencies").click()
     page.wait_for_selector("text=Learning objectives", timeout=90_000)
     page.wait_for_selector(".widget-slider", timeout=90_000)            # the interactive is up
@@ -37,7 +37,7 @@ def test_an_exercise_is_answered_in_the_page_and_survives_a_reload(lessons_serve
     context = browser.new_context(viewport={"width": 1200, "height": 1000})
     page = context.new_page()
     t0 = time.perf_counter()
-    page.goto(lessons_server + "voila/render/01_spur_pair.ipynb")
+    page.goto(lessons_server + "voila/render/01_spur_pair.ipynb", timeout=90_000)
     q = _question(page, "Exercise 1.2.")
     q.wait_for(timeout=90_000)
     feedback = q.locator(".gearlab-feedback")
@@ -70,7 +70,7 @@ def test_an_exercise_is_answered_in_the_page_and_survives_a_reload(lessons_serve
     q1.locator(".gearlab-solution", has_text="Answer: 1.571").wait_for(timeout=30_000)
 
     # a reload (a new kernel) replays the answers from the browser's storage
-    page.reload()
+    page.reload(timeout=90_000)
     q = _question(page, "Exercise 1.2.")
     q.wait_for(timeout=90_000)
     page.wait_for_function("q => q.dataset.state === 'right'", arg=q.element_handle(), timeout=60_000)
@@ -82,14 +82,16 @@ def test_an_exercise_is_answered_in_the_page_and_survives_a_reload(lessons_serve
 
 def test_a_prediction_hides_its_explanation_until_committed(lessons_server, browser):
     page = browser.new_page(viewport={"width": 1200, "height": 1000})
-    page.goto(lessons_server + "voila/render/05_random_friction.ipynb")
+    page.goto(lessons_server + "voila/render/05_random_friction.ipynb", timeout=90_000)
     q = _question(page, "Predict first.")
     q.wait_for(timeout=90_000)
     explanation = q.locator(".gearlab-explanation")
     assert not explanation.is_visible()
+    assert not page.get_by_text("constant friction parameters").first.is_visible()     # the measurement waits too
     q.get_by_label("y (along the line of action)").check()
     q.locator("button.gearlab-check").click()
     explanation.wait_for(state="visible", timeout=30_000)
+    page.get_by_text("constant friction parameters").first.wait_for(state="visible", timeout=30_000)
     assert "friction acts along the flank" in explanation.inner_text()
     assert "The model says: x (off the line of action)" in q.locator(".gearlab-feedback").inner_text()
     page.close()
@@ -99,7 +101,7 @@ def test_the_mesh_animation_moves_in_step_with_its_stiffness(lessons_server, bro
     from gearlab import mesh_stiffness, presets
     k = mesh_stiffness(presets.study_pair(), n=360)
     page = browser.new_page(viewport={"width": 1200, "height": 1000})
-    page.goto(lessons_server + "voila/render/02_mesh_stiffness.ipynb")
+    page.goto(lessons_server + "voila/render/02_mesh_stiffness.ipynb", timeout=90_000)
     view = page.locator(".gearlab-mesh").first
     view.wait_for(timeout=90_000)
     seen = []

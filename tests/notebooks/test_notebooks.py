@@ -75,7 +75,8 @@ def test_every_exercise_is_an_answer_widget_used_once():
 def test_a_prediction_comes_before_the_main_interactive(path):
     cells = [c for c in json.loads(path.read_text())["cells"] if c["cell_type"] == "code"]
     sources = ["".join(c["source"]) for c in cells]
-    interactive = next(i for i, s in enumerate(sources) if re.search(r"Dashboard\(|monte_carlo\(", s))
+    interactive = next(i for i, s in enumerate(sources)
+                       if re.search(r"Dashboard\(|monte_carlo\(", s) and "predict(" not in s)
     predictions = [i for i, s in enumerate(sources) if re.search(r"predict\('([^']+)'\)", s)]
     assert predictions and predictions[0] < interactive
     for i in predictions:

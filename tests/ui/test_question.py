@@ -52,11 +52,16 @@ def test_what_a_page_sends_is_escaped_and_bounded():
 
 
 def test_a_prediction_shows_its_explanation_once_committed():
-    p = predict("05-friction-direction")
+    box = predict("05-friction-direction")
+    p = box.question
+    with box.observation:
+        print("the measured table")
     assert p.explanation == "" and p.choices == list(PREDICTIONS["05-friction-direction"].choices)
+    assert box.observation.layout.display == "none"                 # hidden until committed
     send(p, {"answer": "θ (torsion)"})
     assert "friction acts along the flank" in p.explanation and "The model says: x" in p.feedback
-    numeric = predict("06-sideband-spacing")
+    assert box.observation.layout.display is None
+    numeric = predict("06-sideband-spacing").question
     send(numeric, {"answer": "33 Hz"})
     assert "the model gives 33.3 Hz" in numeric.feedback
 
