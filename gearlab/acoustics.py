@@ -32,7 +32,7 @@ from .params import GearPair, Operating, Scenario
 if TYPE_CHECKING:
     from .simulate import Response
 
-__all__ = ["P_REF", "AIR_DENSITY", "TransferFunctions", "radiator_estimate", "load_transfer_functions",
+__all__ = ["P_REF", "AIR_DENSITY", "SOUND_SPEED", "TransferFunctions", "radiator_estimate", "piston_resistance", "load_transfer_functions",
            "save_transfer_functions", "SoundLevels", "sound_pressure_levels", "NoiseSweep", "noise_sweep"]
 
 #: reference sound pressure, Pa
@@ -40,6 +40,8 @@ P_REF = 20e-6
 
 #: density of air at 20 °C and 101.3 kPa, kg/m³
 AIR_DENSITY = 1.204
+#: speed of sound in air at 20 °C, m/s
+SOUND_SPEED = 343.2
 
 #: levels are reported down to this floor, dB re 20 µPa (a line with no energy sits on it)
 LEVEL_FLOOR_DB = -100.0
@@ -111,17 +113,43 @@ class TransferFunctions:
         return (np.exp(np.interp(lf, lx, np.log(self.loa))), np.exp(np.interp(lf, lx, np.log(self.oloa))))
 
 
+def piston_resistance(ka) -> np.ndarray:
+    """Normalised radiation resistance of a baffled circular piston, R(ka) = 1 − J₁(2ka)/(ka).
+
+    Its radiated power is W = ρ0 c S v_rms² R(ka): R ≈ (ka)²/2 for a compact piston (ka ≪ 1),
+    R → 1 far above ka = 1.
+
+    Parameters
+    ----------
+    ka : array_like
+        Wave number times piston radius, dimensionless.
+    """
+    from scipy.special import j1
+
+    x = np.asarray(ka, float)
+    small = x < 1e-3
+    safe = np.where(small, 1.0, x)
+    return np.where(small, x * x / 2, 1 - j1(2 * safe) / safe)
+
+
 def radiator_estimate(area: float = 0.05, distance: float = 0.152, transmissibility: float = 1.0,
                       f_max: float = 1e5) -> TransferFunctions:
-    """A flat physical estimate of Γ: a compact baffled radiator.
+    """A physical estimate of Γ valid across the band: a baffled circular piston.
 
-    A surface of area S vibrating with normal acceleration a radiates, when it is small
-    against the wavelength, p = ρ0 S a / (2π r) at distance r (a monopole on a baffle), so
-    |Γ| = τ ρ0 S / (2π r), with τ the ratio of housing to gear acceleration. The defaults,
-    S = 0.05 m² (a gearbox plate about 22 cm square), r = 0.152 m (seed 002's microphone) and
-    τ = 1, are assumptions, not measurements: they give ≈ 0.064 Pa/(m/s²) in both directions.
-    The estimate ignores the housing's modes and the radiator's directivity above
-    f ≈ c / (2 √S) (≈ 800 Hz here): use it for level *changes*, not absolute levels.
+    A piston of area S = π a² on an infinite baffle, vibrating with normal acceleration a_n
+    (velocity v = a_n / ω), radiates W = ρ0 c S v_rms² R(ka) (:func:`piston_resistance`). Spread
+    over the half space in front of the baffle, that power gives at distance r the mean-square
+    pressure p² = ρ0 c W / (2π r²), so
+
+        |Γ(f)| = p / a_n = τ ρ0 c √(S R(ka) / (2π)) / (r ω).
+
+    At low frequency (ka ≪ 1) this is the compact radiator ρ0 S / (2π r), flat in frequency;
+    above ka ≈ 1 (≈ 430 Hz for S = 0.05 m²) the radiated power saturates at ρ0 c S v² and |Γ|
+    falls as 1/f. Assumptions: one rigid piston (no housing modes), τ the housing-to-gear
+    acceleration ratio, and the *power-averaged* pressure at r — near the plate (r ≈ a here)
+    the on-axis pressure fluctuates about it, so treat absolute levels as estimates within
+    several dB. The defaults, S = 0.05 m², r = 0.152 m (seed 002's microphone), τ = 1, are
+    assumptions, not measurements.
 
     Parameters
     ----------
@@ -138,12 +166,16 @@ def radiator_estimate(area: float = 0.05, distance: float = 0.152, transmissibil
                         ("transmissibility", transmissibility, 1e3), ("f_max", f_max, 1e7)):
         if isinstance(v, bool) or not isinstance(v, (int, float)) or not (0 < v <= hi):
             raise ValueError(f"radiator_estimate {name} = {v!r} is out of range: must be in (0, {hi:g}]")
-    gamma = transmissibility * AIR_DENSITY * area / (2 * math.pi * distance)
-    f = np.array([1.0, float(f_max)])
-    return TransferFunctions(f, np.full(2, gamma), np.full(2, gamma),
-                             source=(f"estimate: compact baffled radiator, S = {area:g} m², "
-                                     f"r = {distance:g} m, τ = {transmissibility:g} "
-                                     f"(|Γ| = {gamma:.3g} Pa/(m/s²), flat)"))
+    f = np.geomspace(1.0, float(f_max), 400)
+    omega = 2 * math.pi * f
+    ka = omega / SOUND_SPEED * math.sqrt(area / math.pi)
+    gamma = (transmissibility * AIR_DENSITY * SOUND_SPEED * np.sqrt(area * piston_resistance(ka) / (2 * math.pi))
+             / (distance * omega))
+    corner = SOUND_SPEED / (2 * math.pi * math.sqrt(area / math.pi))
+    return TransferFunctions(f, gamma, gamma.copy(),
+                             source=(f"estimate: baffled piston, S = {area:g} m², r = {distance:g} m, "
+                                     f"τ = {transmissibility:g} (|Γ| = {gamma[0]:.3g} Pa/(m/s²) below ka = 1 "
+                                     f"at {corner:.0f} Hz, falling as 1/f above)"))
 
 
 def load_transfer_functions(path: str | os.PathLike | TextIO) -> TransferFunctions:

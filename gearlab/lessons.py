@@ -288,9 +288,15 @@ def _waves_per_base_pitch() -> int:
     return round(kappa * pair.base_pitch / _TWO_PI)
 
 
+def _gamma_100_hz() -> float:
+    """|Γ| of gearlab's default transfer-function estimate at 100 Hz, Pa/(m/s²)."""
+    from .acoustics import radiator_estimate
+    return float(radiator_estimate()(100.0)[0][0])
+
+
 def _level_of_one_ms2() -> float:
-    from .acoustics import P_REF, radiator_estimate
-    return 20 * math.log10(float(radiator_estimate().loa[0]) * 1.0 / P_REF)
+    from .acoustics import P_REF
+    return 20 * math.log10(_gamma_100_hz() * 1.0 / P_REF)
 
 
 def _stability_limits() -> tuple[float, float]:
@@ -495,13 +501,13 @@ EXERCISES: dict[str, Exercise] = {
             "make the waviness repeat every mesh period.",
         worked=lambda: "p_b = π × 3.175 mm × cos 20° = 9.373 mm; 857 /m × 9.373 mm = 8.03."),
     "level-one-ms2": Exercise(
-        "What level (dB re 20 µPa) does a line of 1 m/s² RMS acceleration give through gearlab's default "
-        "transfer-function estimate?",
+        "What level (dB re 20 µPa) does a line of 1 m/s² RMS acceleration at 100 Hz give through gearlab's "
+        "default transfer-function estimate? (At 100 Hz the radiator is compact: |Γ| = ρ0 S / (2π r), with "
+        "ρ0 = 1.204 kg/m³, S = 0.05 m², r = 0.152 m.)",
         _level_of_one_ms2, abs_tol=0.1, unit="dB",
-        hint="L = 20 log10(|Γ| a_rms / 20 µPa), with |Γ| from gearlab.acoustics.radiator_estimate().",
+        hint="L = 20 log10(|Γ| a_rms / 20 µPa), with |Γ| = ρ0 S / (2π r).",
         why="a pressure is an amplitude: its level is 20 log10 of the ratio (10 log10 is for powers).",
-        worked=lambda: "|Γ| = {:.4g} Pa/(m/s²); L = 20 log10(|Γ| × 1 / 20e-6).".format(
-            float(__import__("gearlab.acoustics", fromlist=["x"]).radiator_estimate().loa[0]))),
+        worked=lambda: "|Γ| = {:.4g} Pa/(m/s²); L = 20 log10(|Γ| × 1 / 20e-6).".format(_gamma_100_hz())),
 }
 
 #: the predictions asked before the main interactive of lessons 03 on

@@ -13,6 +13,7 @@ speeds in rev/min (the one customary unit, named in the field ``speed_rpm``).
 from __future__ import annotations
 
 import math
+import warnings
 from dataclasses import MISSING, dataclass, field, fields
 from functools import cached_property
 from typing import NamedTuple
@@ -22,8 +23,12 @@ import numpy as np
 from . import geometry
 from ._deprecated import renamed_fields, warn
 
-__all__ = ["Gear", "GearPair", "Operating", "PerGear", "Scenario", "MODELS", "NOISE_MODELS",
+__all__ = ["Gear", "GearPair", "Operating", "PerGear", "Scenario", "ImplausibleWarning", "MODELS", "NOISE_MODELS",
            "WAVINESS", "PHASE_DISTRIBUTIONS"]
+
+
+class ImplausibleWarning(UserWarning):
+    """A parameter is valid but physically implausible (the run goes ahead; check the source)."""
 
 
 class PerGear(NamedTuple):
@@ -171,6 +176,14 @@ class GearPair:
         if not eps >= 1.0:
             raise ValueError(f"GearPair has contact ratio {eps:.3f}: must be at least 1 "
                              "(raise the addendum or the tooth counts)")
+        for name in ("pinion", "gear"):
+            g, ra = getattr(self, name), getattr(self.tip_radius, name)
+            disc = g.mass * ra**2 / 2
+            if g.inertia > 1.01 * disc:
+                warnings.warn(f"GearPair.{name}.inertia = {g.inertia:.5g} kg·m² is more than a solid disc of "
+                              f"its mass ({g.mass:g} kg) out to its tip radius ({ra * 1e3:.1f} mm) can have, "
+                              f"{disc:.4g} kg·m²: its radius of gyration would be "
+                              f"{math.sqrt(g.inertia / g.mass) * 1e3:.1f} mm", ImplausibleWarning, stacklevel=3)
 
     # -- geometry (all derived from the fields; see gearlab.geometry) -------------
     @property

@@ -16,6 +16,12 @@ accuracy grade 6. The seeds give no supports, damping or bores; the defaults her
 * bore radii 40 mm (pinion) and 35 mm (gear), used only by the fillet-foundation
   term of the mesh stiffness.
 
+The seeds' inertias are kept as published, but they are not physical: 0.14767 kg·m² at 10.6 kg
+is a radius of gyration of 118 mm, beyond the pinion's 115.5 mm pitch radius, twice what a solid
+disc out to the tip can have (0.080 kg·m²; the gear: 0.0614 against 0.036). ``GearPair`` says so
+with an :class:`~gearlab.params.ImplausibleWarning`; lesson 01 uses it as an example of checking
+published data.
+
 Unity pair (seed 002, the Ohio State / NASA rig): 28/28 teeth, 8 per inch
 diametral pitch (module 3.175 mm), 20°, face 6.35 mm, outside diameter 94.95 mm
 (addendum 0.953 m), root diameter 79.73 mm (dedendum 1.444 m), E = 206.9 GPa.
@@ -28,9 +34,10 @@ Supports: 1e8 N/m, 5 % damping, as for the seed pair.
 from __future__ import annotations
 
 import math
+import warnings
 
 from ._deprecated import renamed_function, warn
-from .params import Gear, GearPair, Operating, Scenario
+from .params import Gear, GearPair, ImplausibleWarning, Operating, Scenario
 
 __all__ = ["study_pair", "study_operating", "unity_pair", "unity_operating", "noise_scenario", "PRESETS",
            "STEEL_DENSITY", "canonical_name"]
@@ -47,12 +54,16 @@ def _supported_gear(teeth: int, mass: float, inertia: float, bore_radius: float,
 
 
 def study_pair() -> GearPair:
-    """The 33/26 pair of seeds 000/001 (Table 1), with the documented defaults above."""
-    return GearPair(
-        pinion=_supported_gear(33, 10.6, 0.14767, 0.040, 2e8),
-        gear=_supported_gear(26, 7.43, 0.061426, 0.035, 2e8),
-        module=0.007, pressure_angle=math.radians(20), face_width=0.069,
-        mesh_damping_ratio=0.05, youngs_modulus=206e9, poisson_ratio=0.3)
+    """The 33/26 pair of seeds 000/001 (Table 1), with the documented defaults above (its
+    implausible inertias are the seeds': the :class:`~gearlab.ImplausibleWarning` they raise
+    is documented here rather than repeated on every use)."""
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", ImplausibleWarning)
+        return GearPair(
+            pinion=_supported_gear(33, 10.6, 0.14767, 0.040, 2e8),
+            gear=_supported_gear(26, 7.43, 0.061426, 0.035, 2e8),
+            module=0.007, pressure_angle=math.radians(20), face_width=0.069,
+            mesh_damping_ratio=0.05, youngs_modulus=206e9, poisson_ratio=0.3)
 
 
 def study_operating() -> Operating:

@@ -286,7 +286,8 @@ class Iso6336Stiffness:
 def iso6336_stiffness(pair: GearPair, operating: Operating | None = None) -> Iso6336Stiffness:
     """Single and mesh stiffness by ISO 6336-1:2006 method B (solid blanks, no profile shift).
 
-    c'_th = 1/q' with q' = C1 + C2/z1 + C3/z2 (mm·µm/N), c' = c'_th C_M C_R C_B with
+    c'_th = 1/q' with q' = C1 + C2/z1 + C3/z2 (mm·µm/N; z1 is the *smaller* wheel, as ISO
+    numbers them, whichever drives), c' = c'_th C_M C_R C_B with
     C_M = 0.8, C_R = 1 and the basic-rack factor C_B. With an ``operating`` point whose
     line load F_t/b is below 100 N/mm, c' is reduced by (F_t/b / 100)^0.25.
 
@@ -296,7 +297,7 @@ def iso6336_stiffness(pair: GearPair, operating: Operating | None = None) -> Iso
     operating : Operating, optional
         For the light-load correction; without it the full-load values are returned.
     """
-    z1, z2 = pair.pinion.teeth, pair.gear.teeth
+    z1, z2 = sorted((pair.pinion.teeth, pair.gear.teeth))      # ISO's wheel 1 is the smaller one
     q = 0.04723 + 0.15551 / z1 + 0.25791 / z2                    # mm·µm/N, x1 = x2 = 0
     c_b = (1 + 0.5 * (1.2 - pair.dedendum)) * (1 - 0.02 * (20 - math.degrees(pair.pressure_angle)))
     c_single = (1 / q) * 0.8 * 1.0 * c_b                           # N/(mm·µm)

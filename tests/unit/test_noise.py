@@ -200,7 +200,7 @@ def test_level_of_a_pure_tone_is_analytic():
     r = fake_response({"gear_y": lambda t: A * np.sin(2 * np.pi * 2000 * t),
                        "gear_x": lambda t: A * np.cos(2 * np.pi * 2000 * t)})
     tf = radiator_estimate()
-    gamma = tf.loa[0]
+    gamma = float(tf(np.array([2000.0]))[0][0])         # the line lies at 2000 Hz
     lv = sound_pressure_levels(r, tf)
     expected = 20 * math.log10(gamma * A / math.sqrt(2) / 20e-6)
     assert lv.loa[1] == pytest.approx(expected, abs=1e-9) and lv.oloa[1] == pytest.approx(expected, abs=1e-9)
@@ -310,3 +310,42 @@ def test_bad_sound_level_arguments(kw, needle):
 def test_bad_noise_sweeps_are_refused(kw, needle):
     with pytest.raises(ValueError, match=needle):
         noise_sweep(UNITY, OP, presets.noise_scenario(), duration=0.01, workers=1, **kw)
+
+
+# -- the default radiator: a baffled piston, valid across the band ---------------------------
+def test_the_piston_radiator_tends_to_the_compact_formula_at_low_ka():
+    from gearlab.acoustics import AIR_DENSITY
+    tf = radiator_estimate(area=0.05, distance=0.152)
+    compact = AIR_DENSITY * 0.05 / (2 * np.pi * 0.152)
+    assert tf(np.array([5.0]))[0][0] == pytest.approx(compact, rel=1e-3)
+
+
+def test_the_piston_radiates_rho_c_s_v2_at_high_ka():
+    from gearlab.acoustics import AIR_DENSITY, SOUND_SPEED
+    S, r, f = 0.05, 0.152, 50e3
+    gamma = radiator_estimate(area=S, distance=r)(np.array([f]))[0][0]
+    v = 1.0 / (2 * np.pi * f)                            # 1 m/s² RMS
+    power = (gamma * 1.0) ** 2 / (AIR_DENSITY * SOUND_SPEED) * 2 * np.pi * r**2
+    assert power == pytest.approx(AIR_DENSITY * SOUND_SPEED * S * v**2, rel=0.02)
+
+
+@pytest.mark.parametrize("ka", [0.3, 1.0, 2.0, 5.0])
+def test_the_piston_resistance_equals_its_radiated_directivity(ka):
+    """R(ka) = 1 − J₁(2ka)/(ka) against the power of the far-field pattern 2J₁(ka sin θ)/(ka sin θ)
+    integrated over the half space (an independent route to the same number)."""
+    from scipy.integrate import quad
+    from scipy.special import j1
+    from gearlab.acoustics import piston_resistance
+
+    def pattern(theta):
+        x = ka * np.sin(theta)
+        d = 1.0 if x < 1e-9 else 2 * j1(x) / x
+        return d * d * np.sin(theta)
+    integral, _ = quad(pattern, 0, np.pi / 2, limit=200)
+    # W / (ρ c S v²) = (ka)² / 2 × ∫ D² sin θ dθ for a baffled piston
+    assert float(piston_resistance(ka)) == pytest.approx(ka**2 / 2 * integral, rel=1e-6)
+
+
+def test_every_level_still_says_it_is_an_estimate():
+    tf = radiator_estimate()
+    assert tf.is_estimate and tf.source.startswith("estimate: baffled piston")

@@ -104,3 +104,20 @@ def test_the_largest_seeds_are_accepted():
     assert Scenario(seed=2**63 - 1).seed == 2**63 - 1
     with pytest.raises(ValueError, match="Scenario.seed"):
         Scenario(seed=2**63)
+
+
+def test_an_inertia_beyond_a_solid_disc_is_flagged_and_a_disc_is_not():
+    """The seeds' inertias exceed what a solid disc of their mass out to the tip can have."""
+    import dataclasses
+    import warnings
+
+    from gearlab import ImplausibleWarning, presets
+    study = presets.study_pair()
+    with pytest.warns(ImplausibleWarning, match=r"pinion.inertia = 0.14767 kg·m² is more than a solid disc"):
+        dataclasses.replace(study)
+    disc = dataclasses.replace(study.pinion, inertia=study.pinion.mass * study.tip_radius.pinion**2 / 2)
+    gear = dataclasses.replace(study.gear, inertia=study.gear.mass * study.root_radius.gear**2 / 2)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", ImplausibleWarning)
+        dataclasses.replace(study, pinion=disc, gear=gear)
+        presets.unity_pair()

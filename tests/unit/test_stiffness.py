@@ -1,5 +1,6 @@
 """Mesh stiffness: each energy term against a hand-computable beam, and the whole against ISO 6336."""
 
+import dataclasses
 import math
 
 import numpy as np
@@ -97,14 +98,20 @@ def test_mean_mesh_stiffness_is_of_the_iso_order(study):
     assert 0.7 < single / iso.single_total < 1.3
 
 
-def test_iso6336_by_hand(study):
+def test_iso6336_by_hand_with_the_smaller_wheel_first(study):
+    """ISO 6336-1 numbers the smaller wheel 1 (here the 26-tooth gear, which is driven):
+    c'_th = 16.39 and c_γα = 18.99 N/(mm·µm) for the study pair, not 16.17 and 18.73."""
     pair, _ = study
-    q = 0.04723 + 0.15551 / 33 + 0.25791 / 26
+    q = 0.04723 + 0.15551 / 26 + 0.25791 / 33
+    assert 1 / q == pytest.approx(16.39, abs=0.005)
     c1 = 1 / q * 0.8 * (1 + 0.5 * (1.2 - 1.25))       # N/(mm·µm)
     iso = iso6336_stiffness(pair)
     assert iso.single == pytest.approx(c1 * 1e9)
     assert iso.mesh == pytest.approx(c1 * 1e9 * (0.75 * pair.contact_ratio + 0.25))
+    assert iso.mesh / 1e9 == pytest.approx(18.99, abs=0.005)
     assert iso.mesh_total == pytest.approx(iso.mesh * 0.069)
+    swapped = dataclasses.replace(pair, pinion=pair.gear, gear=pair.pinion)
+    assert iso6336_stiffness(swapped).single == pytest.approx(iso.single)     # who drives does not matter
 
 
 def test_iso6336_light_load_correction():
