@@ -113,7 +113,7 @@ class TransferFunctions:
         return (np.exp(np.interp(lf, lx, np.log(self.loa))), np.exp(np.interp(lf, lx, np.log(self.oloa))))
 
 
-def piston_resistance(ka) -> np.ndarray:
+def piston_resistance(ka: "float | np.ndarray") -> np.ndarray:
     """Normalised radiation resistance of a baffled circular piston, R(ka) = 1 − J₁(2ka)/(ka).
 
     Its radiated power is W = ρ0 c S v_rms² R(ka): R ≈ (ka)²/2 for a compact piston (ka ≪ 1),
