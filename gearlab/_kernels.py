@@ -198,19 +198,22 @@ def rhs(t, y, dy, P, bp, coef, sign, piece, kper, ext, t0, half, teeth, work):
 
 
 @njit(cache=True, error_model="numpy")
-def _rk4(t, h, y, P, bp, coef, sign, piece, kper, ext, t0, half, teeth, work, k1, k2, k3, k4, tmp):
-    """One classical RK4 step of length h from (t, y), in place; k1 must hold f(t, y)."""
+def _rk4(t, h, y, P, bp, coef, sign, piece, kper, ext, t0, half, teeth, work, k1, k2, k3, k4, tmp, n1):
+    """One classical RK4 step of length h from (t, y), in place; k1 must hold f(t, y) and n1
+    the mesh force there. Returns the impulse of the mesh force over the step by the same
+    quadrature, h (n1 + 2 n2 + 2 n3 + n4) / 6, N·s."""
     for i in range(12):
         tmp[i] = y[i] + 0.5 * h * k1[i]
-    rhs(t + 0.5 * h, tmp, k2, P, bp, coef, sign, piece, kper, ext, t0, half, teeth, work)
+    n2 = rhs(t + 0.5 * h, tmp, k2, P, bp, coef, sign, piece, kper, ext, t0, half, teeth, work)
     for i in range(12):
         tmp[i] = y[i] + 0.5 * h * k2[i]
-    rhs(t + 0.5 * h, tmp, k3, P, bp, coef, sign, piece, kper, ext, t0, half, teeth, work)
+    n3 = rhs(t + 0.5 * h, tmp, k3, P, bp, coef, sign, piece, kper, ext, t0, half, teeth, work)
     for i in range(12):
         tmp[i] = y[i] + h * k3[i]
-    rhs(t + h, tmp, k4, P, bp, coef, sign, piece, kper, ext, t0, half, teeth, work)
+    n4 = rhs(t + h, tmp, k4, P, bp, coef, sign, piece, kper, ext, t0, half, teeth, work)
     for i in range(12):
         y[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
+    return h / 6.0 * (n1 + 2.0 * n2 + 2.0 * n3 + n4)
 
 
 @njit(cache=True, error_model="numpy")
@@ -246,9 +249,14 @@ def _next_break(ta, tb, tm, inv_tm, bp):
 
 @njit(cache=True, error_model="numpy", nogil=True)
 def integrate(y0, t0, dt, n_steps, stride, P, bp, coef, sign, ext, teeth, out_y, out_acc, out_f,
-              out_pairs):
-    """Fixed-step RK4 from t0, storing every ``stride``-th step (state, accelerations,
-    mesh force and the normal load of each pair slot).
+              out_pairs, out_avg, tail):
+    """Fixed-step RK4 from t0, storing every ``stride``-th step: the state, the accelerations,
+    the mesh force and the normal load of each pair slot at that instant, and in ``out_avg``
+    the mesh force *averaged over the sample interval that starts there* (its impulse over
+    ``stride`` steps divided by their length, by the RK4 quadrature), whose mean over whole
+    mesh periods is the transmitted load however the samples fall on the stiffness jumps.
+    With ``tail`` the run goes one sample interval past ``n_steps`` to complete the last
+    sample's average; without it the last average holds the instantaneous force.
 
     A step that contains a mesh-table breakpoint (a pair entering or leaving
     contact, or a pair crossing the pitch point) is split into sub-steps that end
@@ -268,7 +276,10 @@ def integrate(y0, t0, dt, n_steps, stride, P, bp, coef, sign, ext, teeth, out_y,
     tmp = np.empty(12)
     work = np.empty((2, coef.shape[1]))
     stored = 0
-    for n in range(n_steps + 1):
+    last = (n_steps // stride) * stride                  # the step of the last stored sample
+    end = last + stride if tail else n_steps
+    impulse = 0.0
+    for n in range(end + 1):
         t = t0 + n * dt
         tb = t + dt
         # the first (sub)step ends at the next breakpoint after t, or at t + dt
@@ -276,7 +287,10 @@ def integrate(y0, t0, dt, n_steps, stride, P, bp, coef, sign, ext, teeth, out_y,
         nxt = _next_break(ta, tb, tm, inv_tm, bp)
         kp, piece = _locate(0.5 * (ta + nxt) * inv_tm, bp)
         fn = rhs(ta, y, k1, P, bp, coef, sign, piece, kp, ext, t0, half, teeth, work)
-        if n % stride == 0:
+        if n > 0 and n % stride == 0:
+            out_avg[stored - 1] = impulse / (stride * dt)  # the sample interval that has just ended
+            impulse = 0.0
+        if n % stride == 0 and n <= last:
             for i in range(12):
                 out_y[stored, i] = y[i]
                 if not math.isfinite(y[i]):
@@ -284,20 +298,21 @@ def integrate(y0, t0, dt, n_steps, stride, P, bp, coef, sign, ext, teeth, out_y,
             for i in range(6):
                 out_acc[stored, i] = k1[6 + i]
             out_f[stored] = fn
+            out_avg[stored] = fn
             for j in range(work.shape[1]):
                 out_pairs[stored, j] = work[1, j]
             stored += 1
-        if n == n_steps:
+        if n == end:
             break
         while True:
-            _rk4(ta, nxt - ta, y, P, bp, coef, sign, piece, kp, ext, t0, half, teeth, work,
-                 k1, k2, k3, k4, tmp)
+            impulse += _rk4(ta, nxt - ta, y, P, bp, coef, sign, piece, kp, ext, t0, half, teeth, work,
+                            k1, k2, k3, k4, tmp, fn)
             if nxt >= tb:
                 break
             ta = nxt
             nxt = _next_break(ta, tb, tm, inv_tm, bp)
             kp, piece = _locate(0.5 * (ta + nxt) * inv_tm, bp)
-            rhs(ta, y, k1, P, bp, coef, sign, piece, kp, ext, t0, half, teeth, work)
+            fn = rhs(ta, y, k1, P, bp, coef, sign, piece, kp, ext, t0, half, teeth, work)
     return stored
 
 

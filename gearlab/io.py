@@ -113,6 +113,7 @@ def save_response(response: "Response", path: str | os.PathLike) -> None:
     arrays = {"t": response.t, "displacement": response.displacement.array,
               "velocity": response.velocity.array, "acceleration": response.acceleration.array,
               "dte": response.dte, "te": response.te, "mu": response.mu, "mesh_force": response.mesh_force,
+              "average_mesh_force": response.average_mesh_force,
               "pair_loads": response.pair_loads,
               "mesh_breakpoints": response.mesh.breakpoints, "mesh_coefficients": response.mesh.coefficients,
               "mesh_signs": response.mesh.signs, "config": np.array(json.dumps(config_of(response)))}
@@ -140,6 +141,8 @@ def load_response(path: str | os.PathLike) -> "Response":
         t=data["t"], dt=config["dt"], displacement=Coordinates(data["displacement"]),
         velocity=Coordinates(data["velocity"]), acceleration=Coordinates(data["acceleration"]),
         dte=data["dte"], te=data["te"], mu=data["mu"], mesh_force=data["mesh_force"],
+        # files from 0.1 have no interval averages: the point samples stand in for them
+        average_mesh_force=data.get("average_mesh_force", data["mesh_force"]),
         pair_loads=data["pair_loads"], pair=pair, operating=operating, scenario=scenario,
         mesh=MeshTable(data["mesh_breakpoints"], data["mesh_coefficients"], data["mesh_signs"]),
         transient=config["transient"], stability_limit=config["stability_limit"],

@@ -74,9 +74,15 @@ class Response(Plottable):
         Friction coefficient μ(t) of the run (random and clipped at 0 with
         ``random_friction``), at the sample times.
     mesh_force : ndarray
-        Normal mesh force (sum over the pairs in contact), N.
+        Normal mesh force (sum over the pairs in contact) at the sample instants, with the
+        state it belongs to, N. For means over time use ``average_mesh_force``: a point
+        sample of a force that jumps biases its mean by O(dt) (0.9 % at the automatic step).
+    average_mesh_force : ndarray
+        The mesh force averaged over each sample interval [t_i, t_i + 1/sample_rate) — the
+        impulse the mesh transmits in it, per second — N; its mean over whole mesh periods is
+        the transmitted load (T_p / r_bp without friction).
     pair_loads : ndarray, shape (n, S)
-        Normal load N_i of each pair slot, N (0 out of contact); slot i is the pair at
+        Normal load N_i of each pair slot at the sample instants, N (0 out of contact); slot i is the pair at
         s = s_start + (phase + i) p_b on the line of action (``mesh.signs`` tells which
         slots are in contact on each piece of the mesh period).
     pair, operating, scenario
@@ -98,6 +104,7 @@ class Response(Plottable):
     te: np.ndarray
     mu: np.ndarray
     mesh_force: np.ndarray
+    average_mesh_force: np.ndarray
     pair_loads: np.ndarray
     pair: GearPair
     operating: Operating
@@ -240,7 +247,7 @@ def simulate(pair: GearPair, operating: Operating, scenario: Scenario | None = N
                          f"{dt:.3g} s); the limit is {MAX_SAMPLES:,}: shorten duration or set sample_rate")
 
     y0 = static_state(pair, operating, scenario, float(table.stiffness(0.0)[0]))
-    ext = random_excitation(pair, operating, scenario, table, dt, n_tr + n_rec)
+    ext = random_excitation(pair, operating, scenario, table, dt, n_tr + n_rec + stride)  # + the last interval
     if te is not None:
         if not len(ext):
             ext = np.zeros((2 * (n_tr + n_rec) + 1, 3))
@@ -248,11 +255,11 @@ def simulate(pair: GearPair, operating: Operating, scenario: Scenario | None = N
     mesh_args = (P, table.breakpoints, table.coefficients, table.signs)
     teeth = tooth_table(pair, scenario)
     if n_tr:
-        y_tr, *_ = _run(y0, 0.0, dt, n_tr, n_tr, *mesh_args, ext[: 2 * n_tr + 1], teeth)
+        y_tr, *_ = _run(y0, 0.0, dt, n_tr, n_tr, *mesh_args, ext[: 2 * n_tr + 1], teeth, tail=False)
         y0 = y_tr[-1]
     t0 = n_tr * dt
     recorded = ext[2 * n_tr:]
-    y, acc, force, pair_loads = _run(y0, t0, dt, n_rec, stride, *mesh_args, recorded, teeth)
+    y, acc, force, pair_loads, average = _run(y0, t0, dt, n_rec, stride, *mesh_args, recorded, teeth)
     t = t0 + dt * stride * np.arange(n_out)
     at_samples = (recorded[: 2 * stride * (n_out - 1) + 1: 2 * stride] if len(recorded)
                   else np.zeros((n_out, 3)))
@@ -267,22 +274,25 @@ def simulate(pair: GearPair, operating: Operating, scenario: Scenario | None = N
         acceleration=Coordinates(acc),
         dte=disp[:, 1] - disp[:, 4] + rb.pinion * disp[:, 2] - rb.gear * disp[:, 5],
         te=te, mu=np.maximum(scenario.mu_mean + at_samples[:, K.EXT_MU], 0.0), mesh_force=force,
-        pair_loads=pair_loads,
+        average_mesh_force=average, pair_loads=pair_loads,
         pair=pair, operating=operating, scenario=scenario, mesh=table,
         transient=t0, stability_limit=dt_max, limiting_mode=mode, version=__version__)
 
 
-def _run(y0, t0, dt, n_steps, stride, P, bp, coef, sign, ext, teeth):
-    """Call the kernel and turn a non-finite state into a clear error."""
+def _run(y0, t0, dt, n_steps, stride, P, bp, coef, sign, ext, teeth, tail=True):
+    """Call the kernel and turn a non-finite state into a clear error (``tail``: see
+    :func:`gearlab._kernels.integrate`)."""
     n_out = n_steps // stride + 1
     out_y, out_acc, out_f = np.empty((n_out, 12)), np.empty((n_out, 6)), np.empty(n_out)
     out_pairs = np.empty((n_out, coef.shape[1]))
+    out_avg = np.empty(n_out)
     got = K.integrate(np.ascontiguousarray(y0, float), float(t0), float(dt), int(n_steps),
-                      int(stride), P, bp, coef, sign, ext, teeth, out_y, out_acc, out_f, out_pairs)
+                      int(stride), P, bp, coef, sign, ext, teeth, out_y, out_acc, out_f, out_pairs, out_avg,
+                      bool(tail))
     if got < 0:
         raise FloatingPointError(f"the response became non-finite at t = {t0 + (-got - 1) * stride * dt:.6g} s; "
                                  "the parameters drive the model out of its valid range")
-    return out_y, out_acc, out_f, out_pairs
+    return out_y, out_acc, out_f, out_pairs, out_avg
 
 
 def warmup() -> None:

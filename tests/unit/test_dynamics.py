@@ -246,3 +246,16 @@ def test_simulate_rejects_wrong_types(study):
         simulate(pair, {"speed_rpm": 2000})
     with pytest.raises(TypeError, match="scenario must be a gearlab.Scenario"):
         simulate(pair, op, scenario="random")
+
+
+@pytest.mark.parametrize("sample_rate", [None, 1e4])
+def test_the_period_mean_of_the_mesh_force_is_the_transmitted_load(study, sample_rate):
+    """Torque balance without friction: over whole mesh periods ⟨N⟩ = T_p / r_bp. The stored force
+    averaged over each sample interval gives it; point samples of the jumping force are 0.9 % off."""
+    pair, op = study
+    r = simulate(pair, op, Scenario(mu_mean=0.0), duration=0.2, sample_rate=sample_rate)
+    per_period = round(r.sample_rate / r.mesh_frequency)
+    whole = (len(r.t) - 1) // per_period * per_period
+    load = op.torque / pair.base_radius.pinion
+    assert r.average_mesh_force[:whole].mean() == pytest.approx(load, rel=1e-4)
+    assert abs(r.mesh_force[:whole].mean() / load - 1) > 1e-3            # why the average is needed
