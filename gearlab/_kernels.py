@@ -60,12 +60,13 @@ PARAMETERS = (
     ("TOOTH_ERRORS", "per-tooth ISO 1328 errors (0 or 1)", "1", "Forces and arms"),
     ("S_MID", "middle of the path of contact from the pitch point", "m", "Mesh stiffness"),
     ("INV_PATH", "1 / length of the path of contact", "1/m", "Mesh stiffness"),
+    ("Q_LIMIT", "q (compression) past which a run is stopped as growing without bound", "m", "Integration"),
 )
 N_PARAMS = len(PARAMETERS)
 (INV_M_P, INV_M_G, INV_I_P, INV_I_G, RB_P, RB_G, KX_P, KY_P, KX_G, KY_G, CX_P, CY_P, CX_G, CY_G,
  C_MESH, T_P, T_G, RHO_P0, RHO_G0, T_MESH, S_START, P_BASE, E_MEAN, E_AMP, OMEGA_M, E_PHASE, MU0,
  SEPARATION, W_P, W_G, INV_T_MESH, TOOTH_PAIR, FRICTION_RATE, H_P, H_G, KAPPA, Z_P, Z_G, TOOTH_ERRORS,
- S_MID, INV_PATH) = range(N_PARAMS)
+ S_MID, INV_PATH, Q_LIMIT) = range(N_PARAMS)
 
 # rows of the per-tooth table: waviness phases (rad), then position and profile-slope errors (m)
 TEETH_PHASE_P, TEETH_PHASE_G, TEETH_POS_P, TEETH_POS_G, TEETH_SLOPE_P, TEETH_SLOPE_G = range(6)
@@ -263,7 +264,8 @@ def integrate(y0, t0, dt, n_steps, stride, P, bp, coef, sign, ext, teeth, out_y,
     exactly on it, so the integrand is smooth inside every (sub)step.
 
     Returns the number of stored samples, or −(index + 1) of the first sample whose
-    state was not finite.
+    state was not finite or whose DTE q passed ``P[Q_LIMIT]`` in compression (the run stops
+    there: it grows without bound, and nothing past it would be physical).
     """
     tm = P[T_MESH]
     inv_tm = P[INV_T_MESH]
@@ -295,6 +297,10 @@ def integrate(y0, t0, dt, n_steps, stride, P, bp, coef, sign, ext, teeth, out_y,
                 out_y[stored, i] = y[i]
                 if not math.isfinite(y[i]):
                     return -(stored + 1)
+            if y[1] - y[4] + P[RB_P] * y[2] - P[RB_G] * y[5] > P[Q_LIMIT]:
+                return -(stored + 1)                     # a compression growing without bound: stop
+            # (a DTE far below zero is free flight of separated teeth with no torque to close
+            # them, which this model, without back flanks, lets drift: not a growing vibration)
             for i in range(6):
                 out_acc[stored, i] = k1[6 + i]
             out_f[stored] = fn

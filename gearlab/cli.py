@@ -26,6 +26,7 @@ import dataclasses
 import json
 import os
 import sys
+import warnings
 
 import numpy as np
 
@@ -38,6 +39,8 @@ from .montecarlo import monte_carlo
 from .report import FORMATS, report_format, save_report
 from .meshdata import load_stiffness_csv, load_te_csv
 from .model import COORDINATES
+from .params import ImplausibleWarning
+from .simulate import InstabilityWarning
 from .params import Operating, Scenario
 from .simulate import simulate
 from .sweep import speed_sweep
@@ -278,8 +281,15 @@ def main(argv=None) -> int:
             from .demo import main as demo
             demo()
             return 0
-        return {"simulate": _simulate, "compare": _compare, "sweep": _sweep, "noise": _noise,
-                "report": _report}[args.command](args)
+        with warnings.catch_warnings(record=True) as caught:      # one line each, not a source dump
+            warnings.simplefilter("always", InstabilityWarning)
+            warnings.simplefilter("default", ImplausibleWarning)
+            code = {"simulate": _simulate, "compare": _compare, "sweep": _sweep, "noise": _noise,
+                    "report": _report}[args.command](args)
+        for w in caught:
+            if issubclass(w.category, (InstabilityWarning, ImplausibleWarning)):
+                print(f"gearlab: warning: {w.message}", file=sys.stderr)
+        return code
     except (ValueError, TypeError, FloatingPointError, ImportError) as exc:
         print(f"gearlab: error: {exc}", file=sys.stderr)
         return 2

@@ -32,7 +32,8 @@ def config_of(response) -> dict:
             "operating": dataclasses.asdict(response.operating),
             "scenario": dataclasses.asdict(response.scenario), "dt": response.dt,
             "transient": response.transient, "duration": float(response.t[-1] - response.t[0]),
-            "stability_limit": response.stability_limit, "limiting_mode": response.limiting_mode}
+            "stability_limit": response.stability_limit, "limiting_mode": response.limiting_mode,
+            "unstable": response.unstable}
 
 
 def parameters_from_config(config: dict) -> tuple[GearPair, Operating, Scenario]:
@@ -146,4 +147,5 @@ def load_response(path: str | os.PathLike) -> "Response":
         pair_loads=data["pair_loads"], pair=pair, operating=operating, scenario=scenario,
         mesh=MeshTable(data["mesh_breakpoints"], data["mesh_coefficients"], data["mesh_signs"]),
         transient=config["transient"], stability_limit=config["stability_limit"],
-        limiting_mode=config["limiting_mode"], version=config["gearlab_version"])
+        limiting_mode=config["limiting_mode"], version=config["gearlab_version"],
+        unstable=bool(config.get("unstable", False)))

@@ -34,6 +34,11 @@ RK4_STABILITY = 2 * math.sqrt(2)
 #: and 0.02 % in the DTE (they fall as dt⁴; see benchmarks/bench_core.py)
 AUTO_OMEGA_DT = 0.5
 
+#: a run stops as growing without bound when |DTE| passes this many times the larger of the
+#: static deflection, the transmission error and 1 µm (far past anything physical, far short
+#: of overflow)
+GROWTH_LIMIT = 1000.0
+
 
 @dataclass(frozen=True)
 class MeshTable(Plottable):
@@ -293,6 +298,8 @@ def kernel_parameters(pair: GearPair, operating: Operating, scenario: Scenario,
         "Z_P": p.teeth, "Z_G": g.teeth,
         "TOOTH_ERRORS": scenario.random_error and scenario.noise_model == "per-tooth",
         "S_MID": (s0 + s1) / 2, "INV_PATH": 1 / (s1 - s0),
+        "Q_LIMIT": GROWTH_LIMIT * max(operating.torque / rb.pinion / k_mean,
+                                      abs(scenario.te_mean) + scenario.te_amplitude, 1e-6),
     })
 
 

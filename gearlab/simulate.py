@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+import warnings
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 
@@ -16,7 +17,13 @@ from .model import (AUTO_OMEGA_DT, COORDINATES, MeshTable, kernel_parameters, me
                     stability_limit, static_state)
 from .params import GearPair, Operating, Scenario
 
-__all__ = ["Coordinates", "Response", "simulate", "warmup"]
+__all__ = ["Coordinates", "Response", "InstabilityWarning", "simulate", "warmup"]
+
+
+class InstabilityWarning(RuntimeWarning):
+    """A run grew without bound (parametric instability, or a step the stability check could
+    not foresee) and was stopped; the :class:`Response` holds what came before, with
+    ``unstable=True``."""
 
 #: the most samples one response may store (each sample holds 19 float64 values)
 MAX_SAMPLES = 5_000_000
@@ -93,6 +100,9 @@ class Response(Plottable):
         Length of the discarded start, s.
     stability_limit : float
         RK4 stability limit of this model, s; ``limiting_mode`` names the mode.
+    unstable : bool
+        True when the run grew without bound and was stopped (an :class:`InstabilityWarning`
+        said so): the arrays end where |DTE| passed a thousand times its physical scale.
     """
 
     t: np.ndarray
@@ -114,6 +124,7 @@ class Response(Plottable):
     stability_limit: float
     limiting_mode: str
     version: str
+    unstable: bool = False
 
     @property
     def mesh_frequency(self) -> float:
@@ -250,16 +261,35 @@ def simulate(pair: GearPair, operating: Operating, scenario: Scenario | None = N
     ext = random_excitation(pair, operating, scenario, table, dt, n_tr + n_rec + stride)  # + the last interval
     if te is not None:
         if not len(ext):
-            ext = np.zeros((2 * (n_tr + n_rec) + 1, 3))
+            ext = np.zeros((2 * (n_tr + n_rec + stride) + 1, 3))
         ext[:, K.EXT_E] += te(np.arange(len(ext)) * (dt / 2), pair, operating)
     mesh_args = (P, table.breakpoints, table.coefficients, table.signs)
     teeth = tooth_table(pair, scenario)
+    def record(y_start, t_start):
+        return _run(y_start, t_start, dt, n_rec, stride, *mesh_args, ext[round(2 * t_start / dt):], teeth)
+
+    y_static, t0, stopped = y0, 0.0, None
     if n_tr:
-        y_tr, *_ = _run(y0, 0.0, dt, n_tr, n_tr, *mesh_args, ext[: 2 * n_tr + 1], teeth, tail=False)
-        y0 = y_tr[-1]
-    t0 = n_tr * dt
-    recorded = ext[2 * n_tr:]
-    y, acc, force, pair_loads, average = _run(y0, t0, dt, n_rec, stride, *mesh_args, recorded, teeth)
+        try:
+            y_tr, *_ = _run(y0, 0.0, dt, n_tr, n_tr, *mesh_args, ext[: 2 * n_tr + 1], teeth, tail=False)
+            y0, t0 = y_tr[-1], n_tr * dt
+        except _Stopped:
+            pass                          # growing already in the transient: the record starts at rest
+    try:
+        arrays = record(y0, t0)
+    except _Stopped as stop:
+        if t0 > 0:                        # it was growing through the transient: record it from rest
+            t0 = 0.0
+            try:
+                arrays, stopped = record(y_static, 0.0), n_out     # (it passes the limit later)
+            except _Stopped as again:
+                stop = again
+        if stopped is None:
+            arrays, stopped = stop.arrays, max(stop.index, 2)      # what came before the stop
+        arrays = tuple(a[:stopped] for a in arrays)
+        n_out = stopped
+    y, acc, force, pair_loads, average = arrays
+    recorded = ext[round(2 * t0 / dt):]
     t = t0 + dt * stride * np.arange(n_out)
     at_samples = (recorded[: 2 * stride * (n_out - 1) + 1: 2 * stride] if len(recorded)
                   else np.zeros((n_out, 3)))
@@ -269,18 +299,47 @@ def simulate(pair: GearPair, operating: Operating, scenario: Scenario | None = N
           + at_samples[:, K.EXT_E])
     if P[K.TOOTH_ERRORS]:
         te = te + composite_te(pair, operating, table, t, teeth)
-    return Response(
+    response = Response(
         t=t, dt=dt, displacement=Coordinates(disp), velocity=Coordinates(y[:, 6:]),
         acceleration=Coordinates(acc),
         dte=disp[:, 1] - disp[:, 4] + rb.pinion * disp[:, 2] - rb.gear * disp[:, 5],
         te=te, mu=np.maximum(scenario.mu_mean + at_samples[:, K.EXT_MU], 0.0), mesh_force=force,
         average_mesh_force=average, pair_loads=pair_loads,
         pair=pair, operating=operating, scenario=scenario, mesh=table,
-        transient=t0, stability_limit=dt_max, limiting_mode=mode, version=__version__)
+        transient=t0, stability_limit=dt_max, limiting_mode=mode, version=__version__,
+        unstable=stopped is not None)
+    if stopped is not None:
+        warnings.warn(_growth_message(response, P[K.Q_LIMIT]), InstabilityWarning, stacklevel=2)
+    return response
+
+
+def _growth_message(r: Response, limit: float) -> str:
+    """What an unstable run says: where it stopped, and how fast it grew."""
+    periods = max(1, round(r.sample_rate / r.mesh_frequency))
+    swings = [np.ptp(r.dte[i:i + periods]) for i in range(0, len(r.t) - periods + 1, periods)]
+    rate = ""
+    if len(swings) >= 4 and min(swings) > 0:
+        half = len(swings) // 2
+        slope = np.polyfit(np.arange(half, len(swings)) * periods / r.sample_rate, np.log(swings[half:]), 1)[0]
+        if slope > 0:
+            rate = f", growing ×10 every {math.log(10) / slope * 1e3:.3g} ms"
+    return (f"the response grows without bound{rate}: stopped at t = {r.t[-1]:.4g} s when the DTE passed "
+            f"{limit:.3g} m (a thousand times its physical scale). Parametric instability (the mesh frequency "
+            f"near twice a natural frequency, with too little damping), or a step the stability check "
+            f"could not foresee; the response up to there has unstable=True")
+
+
+class _Stopped(FloatingPointError):
+    """The kernel stopped a run that grew without bound; ``arrays`` hold the samples so far."""
+
+    def __init__(self, message: str, index: int, arrays: tuple):
+        super().__init__(message)
+        self.index, self.arrays = index, arrays
 
 
 def _run(y0, t0, dt, n_steps, stride, P, bp, coef, sign, ext, teeth, tail=True):
-    """Call the kernel and turn a non-finite state into a clear error (``tail``: see
+    """Call the kernel; a run that grows without bound raises :class:`_Stopped` (a
+    ``FloatingPointError``) with the samples before it (``tail``: see
     :func:`gearlab._kernels.integrate`)."""
     n_out = n_steps // stride + 1
     out_y, out_acc, out_f = np.empty((n_out, 12)), np.empty((n_out, 6)), np.empty(n_out)
@@ -289,10 +348,12 @@ def _run(y0, t0, dt, n_steps, stride, P, bp, coef, sign, ext, teeth, tail=True):
     got = K.integrate(np.ascontiguousarray(y0, float), float(t0), float(dt), int(n_steps),
                       int(stride), P, bp, coef, sign, ext, teeth, out_y, out_acc, out_f, out_pairs, out_avg,
                       bool(tail))
+    arrays = (out_y, out_acc, out_f, out_pairs, out_avg)
     if got < 0:
-        raise FloatingPointError(f"the response became non-finite at t = {t0 + (-got - 1) * stride * dt:.6g} s; "
-                                 "the parameters drive the model out of its valid range")
-    return out_y, out_acc, out_f, out_pairs, out_avg
+        raise _Stopped(f"the response became non-finite or grew past {P[K.Q_LIMIT]:.3g} m at "
+                       f"t = {t0 + (-got - 1) * stride * dt:.6g} s; the parameters drive the model out of its "
+                       "valid range", -got - 1, arrays)
+    return arrays
 
 
 def warmup() -> None:

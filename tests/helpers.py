@@ -34,6 +34,7 @@ def free_run(pair, operating, y0, dt, n_steps, *, table=None, scenario=None, str
     table = table or mesh_table(pair)
     k_mean = float(np.mean(table.stiffness(np.linspace(0, 1, 512, endpoint=False))))
     P = kernel_parameters(pair, operating, scenario, k_mean)
+    P[K.Q_LIMIT] = np.inf                         # integrate until the state is no longer finite
     y, acc, force, *_ = _run(np.asarray(y0, float), 0.0, dt, n_steps, stride, P, table.breakpoints,
                             table.coefficients, table.signs, np.zeros((0, 3)),
                             tooth_table(pair, scenario))

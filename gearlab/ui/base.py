@@ -15,6 +15,7 @@ import logging
 import math
 import os
 import threading
+import warnings
 from dataclasses import fields
 from urllib.parse import parse_qs
 
@@ -22,6 +23,7 @@ import ipywidgets as W
 import traitlets
 
 from .. import presets
+from ..simulate import InstabilityWarning
 from ..plot import Panel
 from ..plot.views import POINTS as TRACE_POINTS
 from .session import RESTORED, SessionGuard, settings_query
@@ -147,6 +149,8 @@ class App(traitlets.HasTraits):
             if hasattr(w, "continuous_update"):
                 w.continuous_update = False                       # expensive: update on release
             w.observe(self._changed, names="value")
+            if "min" in kwargs:
+                w.observe(self._limits_changed, names=["min", "max"])
             self.controls[name] = w
         self.message = W.HTML(value="<i>Preparing the solver: the first run compiles or loads it…</i>")
         self.keep = W.Button(description="keep as baseline", icon="thumb-tack",
@@ -205,20 +209,50 @@ class App(traitlets.HasTraits):
         setting, value = self.upload_spec[:2]
         self.set(**{setting: value})
 
+    @classmethod
+    def allowed(cls, name: str, value) -> bool:
+        """Whether ``value`` is one a control ``name`` offers: one of a dropdown's options, a
+        number inside a slider's range. The limits are the dashboard's own (its controls spec),
+        not the widget's, whose ``min``, ``max`` and options a page can rewrite."""
+        kwargs = cls.controls_spec[name][1]
+        if "options" in kwargs:
+            return value in [o[1] if isinstance(o, tuple) else o for o in kwargs["options"]]
+        if isinstance(value, (int, float)) and not isinstance(value, bool) and "min" in kwargs:
+            return math.isfinite(value) and kwargs["min"] <= value <= kwargs["max"]
+        return value is not None
+
+    def _refuse(self, widget, value) -> None:
+        self._building = True
+        try:
+            widget.value = value
+        finally:
+            self._building = False
+
+    def _limits_changed(self, change) -> None:
+        """A page rewrote a control's ``min``/``max``: put the dashboard's limits back."""
+        name = next(n for n, w in self.controls.items() if w is change["owner"])
+        self._building = True
+        try:
+            setattr(change["owner"], change["name"], self.controls_spec[name][1][change["name"]])
+        finally:
+            self._building = False
+
     def _changed(self, change) -> None:
         if self._building:
             return
-        new = change["new"]
-        if new is None or (isinstance(new, float) and not math.isfinite(new)):
-            # "no selection" or a NaN, which a page can send (a slider lets NaN through): refused
-            self._building = True
-            try:
-                change["owner"].value = change["old"]
-            finally:
-                self._building = False
-            return
-        if change["owner"] is self.controls.get("preset"):
-            self.set(**preset_defaults(change["new"]))
+        new, widget = change["new"], change["owner"]
+        name = next(n for n, w in self.controls.items() if w is widget)
+        if not self.allowed(name, new):
+            # "no selection", a NaN, or a value past the limits, which a page can send after
+            # rewriting a slider's max: put back (a number past the range is clamped to it)
+            kwargs = self.controls_spec[name][1]
+            clamp = (isinstance(new, (int, float)) and not isinstance(new, bool) and math.isfinite(new)
+                     and "min" in kwargs)
+            self._refuse(widget, min(max(new, kwargs["min"]), kwargs["max"]) if clamp else change["old"])
+            if not clamp:
+                return
+        if widget is self.controls.get("preset"):
+            self.set(**preset_defaults(widget.value))
             return
         self._request()
 
@@ -284,7 +318,15 @@ class App(traitlets.HasTraits):
     def _compute(self, job):
         settings, custom = job
         try:
-            return settings, self._run(settings, custom), None
+            with warnings.catch_warnings():
+                warnings.simplefilter("ignore", InstabilityWarning)    # said on the page instead
+                result = self._run(settings, custom)
+            response = result[0] if isinstance(result, tuple) else result
+            if response.unstable:
+                raise ValueError("these settings make the response grow without bound (parametric "
+                                 "instability: the mesh frequency near twice a natural frequency with too "
+                                 "little damping), so there is nothing to plot")
+            return settings, result, None
         except (ValueError, TypeError, FloatingPointError) as exc:
             return settings, None, str(exc)
         except Exception as exc:                              # never a traceback in the page
@@ -349,7 +391,7 @@ class App(traitlets.HasTraits):
         message on the page, rather than refused."""
         known = {f.name for f in fields(cls.settings_class)}
         settings, ignored = {}, []
-        parsed = parse_qs(query or "")
+        parsed = parse_qs(query or "", max_num_fields=100)
         restored = parsed.pop(RESTORED, None) is not None
         for key, values in parsed.items():
             value = values[-1]
@@ -357,15 +399,20 @@ class App(traitlets.HasTraits):
                 if key not in known:
                     raise KeyError(key)
                 default = getattr(cls.settings_class(), key)
-                settings[key] = (value.lower() in ("1", "true", "yes") if isinstance(default, bool)
-                                 else presets.canonical_name(value) if key == "preset" else type(default)(value))
+                value = (value.lower() in ("1", "true", "yes") if isinstance(default, bool)
+                         else presets.canonical_name(value) if key == "preset" else type(default)(value))
+                if key in cls.controls_spec and not cls.allowed(key, value):
+                    raise ValueError(key)
+                settings[key] = value
                 cls.settings_class(**settings).parameters()
-            except (KeyError, ValueError, TypeError):
+            except (KeyError, ValueError, TypeError, OverflowError):
                 settings.pop(key, None)
                 ignored.append(key)
         note = ""
         if ignored:
-            note += f" <span style='color:#b00020'>(ignored from the URL: {', '.join(ignored)})</span>"
+            # the address is the page's to write: what is shown of it is escaped and cut short
+            shown = ", ".join(html.escape(k[:40]) for k in ignored[:10]) + (" …" if len(ignored) > 10 else "")
+            note += f" <span style='color:#b00020'>(ignored from the URL: {shown})</span>"
         if restored:
             note += (" <b style='color:#664d03'>(the server restarted your session: "
                      "your settings are restored)</b>")

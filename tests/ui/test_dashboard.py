@@ -191,3 +191,40 @@ def test_a_nan_sent_to_a_slider_is_refused(dash):
     y = np.array(dash.psd_panel.mark("PSD").y)
     dash.controls["speed_rpm"].value = float("nan")
     assert dash.controls["speed_rpm"].value == 2000.0 and np.array_equal(y, dash.psd_panel.mark("PSD").y)
+
+
+# -- what an attack on the served pages found (issue: every finding a regression test) ----------
+def test_an_address_cannot_inject_markup():
+    d = Dashboard.from_query_string("%3Cimg+src%3Dx+onerror%3Dalert(1)%3E=1&x" + "y" * 100 + "=2",
+                                    background=False)
+    assert "<img" not in d.message.value and "&lt;img src=x onerror=alert(1)&gt;" in d.message.value
+    assert "y" * 41 not in d.message.value
+    d.close()
+
+
+@pytest.mark.parametrize("query", ["coordinate=z", "window=all", "stiffness=moon", "preset=<b>", "speed_rpm=1e9",
+                                   "duration=95", "torque=1e7", "te_noise_std=1e-3", "seed=-4", "speed_rpm=inf"])
+def test_a_link_with_a_value_no_control_offers_opens_the_page_anyway(query):
+    d = Dashboard.from_query_string(query, background=False)
+    assert d.response is not None and "ignored from the URL" in d.message.value
+    assert d.settings == Dashboard(background=False).settings
+    d.close()
+
+
+def test_the_noise_dashboard_survives_bad_links_too():
+    from gearlab.ui import NoiseDashboard
+    for query in ("member=moon", "transfer=x", "waviness=rough", "duration=50"):
+        d = NoiseDashboard.from_query_string(query, background=False)
+        assert d.levels is not None and "ignored from the URL" in d.message.value
+        d.close()
+
+
+def test_a_page_that_rewrites_a_sliders_max_cannot_send_past_the_dashboards_limit(dash):
+    slider = dash.controls["duration"]
+    slider.max = 95.0                                     # what a hostile page can send
+    assert slider.max == 1.0                              # put back at once
+    slider.value = 1.0
+    dash.controls["speed_rpm"].max = 1e5
+    dash.controls["speed_rpm"].value = 1e5
+    assert dash.controls["speed_rpm"].value == 10000.0 and dash.response.operating.speed_rpm == 10000.0
+    assert len(dash.response.t) < 60_000                  # 1 s at most, not 95 s

@@ -174,3 +174,61 @@ def test_first_mathieu_tongue(study):
         edges.append((inside + outside) / 2)
     assert edges[0] == pytest.approx(lower, abs=0.001)
     assert edges[1] == pytest.approx(upper, abs=0.001)
+
+
+# -- growth is detected, the run stopped before overflow, and reported ------------------------
+def _tongue_run(study, ratio, zeta=0.005):
+    """The study pair with k = k̄ (1 + 0.3 cos ω_m t) and light damping, at ω_m = ratio × ω_n."""
+    import dataclasses
+    import warnings
+
+    from gearlab import InstabilityWarning, Scenario, simulate
+    pair = dataclasses.replace(study[0], mesh_damping_ratio=zeta)
+    k0 = mesh_stiffness(pair).mean
+    f_n = max(modes(pair, k0).frequencies)
+    op = Operating(ratio * f_n * 60 / pair.pinion.teeth, study[1].torque)
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always", InstabilityWarning)
+        r = simulate(pair, op, Scenario(te_amplitude=1e-6, mu_mean=0.0, tooth_separation=False),
+                     duration=0.05, mesh=sinusoidal_stiffness(pair, k0, 0.3))
+    return r, [w for w in caught if issubclass(w.category, InstabilityWarning)]
+
+
+def test_inside_the_first_tongue_the_run_is_stopped_and_reported(study):
+    r, warned = _tongue_run(study, 2.0)
+    assert r.unstable and warned and "grows without bound, growing ×10 every" in str(warned[0].message)
+    assert np.all(np.isfinite(r.dte)) and np.abs(r.dte).max() < 0.1          # stopped long before 1e78
+    assert len(r.t) < 0.05 * r.sample_rate
+
+
+def test_outside_the_tongue_no_warning(study):
+    r, warned = _tongue_run(study, 1.3)
+    assert not r.unstable and not warned and len(r.t) >= 0.05 * r.sample_rate
+
+
+def test_an_unstable_run_is_a_message_in_the_dashboard_and_a_line_on_the_command_line(study, tmp_path, capsys):
+    import dataclasses
+    from gearlab.cli import main
+    from gearlab.config import RunConfig, save_config
+    from gearlab.ui import Dashboard
+    r, _ = _tongue_run(study, 2.0)
+    d = Dashboard(background=False, duration=0.05)
+    good = d.response
+    d._run = lambda settings, custom: r                        # settings that go unstable
+    d.set(torque=1000.0)
+    assert d.response is good and "grow without bound" in d.message.value and "last good run" in d.message.value
+    d.close()
+    # the command line: the same pair and stiffness from files, one warning line, exit 0
+    pair = dataclasses.replace(study[0], mesh_damping_ratio=0.005)
+    k0 = mesh_stiffness(pair).mean
+    table = tmp_path / "k.csv"
+    phases = np.arange(200) / 200
+    table.write_text("phase,stiffness_N_per_m\n" + "".join(f"{p},{k0 * (1 + 0.3 * np.cos(2 * np.pi * p))}\n"
+                                                           for p in phases))
+    config = tmp_path / "c.toml"
+    save_config(config, RunConfig(pair, r.operating, r.scenario, duration=0.05))
+    capsys.readouterr()
+    assert main(["simulate", "--config", str(config), "--stiffness", str(table), "--json"]) == 0
+    err = capsys.readouterr().err.strip().splitlines()
+    assert all(line.startswith("gearlab: warning: ") for line in err)           # one line each, no source dump
+    assert sum("the response grows without bound" in line for line in err) == 1
