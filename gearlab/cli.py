@@ -119,6 +119,9 @@ def _parser() -> argparse.ArgumentParser:
     sw.add_argument("--workers", type=int, help="processes (all cores by default)")
     sw.add_argument("--scheduler", help="run on Dask: 'local' for an embedded LocalCluster, or a scheduler address")
     sw.add_argument("--checkpoint", help="append each finished point to this file; resume from it if it exists")
+    sw.add_argument("--direction", choices=("independent", "up", "down", "both"), default="independent",
+                    help="each point afresh (in parallel), or continued from the previous speed going up, "
+                         "down, or both ways (shows a resonance's jump and hysteresis)")
     sw.add_argument("--monte-carlo", type=int, metavar="N",
                     help="instead of a speed sweep, N realisations of the scenario: means with 95 %% intervals")
     sw.add_argument("--out", help="write the sweep as CSV")
@@ -216,22 +219,29 @@ def _sweep(args) -> int:
         raise ValueError(f"--points {args.points} is out of range: must be at least 2")
     if args.out and not args.out.endswith(".csv"):
         raise ValueError(f"--out {args.out!r}: the file name must end in .csv")
-    s = speed_sweep(run.pair, run.operating.torque, np.linspace(args.start, args.stop, args.points),
-                    run.scenario, duration=min(run.duration, 0.25), workers=args.workers,
-                    progress=not args.json, scheduler=args.scheduler, checkpoint=args.checkpoint)
-    rows = s.rows()
+    speeds = np.linspace(args.start, args.stop, args.points)
+    directions = ("up", "down") if args.direction == "both" else (args.direction,)
+    sweeps = [speed_sweep(run.pair, run.operating.torque, speeds, run.scenario, duration=min(run.duration, 0.25),
+                          workers=args.workers, progress=not args.json, scheduler=args.scheduler,
+                          checkpoint=args.checkpoint, direction=d) for d in directions]
+    rows = [row for s in sweeps for row in s.rows()]
     if args.out:
         def write(text):
             w = csv.DictWriter(text, fieldnames=list(rows[0]))
             w.writeheader()
             w.writerows(rows)
         _atomic_write_text(args.out, write)
-    f_peak, n_peak = s.peak()
+    peaks = {s.direction: dict(zip(("mesh_frequency_Hz", "speed_rpm"), s.peak())) for s in sweeps}
     if args.json:
-        json.dump({"peak": {"mesh_frequency_Hz": f_peak, "speed_rpm": n_peak}, "rows": rows}, sys.stdout, indent=1)
+        peak = peaks[directions[0]] if len(peaks) == 1 else peaks
+        json.dump({"peak": peak, "rows": rows}, sys.stdout, indent=1)
         sys.stdout.write("\n")
     else:
-        print(f"largest RMS DTE at f_m = {f_peak:.0f} Hz ({n_peak:.0f} rpm)")
+        for s in sweeps:
+            f_peak, n_peak = s.peak()
+            k = int(np.argmax(s.rms_dte))
+            print(f"{s.direction}: largest RMS DTE at f_m = {f_peak:.0f} Hz ({n_peak:.0f} rpm), dynamic factor "
+                  f"{s.dynamic_factor[k]:.2f}, teeth apart {s.separated[k]:.0%} of the time")
     return 0
 
 

@@ -143,6 +143,11 @@ class Response(Plottable):
         save_response(self, path)
 
     @property
+    def final_state(self) -> np.ndarray:
+        """The state at the last sample (displacements then velocities, SI), to continue from."""
+        return np.concatenate([self.displacement.array[-1], self.velocity.array[-1]])
+
+    @property
     def mesh_deflection(self) -> np.ndarray:
         """Mesh deflection δ = dte + e(t), m; the teeth are out of contact where δ ≤ 0."""
         return self.dte + self.te
@@ -160,6 +165,7 @@ def _positive(name: str, value, hi: float, unit: str) -> float:
 def simulate(pair: GearPair, operating: Operating, scenario: Scenario | None = None,
              duration: float = 0.25, dt: float | None = None, *,
              transient: float | None = None, sample_rate: float | None = None,
+             initial_state: np.ndarray | None = None,
              mesh: MeshTable | None = None, te: TransmissionErrorTable | None = None) -> Response:
     """Integrate the six-coordinate spur-pair model by fixed-step RK4.
 
@@ -181,6 +187,11 @@ def simulate(pair: GearPair, operating: Operating, scenario: Scenario | None = N
     sample_rate : float, optional
         Store only about this many samples per second (every k-th step), Hz; every
         step by default.
+    initial_state : ndarray, shape (12,), optional
+        Where the run starts: the six displacements (m, rad) then their velocities (m/s,
+        rad/s), vibratory parts as in :class:`Response` — e.g. ``previous.final_state``,
+        which continues a run at new settings (a speed sweep that follows a resonance).
+        By default the static equilibrium.
     mesh : MeshTable, optional
         Mesh stiffness to use (see :mod:`gearlab.meshdata`); the potential-energy
         stiffness of ``pair`` by default.
@@ -258,6 +269,12 @@ def simulate(pair: GearPair, operating: Operating, scenario: Scenario | None = N
                          f"{dt:.3g} s); the limit is {MAX_SAMPLES:,}: shorten duration or set sample_rate")
 
     y0 = static_state(pair, operating, scenario, float(table.stiffness(0.0)[0]))
+    if initial_state is not None:
+        start = np.asarray(initial_state, dtype=float)
+        if start.shape != (12,) or not np.all(np.isfinite(start)):
+            raise ValueError(f"simulate initial_state must be 12 finite numbers (displacements in m and rad, then "
+                             f"velocities), got shape {start.shape}")
+        y0 = start.copy()
     ext = random_excitation(pair, operating, scenario, table, dt, n_tr + n_rec + stride)  # + the last interval
     if te is not None:
         if not len(ext):
@@ -277,7 +294,8 @@ def simulate(pair: GearPair, operating: Operating, scenario: Scenario | None = N
             pass                          # growing already in the transient: the record starts at rest
     try:
         arrays = record(y0, t0)
-    except _Stopped as stop:
+    except _Stopped as first:
+        stop = first
         if t0 > 0:                        # it was growing through the transient: record it from rest
             t0 = 0.0
             try:

@@ -22,6 +22,10 @@ from .params import GearPair, Operating, Scenario
 __all__ = ["SpeedSweep", "speed_sweep"]
 
 
+#: how the points of a sweep start: each afresh, or each from the previous speed's final state
+DIRECTIONS = ("independent", "up", "down")
+
+
 @dataclass(frozen=True)
 class SpeedSweep(Plottable):
     """One row per speed.
@@ -34,12 +38,23 @@ class SpeedSweep(Plottable):
         RMS of the DTE about its mean, m.
     acceleration_std : ndarray, shape (n, 6)
         m/s² (rad/s² for rotations), in :data:`gearlab.model.COORDINATES` order.
+    dynamic_factor : ndarray
+        Largest mesh force over the static load T_p / r_bp, dimensionless.
+    separated : ndarray
+        Fraction of the time the teeth are out of contact (mesh force zero).
+    direction : str
+        ``"independent"`` (each point from rest), ``"up"`` or ``"down"`` (each point from the
+        previous speed's final state, in that order of speed: a softening resonance's jump
+        and hysteresis show as the two directions differing).
     """
 
     speed_rpm: np.ndarray
     mesh_frequency: np.ndarray
     rms_dte: np.ndarray
     acceleration_std: np.ndarray
+    dynamic_factor: np.ndarray
+    separated: np.ndarray
+    direction: str = "independent"
 
     def peak(self) -> tuple[float, float]:
         """(mesh frequency in Hz, speed in rpm) of the largest RMS DTE."""
@@ -49,15 +64,22 @@ class SpeedSweep(Plottable):
     def rows(self) -> list[dict]:
         """The sweep as a list of plain dicts (for CSV or JSON)."""
         return [{"speed_rpm": float(s), "mesh_frequency_Hz": float(f), "rms_dte_m": float(d),
-                 **{f"{c}_acc_std": float(a) for c, a in zip(COORDINATES, row)}}
-                for s, f, d, row in zip(self.speed_rpm, self.mesh_frequency, self.rms_dte, self.acceleration_std)]
+                 "dynamic_factor": float(k), "separated_fraction": float(p),
+                 **{f"{c}_acc_std": float(a) for c, a in zip(COORDINATES, row)}, "direction": self.direction}
+                for s, f, d, k, p, row in zip(self.speed_rpm, self.mesh_frequency, self.rms_dte,
+                                              self.dynamic_factor, self.separated, self.acceleration_std)]
+
+
+def _measures(r, pair, torque) -> tuple:
+    static = torque / pair.base_radius.pinion
+    return (float(np.std(r.dte)), [float(np.std(r.acceleration[c])) for c in COORDINATES],
+            float(r.mesh_force.max() / static) if static > 0 else float("nan"), float(np.mean(r.mesh_force == 0)))
 
 
 def _point(args):
     from .simulate import simulate
     pair, operating, scenario, duration = args
-    r = simulate(pair, operating, scenario, duration=duration)
-    return float(np.std(r.dte)), [float(np.std(r.acceleration[c])) for c in COORDINATES]
+    return _measures(simulate(pair, operating, scenario, duration=duration), pair, operating.torque)
 
 
 def _read_checkpoint(path, speeds) -> dict:
@@ -72,16 +94,19 @@ def _read_checkpoint(path, speeds) -> dict:
             except json.JSONDecodeError:          # a line cut short by the interruption
                 continue
             i = row["index"]
-            if i < len(speeds) and row["speed_rpm"] == float(speeds[i]):
-                done[i] = (row["rms_dte"], row["acceleration_std"])
+            if i < len(speeds) and row["speed_rpm"] == float(speeds[i]) and "dynamic_factor" in row:
+                done[i] = (row["rms_dte"], row["acceleration_std"], row["dynamic_factor"], row["separated"])
     return done
 
 
 def speed_sweep(pair: GearPair, torque: float, speeds_rpm: Sequence[float], scenario: Scenario | None = None,
                 duration: float = 0.05, *, workers: int | None = None,
                 progress: bool | Callable[[int, int], None] = False, scheduler: object = None,
-                checkpoint: str | os.PathLike | None = None) -> SpeedSweep:
-    """Run one simulation per pinion speed (rpm) at ``torque`` (N·m), on all cores by default.
+                checkpoint: str | os.PathLike | None = None, direction: str = "independent") -> SpeedSweep:
+    """Run one simulation per pinion speed (rpm) at ``torque`` (N·m), on all cores by default;
+    or, with ``direction="up"`` or ``"down"``, one after another in that order of speed, each
+    starting from the previous speed's final state (after its own settling), so that a
+    softening resonance shows its jump and the up and down sweeps differ over a band.
 
     Parameters
     ----------
@@ -102,7 +127,11 @@ def speed_sweep(pair: GearPair, torque: float, speeds_rpm: Sequence[float], scen
         Run on Dask instead (see :mod:`gearlab.parallel`).
     checkpoint : str or path-like, optional
         A file to which every finished point is appended as it arrives; a sweep started
-        again with the same file runs only the points it does not hold yet.
+        again with the same file runs only the points it does not hold yet (independent
+        sweeps only: a continued sweep depends on its order).
+    direction : str
+        ``"independent"`` (default; in parallel), ``"up"`` or ``"down"`` (in this process, in
+        order of increasing or decreasing speed, continuing each point from the last).
 
     Examples
     --------
@@ -115,6 +144,13 @@ def speed_sweep(pair: GearPair, torque: float, speeds_rpm: Sequence[float], scen
     if speeds.ndim != 1 or len(speeds) == 0:
         raise ValueError("speed_sweep speeds_rpm must be a non-empty sequence of speeds (rpm)")
     scenario = Scenario() if scenario is None else scenario
+    if direction not in DIRECTIONS:
+        raise ValueError(f"speed_sweep direction {direction!r} is not one of {', '.join(DIRECTIONS)}")
+    if direction != "independent":
+        if checkpoint is not None or scheduler is not None:
+            raise ValueError("speed_sweep: a continued (up or down) sweep runs in order, in this process: "
+                             "it takes no checkpoint or scheduler")
+        return _continued(pair, torque, speeds, scenario, duration, direction, progress)
     jobs = [(pair, Operating(float(s), torque), scenario, duration) for s in speeds]
     results = _read_checkpoint(checkpoint, speeds)
     log = open(checkpoint, "a") if checkpoint is not None else None
@@ -123,12 +159,33 @@ def speed_sweep(pair: GearPair, torque: float, speeds_rpm: Sequence[float], scen
             results[i] = result
             if log is not None:
                 log.write(json.dumps({"index": i, "speed_rpm": float(speeds[i]), "rms_dte": result[0],
-                                      "acceleration_std": result[1]}) + "\n")
+                                      "acceleration_std": result[1], "dynamic_factor": result[2],
+                                      "separated": result[3]}) + "\n")
                 log.flush()
                 os.fsync(log.fileno())
     finally:
         if log is not None:
             log.close()
-    return SpeedSweep(speed_rpm=speeds, mesh_frequency=speeds * pair.pinion.teeth / 60,
-                      rms_dte=np.array([results[i][0] for i in range(len(speeds))]),
-                      acceleration_std=np.array([results[i][1] for i in range(len(speeds))]))
+    return _sweep(pair, speeds, [results[i] for i in range(len(speeds))], direction)
+
+
+def _sweep(pair, speeds, results, direction) -> SpeedSweep:
+    rms, acc, factor, separated = (np.array(v) for v in zip(*results))
+    return SpeedSweep(speed_rpm=speeds, mesh_frequency=speeds * pair.pinion.teeth / 60, rms_dte=rms,
+                      acceleration_std=acc, dynamic_factor=factor, separated=separated, direction=direction)
+
+
+def _continued(pair, torque, speeds, scenario, duration, direction, progress) -> SpeedSweep:
+    """An up or down sweep: in order, each point from the previous one's final state."""
+    from .parallel import progress_bar
+    from .simulate import simulate
+    order = np.argsort(speeds, kind="stable")[:: 1 if direction == "up" else -1]
+    report = progress_bar(len(speeds)) if progress is True else (progress or None)
+    results, state = {}, None
+    for done, i in enumerate(order, 1):
+        r = simulate(pair, Operating(float(speeds[i]), torque), scenario, duration=duration, initial_state=state)
+        state = r.final_state
+        results[i] = _measures(r, pair, torque)
+        if report:
+            report(done, len(speeds))
+    return _sweep(pair, speeds, [results[i] for i in range(len(speeds))], direction)

@@ -274,7 +274,8 @@ def pair_loads(response: "Response", periods: float = 3, points: int = POINTS) -
                 "normal load (N)", tuple(series))
 
 
-_SWEPT = {"rms_dte": ("RMS DTE", "m")}
+_SWEPT = {"rms_dte": ("RMS DTE", "m"), "dynamic_factor": ("dynamic factor", "1"),
+          "separated": ("time out of contact", "1")}
 
 
 def speed_sweep(sweep: "SpeedSweep", quantity: str = "rms_dte") -> View:
@@ -285,17 +286,20 @@ def speed_sweep(sweep: "SpeedSweep", quantity: str = "rms_dte") -> View:
     sweep : SpeedSweep
         From :func:`gearlab.speed_sweep`.
     quantity : str
-        ``"rms_dte"`` or a coordinate name (``pinion_y`` …) for its acceleration std.
+        ``"rms_dte"``, ``"dynamic_factor"`` (largest mesh force over the static load),
+        ``"separated"`` (fraction of the time), or a coordinate name (``pinion_y`` …) for its
+        acceleration std.
     """
     _check("quantity", quantity, tuple(_SWEPT) + COORDINATES)
     if quantity in _SWEPT:
-        y, (name, unit) = sweep.rms_dte, _SWEPT[quantity]
+        y, (name, unit) = getattr(sweep, quantity), _SWEPT[quantity]
     else:
         c = quantity.split("_")[1]
         y, name, unit = sweep.acceleration_std[:, COORDINATES.index(quantity)], f"{quantity} acc. std", _unit(c)
     f_peak, rpm_peak = sweep.peak()
-    return View(f"{name} against speed (peak at {rpm_peak:.0f} rpm, f_m = {f_peak:.0f} Hz)", "speed (rpm)",
-                f"{name} ({unit})", (Series(sweep.speed_rpm, y, label=name, color="#1f77b4"),
+    return View(f"{name} against speed (RMS DTE peak at {rpm_peak:.0f} rpm, f_m = {f_peak:.0f} Hz)",
+                "speed (rpm)",
+                f"{name} ({unit})", (Series(sweep.speed_rpm, y, label=f"{name}, {sweep.direction}", color="#1f77b4"),
                                      Series(sweep.speed_rpm, y, color="#1f77b4", kind="points", width=16)))
 
 

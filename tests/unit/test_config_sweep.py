@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 import gearlab
-from gearlab import Scenario, presets
+from gearlab import Scenario, presets, simulate
 from gearlab.cli import main
 from gearlab.config import RunConfig, load_config, save_config
 from gearlab.stiffness import mesh_stiffness
@@ -92,3 +92,48 @@ def test_cli_sweep_writes_csv(tmp_path):
     bad = subprocess.run([sys.executable, "-m", "gearlab.cli", "sweep", "--points", "1"], capture_output=True,
                          text=True, timeout=60)
     assert bad.returncode == 2 and "--points 1 is out of range" in bad.stderr
+
+
+# -- continued sweeps: the jump and hysteresis of a softening resonance -------------------------
+@pytest.fixture(scope="module")
+def both_ways():
+    pair, op = presets.study_pair(), presets.study_operating()
+    speeds = np.arange(4000, 7001, 100.0)
+    return [speed_sweep(pair, op.torque, speeds, duration=0.05, direction=d) for d in ("up", "down")]
+
+
+def test_up_and_down_sweeps_differ_over_the_band_of_the_jump_and_agree_away_from_it(both_ways):
+    up, down = both_ways
+    ratio = np.maximum(up.rms_dte, down.rms_dte) / np.minimum(up.rms_dte, down.rms_dte)
+    assert ratio.max() > 1.2                                       # hysteresis
+    far = (up.speed_rpm <= 4400) | (up.speed_rpm >= 6000)
+    assert np.all(ratio[far] < 1.02)
+    linear = speed_sweep(presets.study_pair(), 2340.7, up.speed_rpm, Scenario(tooth_separation=False),
+                         duration=0.05, workers=1)
+    jump = up.speed_rpm[np.argmax(np.diff(up.rms_dte)) + 1]
+    assert jump < linear.peak()[1]                                 # on the softening side of the linear peak
+    assert up.separated.max() > 0.3 and np.all(up.dynamic_factor > 1)
+    assert up.direction == "up" and {r["direction"] for r in down.rows()} == {"down"}
+
+
+def test_a_continued_point_starts_from_the_previous_final_state():
+    pair, op = presets.study_pair(), presets.study_operating()
+    r = simulate(pair, op, duration=0.02)
+    again = simulate(pair, op, duration=0.02, transient=0.0, initial_state=r.final_state)
+    assert again.dte[0] == pytest.approx(r.dte[-1], rel=1e-9)
+    with pytest.raises(ValueError, match="initial_state must be 12 finite numbers"):
+        simulate(pair, op, duration=0.01, initial_state=[0.0] * 11)
+    with pytest.raises(ValueError, match="direction 'sideways' is not one of independent, up, down"):
+        speed_sweep(pair, op.torque, [1000.0], direction="sideways")
+    with pytest.raises(ValueError, match="takes no checkpoint"):
+        speed_sweep(pair, op.torque, [1000.0], direction="up", checkpoint="x.jsonl")
+
+
+def test_the_command_line_sweeps_both_ways(tmp_path):
+    from gearlab.cli import main
+    out = tmp_path / "both.csv"
+    assert main(["sweep", "--from", "4500", "--to", "5000", "--points", "3", "--duration", "0.02",
+                 "--direction", "both", "--out", str(out), "--json"]) == 0
+    lines = out.read_text().splitlines()
+    assert len(lines) == 7 and lines[1].endswith(",up") and lines[-1].endswith(",down")
+    assert "dynamic_factor" in lines[0] and "separated_fraction" in lines[0]
