@@ -10,6 +10,7 @@ import io
 from dataclasses import dataclass
 
 import ipywidgets as W
+import numpy as np
 
 from .. import presets
 from ..analysis import psd, std_table
@@ -36,6 +37,7 @@ class Settings:
     torque: float = 2340.7
     random_error: bool = False
     random_friction: bool = False
+    tooth_separation: bool = True
     te_noise_std: float = 5e-6
     noise_model: str = "band-limited"
     mu_mean: float = 0.109
@@ -51,6 +53,7 @@ class Settings:
         """(pair, operating, scenario, duration) for the library; raises on a bad value."""
         pair = preset_pair(self.preset)
         scenario = Scenario(random_error=self.random_error, random_friction=self.random_friction,
+                            tooth_separation=self.tooth_separation,
                             te_noise_std=self.te_noise_std, noise_model=self.noise_model,
                             mu_mean=self.mu_mean, mu_std=self.mu_std,
                             contact_noise_std=self.contact_noise_std, seed=self.seed)
@@ -81,10 +84,12 @@ class Settings:
 # (widget factory, keyword arguments) for each setting; ranges clamp what the page may send
 _CONTROLS = {
     "preset": (W.Dropdown, dict(options=list(presets.PRESETS), description="preset")),
-    "speed_rpm": (W.FloatSlider, dict(min=100, max=10000, step=50, description="speed (rpm)")),
+    # up to 15000 rpm: past the study pair's first parametric tongue (f_m ≈ 2 f_n near 13000 rpm)
+    "speed_rpm": (W.FloatSlider, dict(min=100, max=15000, step=50, description="speed (rpm)")),
     "torque": (W.FloatSlider, dict(min=0, max=6000, step=10, description="torque (N·m)")),
     "random_error": (W.Checkbox, dict(description="random transmission error")),
     "random_friction": (W.Checkbox, dict(description="random friction parameters")),
+    "tooth_separation": (W.Checkbox, dict(description="teeth may separate")),
     "te_noise_std": (W.FloatSlider, dict(min=0, max=20e-6, step=0.5e-6, readout_format=".1e",
                                          description="TE noise σ (m)")),
     "noise_model": (W.Dropdown, dict(options=list(NOISE_MODELS), description="noise model")),
@@ -139,7 +144,7 @@ class Dashboard(App):
             W.HTML("<h3 style='margin:4px 0'>gearlab explorer: vibration of a spur gear pair</h3>"),
             self.message,
             W.HBox([W.VBox([c[n] for n in ("preset", "speed_rpm", "torque", "duration", "coordinate",
-                                           "window", "stiffness")] + [self.upload]),
+                                           "window", "stiffness", "tooth_separation")] + [self.upload]),
                     W.VBox([c[n] for n in ("random_error", "te_noise_std", "noise_model", "seed")]),
                     W.VBox([c[n] for n in ("random_friction", "mu_mean", "mu_std", "contact_noise_std")])],
                    layout=W.Layout(flex_flow="row wrap")),
@@ -176,10 +181,11 @@ class Dashboard(App):
 
     @staticmethod
     def _summary(settings, response) -> str:
+        apart = float(np.mean(response.mesh_force == 0))
         return (f"{settings.preset} pair, {settings.speed_rpm:g} rpm, {settings.torque:g} N·m, "
                 f"{settings.stiffness} stiffness: "
                 f"f_m = {response.mesh_frequency:.0f} Hz, dt = {response.dt * 1e6:.2f} µs, "
-                f"{len(response.t)} samples")
+                f"{len(response.t)} samples; <b>teeth out of contact {apart:.0%} of the time</b>")
 
     # -- drawing -------------------------------------------------------------------------
     def _render(self, r, b):

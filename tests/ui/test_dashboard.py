@@ -226,5 +226,12 @@ def test_a_page_that_rewrites_a_sliders_max_cannot_send_past_the_dashboards_limi
     slider.value = 1.0
     dash.controls["speed_rpm"].max = 1e5
     dash.controls["speed_rpm"].value = 1e5
-    assert dash.controls["speed_rpm"].value == 10000.0 and dash.response.operating.speed_rpm == 10000.0
+    assert dash.controls["speed_rpm"].value == 15000.0 and dash.response.operating.speed_rpm == 15000.0
     assert len(dash.response.t) < 60_000                  # 1 s at most, not 95 s
+
+
+def test_the_separation_switch_and_the_time_out_of_contact(dash):
+    dash.set(speed_rpm=5000.0)
+    assert dash.response.scenario.tooth_separation and "teeth out of contact 46% of the time" in dash.message.value
+    dash.set(tooth_separation=False)
+    assert not dash.response.scenario.tooth_separation and "teeth out of contact 0% of the time" in dash.message.value
