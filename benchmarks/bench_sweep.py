@@ -48,6 +48,16 @@ def main():
                for a in (s2, sd))
     print(f"  results identical across executors: {same}")
 
+    # a continued sweep up and down through the softening resonance (deterministic, teeth may separate)
+    speeds = np.linspace(4000.0, 7000.0, 61)
+    t0 = time.perf_counter()
+    up, down = (speed_sweep(PAIR, 2340.7, speeds, duration=0.05, direction=d) for d in ("up", "down"))
+    t_both = time.perf_counter() - t0
+    band = speeds[np.abs(up.rms_dte / down.rms_dte - 1) > 0.2]
+    print(f"61-point sweep up and down, 4000-7000 rpm, 0.05 s per point: {t_both:.2f} s in one process "
+          f"(each direction runs in order); up and down differ by > 20 % in RMS DTE at "
+          f"{band.min():.0f}-{band.max():.0f} rpm" if band.size else "; no hysteresis found")
+
 
 if __name__ == "__main__":
     main()

@@ -87,6 +87,20 @@ def _clenshaw(c, piece, j, x):
 
 @njit(cache=True, error_model="numpy")
 def rhs(t, y, dy, P, bp, coef, sign, piece, kper, ext, t0, half, teeth, work):
+    """Right-hand side of the equations of motion, each pair in or out of contact by the sign
+    of its gap at this instant (see :func:`_rhs`); writes dy and returns the mesh force N.
+    ``work`` is (2, slots) or larger."""
+    contact = np.ones(coef.shape[1] + 1)
+    scratch = np.empty((3, coef.shape[1] + 1))
+    n = _rhs(t, y, dy, P, bp, coef, sign, piece, kper, ext, t0, half, teeth, scratch, contact, True)
+    for r in range(2):
+        for j in range(coef.shape[1]):
+            work[r, j] = scratch[r, j]
+    return n
+
+
+@njit(cache=True, error_model="numpy")
+def _rhs(t, y, dy, P, bp, coef, sign, piece, kper, ext, t0, half, teeth, work, contact, decide):
     """Right-hand side of the equations of motion; writes dy and returns the mesh force N.
 
     ``piece`` is the mesh-table piece the current (sub)step lies in and ``kper`` the
@@ -94,7 +108,11 @@ def rhs(t, y, dy, P, bp, coef, sign, piece, kper, ext, t0, half, teeth, work):
     piece, which is what lets RK4 keep its order across contact changes. ``teeth``
     holds, per pinion and gear tooth, the waviness phase and the manufacturing errors
     (rows ``TEETH_*``); each pair's deflection takes its own two teeth's. On return
-    ``work[0]`` holds each pair slot's stiffness and ``work[1]`` its normal load.
+    ``work[0]`` holds each pair slot's stiffness, ``work[1]`` its normal load and ``work[2]``
+    its *gap* g_j = min(d_j, d_j + c q̇ / k), positive in contact (``work[2, slots]`` the lumped
+    mesh's). With tooth separation, ``contact[j]`` (``contact[slots]`` for the lumped mesh)
+    says whether a pair is in contact: held fixed over a (sub)step, so that RK4 keeps its order
+    (the step ends where a gap crosses zero); with ``decide`` it is set here from the gaps.
     """
     rbp = P[RB_P]
     rbg = P[RB_G]
@@ -141,6 +159,7 @@ def rhs(t, y, dy, P, bp, coef, sign, piece, kper, ext, t0, half, teeth, work):
     n = 0.0
     for j in range(n_slots):
         work[1, j] = 0.0
+        work[2, j] = 0.0
         if sign[piece, j] == 0.0:
             continue
         dj = delta                                       # this pair's deflection
@@ -155,14 +174,23 @@ def rhs(t, y, dy, P, bp, coef, sign, piece, kper, ext, t0, half, teeth, work):
                 dj += (teeth[TEETH_POS_P, ip] + teeth[TEETH_POS_G, ig]
                        + (teeth[TEETH_SLOPE_P, ip] - teeth[TEETH_SLOPE_G, ig]) * (s - P[S_MID]) * P[INV_PATH])
         nj = work[0, j] * (dj + cq)
-        if per_pair and separation and (dj <= 0.0 or nj < 0.0):
-            nj = 0.0
+        work[2, j] = min(dj, dj + cq)
+        if per_pair and separation:
+            if decide:
+                contact[j] = 1.0 if work[2, j] > 0.0 else 0.0
+            if contact[j] == 0.0:
+                nj = 0.0
         work[1, j] = nj
         n += nj
     if not per_pair:
         # one mesh spring: lumped loss of contact, load shared in proportion to stiffness
-        if separation and (n <= ktot * cq or n < 0.0):
-            n = 0.0
+        lumped = n / ktot if ktot > 0.0 else 0.0         # the stiffness-weighted deflection + c q̇ / k
+        work[2, n_slots] = min(lumped - cq, lumped)
+        if separation:
+            if decide:
+                contact[n_slots] = 1.0 if work[2, n_slots] > 0.0 else 0.0
+            if contact[n_slots] == 0.0:
+                n = 0.0
         for j in range(n_slots):
             work[1, j] = work[0, j] / ktot * n if ktot > 0.0 else 0.0
 
@@ -199,19 +227,19 @@ def rhs(t, y, dy, P, bp, coef, sign, piece, kper, ext, t0, half, teeth, work):
 
 
 @njit(cache=True, error_model="numpy")
-def _rk4(t, h, y, P, bp, coef, sign, piece, kper, ext, t0, half, teeth, work, k1, k2, k3, k4, tmp, n1):
+def _rk4(t, h, y, P, bp, coef, sign, piece, kper, ext, t0, half, teeth, work, contact, k1, k2, k3, k4, tmp, n1):
     """One classical RK4 step of length h from (t, y), in place; k1 must hold f(t, y) and n1
     the mesh force there. Returns the impulse of the mesh force over the step by the same
     quadrature, h (n1 + 2 n2 + 2 n3 + n4) / 6, N·s."""
     for i in range(12):
         tmp[i] = y[i] + 0.5 * h * k1[i]
-    n2 = rhs(t + 0.5 * h, tmp, k2, P, bp, coef, sign, piece, kper, ext, t0, half, teeth, work)
+    n2 = _rhs(t + 0.5 * h, tmp, k2, P, bp, coef, sign, piece, kper, ext, t0, half, teeth, work, contact, False)
     for i in range(12):
         tmp[i] = y[i] + 0.5 * h * k2[i]
-    n3 = rhs(t + 0.5 * h, tmp, k3, P, bp, coef, sign, piece, kper, ext, t0, half, teeth, work)
+    n3 = _rhs(t + 0.5 * h, tmp, k3, P, bp, coef, sign, piece, kper, ext, t0, half, teeth, work, contact, False)
     for i in range(12):
         tmp[i] = y[i] + h * k3[i]
-    n4 = rhs(t + h, tmp, k4, P, bp, coef, sign, piece, kper, ext, t0, half, teeth, work)
+    n4 = _rhs(t + h, tmp, k4, P, bp, coef, sign, piece, kper, ext, t0, half, teeth, work, contact, False)
     for i in range(12):
         y[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
     return h / 6.0 * (n1 + 2.0 * n2 + 2.0 * n3 + n4)
@@ -248,6 +276,46 @@ def _next_break(ta, tb, tm, inv_tm, bp):
     return nxt
 
 
+#: the most contact changes located within one step (past it, a chattering contact is
+#: integrated as it comes, as without event location)
+MAX_EVENTS = 32
+
+
+@njit(cache=True, error_model="numpy")
+def _flips(work, contact, sign, piece, n_slots, per_pair, flip):
+    """Mark in ``flip`` the contacts whose gap (``work[2]``) disagrees with ``contact``; how many."""
+    count = 0
+    for j in range(n_slots + 1):
+        flip[j] = 0.0
+        active = (j < n_slots and per_pair and sign[piece, j] != 0.0) or (j == n_slots and not per_pair)
+        if active and (work[2, j] > 0.0) != (contact[j] != 0.0):
+            flip[j] = 1.0
+            count += 1
+    return count
+
+
+@njit(cache=True, error_model="numpy")
+def _gap_at(ya, fa, yb, fb, h, s, ta, yi, dyi, P, bp, coef, sign, piece, kper, ext, t0, half, teeth, work,
+            contact, j):
+    """Gap j at fraction s of a (sub)step, on its cubic Hermite interpolant."""
+    _hermite(ya, fa, yb, fb, h, s, yi)
+    _rhs(ta + s * h, yi, dyi, P, bp, coef, sign, piece, kper, ext, t0, half, teeth, work, contact, False)
+    return work[2, j]
+
+
+@njit(cache=True, error_model="numpy")
+def _hermite(ya, fa, yb, fb, h, s, out):
+    """The cubic Hermite interpolant of a step of length h at fraction s."""
+    s2 = s * s
+    s3 = s2 * s
+    h00 = 2.0 * s3 - 3.0 * s2 + 1.0
+    h10 = s3 - 2.0 * s2 + s
+    h01 = -2.0 * s3 + 3.0 * s2
+    h11 = s3 - s2
+    for i in range(12):
+        out[i] = h00 * ya[i] + h10 * h * fa[i] + h01 * yb[i] + h11 * h * fb[i]
+
+
 @njit(cache=True, error_model="numpy", nogil=True)
 def integrate(y0, t0, dt, n_steps, stride, P, bp, coef, sign, ext, teeth, out_y, out_acc, out_f,
               out_pairs, out_avg, tail):
@@ -261,7 +329,12 @@ def integrate(y0, t0, dt, n_steps, stride, P, bp, coef, sign, ext, teeth, out_y,
 
     A step that contains a mesh-table breakpoint (a pair entering or leaving
     contact, or a pair crossing the pitch point) is split into sub-steps that end
-    exactly on it, so the integrand is smooth inside every (sub)step.
+    exactly on it, so the integrand is smooth inside every (sub)step. With tooth
+    separation, each pair's (or the lumped mesh's) contact is held fixed over a sub-step,
+    and a sub-step in which a gap changes sign is cut at the crossing — the root of the
+    gap along the step's cubic Hermite interpolant, by bisection — redone up to it, and the
+    contact switched there: the integration keeps its order through loss and recovery of
+    contact.
 
     Returns the number of stored samples, or −(index + 1) of the first sample whose
     state was not finite or whose DTE q passed ``P[Q_LIMIT]`` in compression (the run stops
@@ -270,13 +343,22 @@ def integrate(y0, t0, dt, n_steps, stride, P, bp, coef, sign, ext, teeth, out_y,
     tm = P[T_MESH]
     inv_tm = P[INV_T_MESH]
     half = 0.5 * dt
+    separation = P[SEPARATION] != 0.0
+    per_pair = P[TOOTH_PAIR] != 0.0
     y = y0.copy()
     k1 = np.empty(12)
     k2 = np.empty(12)
     k3 = np.empty(12)
     k4 = np.empty(12)
     tmp = np.empty(12)
-    work = np.empty((2, coef.shape[1]))
+    ya = np.empty(12)
+    fa = np.empty(12)
+    fb = np.empty(12)
+    yi = np.empty(12)
+    n_slots = coef.shape[1]
+    work = np.empty((3, n_slots + 1))
+    contact = np.ones(n_slots + 1)
+    flip = np.zeros(n_slots + 1)
     stored = 0
     last = (n_steps // stride) * stride                  # the step of the last stored sample
     end = last + stride if tail else n_steps
@@ -288,7 +370,7 @@ def integrate(y0, t0, dt, n_steps, stride, P, bp, coef, sign, ext, teeth, out_y,
         ta = t
         nxt = _next_break(ta, tb, tm, inv_tm, bp)
         kp, piece = _locate(0.5 * (ta + nxt) * inv_tm, bp)
-        fn = rhs(ta, y, k1, P, bp, coef, sign, piece, kp, ext, t0, half, teeth, work)
+        fn = _rhs(ta, y, k1, P, bp, coef, sign, piece, kp, ext, t0, half, teeth, work, contact, True)
         if n > 0 and n % stride == 0:
             out_avg[stored - 1] = impulse / (stride * dt)  # the sample interval that has just ended
             impulse = 0.0
@@ -305,20 +387,77 @@ def integrate(y0, t0, dt, n_steps, stride, P, bp, coef, sign, ext, teeth, out_y,
                 out_acc[stored, i] = k1[6 + i]
             out_f[stored] = fn
             out_avg[stored] = fn
-            for j in range(work.shape[1]):
+            for j in range(n_slots):
                 out_pairs[stored, j] = work[1, j]
             stored += 1
         if n == end:
             break
+        events = 0
         while True:
-            impulse += _rk4(ta, nxt - ta, y, P, bp, coef, sign, piece, kp, ext, t0, half, teeth, work,
-                            k1, k2, k3, k4, tmp, fn)
+            locate = separation and events < MAX_EVENTS
+            if locate:
+                for i in range(12):
+                    ya[i] = y[i]
+                    fa[i] = k1[i]
+            step_impulse = _rk4(ta, nxt - ta, y, P, bp, coef, sign, piece, kp, ext, t0, half, teeth, work,
+                                contact, k1, k2, k3, k4, tmp, fn)
+            if locate:
+                _rhs(nxt, y, fb, P, bp, coef, sign, piece, kp, ext, t0, half, teeth, work, contact, False)
+                if _flips(work, contact, sign, piece, n_slots, per_pair, flip) > 0:
+                    # a gap changed sign in this sub-step: find where, along its interpolant, by the
+                    # Illinois false position on the first such gap (signed: > 0 while it agrees)
+                    jf = 0
+                    while flip[jf] == 0.0:
+                        jf += 1
+                    side = 1.0 if contact[jf] != 0.0 else -1.0
+                    h = nxt - ta
+                    hi, g_hi = 1.0, side * work[2, jf]           # the end's gaps are still in work
+                    lo, g_lo = 0.0, side * _gap_at(ya, fa, y, fb, h, 0.0, ta, yi, tmp, P, bp, coef, sign, piece,
+                                                   kp, ext, t0, half, teeth, work, contact, jf)
+                    if g_lo <= 0.0:                              # it agreed only marginally at the start
+                        g_lo = 1e-300
+                    kept = 0
+                    for _ in range(60):
+                        mid = hi - g_hi * (hi - lo) / (g_hi - g_lo) if g_hi != g_lo else 0.5 * (lo + hi)
+                        if not lo < mid < hi:
+                            mid = 0.5 * (lo + hi)
+                        g_mid = side * _gap_at(ya, fa, y, fb, h, mid, ta, yi, tmp, P, bp, coef, sign, piece, kp,
+                                               ext, t0, half, teeth, work, contact, jf)
+                        if g_mid > 0.0:
+                            lo, g_lo = mid, g_mid
+                            kept = kept + 1 if kept >= 0 else 1
+                            if kept >= 2:
+                                g_hi *= 0.5
+                        else:
+                            hi, g_hi = mid, g_mid
+                            kept = kept - 1 if kept <= 0 else -1
+                            if kept <= -2:
+                                g_lo *= 0.5
+                        if hi - lo < 1e-13 or g_mid == 0.0:
+                            break
+                    for j in range(n_slots + 1):
+                        flip[j] = 1.0 if j == jf else 0.0
+                    # redo the sub-step up to the crossing, with the contact as it was
+                    t_cross = ta + hi * h
+                    for i in range(12):
+                        y[i] = ya[i]
+                        k1[i] = fa[i]
+                    impulse += _rk4(ta, t_cross - ta, y, P, bp, coef, sign, piece, kp, ext, t0, half, teeth,
+                                    work, contact, k1, k2, k3, k4, tmp, fn)
+                    for j in range(n_slots + 1):               # and switch it there
+                        if flip[j] != 0.0:
+                            contact[j] = 1.0 - contact[j]
+                    ta = t_cross
+                    fn = _rhs(ta, y, k1, P, bp, coef, sign, piece, kp, ext, t0, half, teeth, work, contact, False)
+                    events += 1
+                    continue
+            impulse += step_impulse
             if nxt >= tb:
                 break
             ta = nxt
             nxt = _next_break(ta, tb, tm, inv_tm, bp)
             kp, piece = _locate(0.5 * (ta + nxt) * inv_tm, bp)
-            fn = rhs(ta, y, k1, P, bp, coef, sign, piece, kp, ext, t0, half, teeth, work)
+            fn = _rhs(ta, y, k1, P, bp, coef, sign, piece, kp, ext, t0, half, teeth, work, contact, True)
     return stored
 
 

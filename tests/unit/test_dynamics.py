@@ -259,3 +259,23 @@ def test_the_period_mean_of_the_mesh_force_is_the_transmitted_load(study, sample
     load = op.torque / pair.base_radius.pinion
     assert r.average_mesh_force[:whole].mean() == pytest.approx(load, rel=1e-4)
     assert abs(r.mesh_force[:whole].mean() / load - 1) > 1e-3            # why the average is needed
+
+
+@pytest.mark.parametrize("mesh_model", ["single-mesh", "tooth-pair"])
+def test_fourth_order_with_the_teeth_separating(study, mesh_model):
+    """With contact loss located (each sub-step ends where a gap crosses zero), RK4 keeps its
+    order with 46 % of the time separated: DTE and acceleration std against a run at dt/16.
+    (Without it the DTE converged at first order and was 12 % off at the automatic step.)"""
+    pair, _ = study
+    op = Operating(5000.0, 2340.7)
+    sc = Scenario(mesh_model=mesh_model)
+    d0 = simulate(pair, op, sc, duration=0.005).dt
+    runs = {k: simulate(pair, op, sc, duration=0.03, dt=d0 / k, transient=0.03, sample_rate=1 / d0)
+            for k in (2, 4, 8, 16)}
+    ref = runs[16]
+    assert np.mean(ref.mesh_force == 0) > 0.3
+    m = min(len(r.t) for r in runs.values())
+    dte = [np.abs(runs[k].dte[:m] - ref.dte[:m]).max() for k in (2, 4, 8)]
+    std = [abs(runs[k].acceleration["pinion_y"][:m].std() - ref.acceleration["pinion_y"][:m].std()) for k in (4, 8)]
+    assert np.log2(dte[0] / dte[1]) >= 3.5 and np.log2(dte[1] / dte[2]) >= 3.5
+    assert np.log2(std[0] / std[1]) >= 3.5
