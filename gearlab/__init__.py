@@ -21,11 +21,11 @@ from .model import MeshTable, Modes, mesh_table, modes
 from .montecarlo import MonteCarloResult, monte_carlo
 from .params import Gear, GearPair, ImplausibleWarning, Operating, PerGear, Scenario
 from .simulate import InstabilityWarning, Response, simulate, warmup
-from .stiffness import MeshStiffness, iso6336_stiffness, mesh_stiffness, tooth_pair_stiffness
+from .stiffness import MeshStiffness, design_tip_relief, iso6336_stiffness, mesh_stiffness, tooth_pair_stiffness
 from .sweep import SpeedSweep, speed_sweep
 
 __all__ = ["Gear", "GearPair", "Operating", "PerGear", "Scenario", "ImplausibleWarning", "InstabilityWarning", "Response", "MeshTable",
-           "simulate", "warmup", "mesh_stiffness", "tooth_pair_stiffness", "iso6336_stiffness",
+           "simulate", "warmup", "mesh_stiffness", "tooth_pair_stiffness", "iso6336_stiffness", "design_tip_relief",
            "mesh_table", "modes", "presets", "analysis", "std_table", "compare", "psd",
            "phase_portrait", "poincare_section", "random_error_effect", "random_friction_effect",
            "monte_carlo", "iso1328_tolerances", "constant_stiffness", "sinusoidal_stiffness",

@@ -61,12 +61,21 @@ PARAMETERS = (
     ("S_MID", "middle of the path of contact from the pitch point", "m", "Mesh stiffness"),
     ("INV_PATH", "1 / length of the path of contact", "1/m", "Mesh stiffness"),
     ("Q_LIMIT", "q (compression) past which a run is stopped as growing without bound", "m", "Integration"),
+    ("BACKLASH", "b, backlash along the line of action (0: no back flanks)", "m", "Backlash and tip relief"),
+    ("S_END", "s_E, end of the path of contact from the pitch point", "m", "Mesh stiffness"),
+    ("RELIEF_P", "C_p, pinion tip relief at its tip", "m", "Backlash and tip relief"),
+    ("RELIEF_LEN_P", "L_p, length of the path over which the pinion relief applies", "m", "Backlash and tip relief"),
+    ("RELIEF_POW_P", "1 (linear) or 2 (parabolic) pinion relief", "1", "Backlash and tip relief"),
+    ("RELIEF_G", "C_g, gear tip relief at its tip", "m", "Backlash and tip relief"),
+    ("RELIEF_LEN_G", "L_g, length of the path over which the gear relief applies", "m", "Backlash and tip relief"),
+    ("RELIEF_POW_G", "1 (linear) or 2 (parabolic) gear relief", "1", "Backlash and tip relief"),
 )
 N_PARAMS = len(PARAMETERS)
 (INV_M_P, INV_M_G, INV_I_P, INV_I_G, RB_P, RB_G, KX_P, KY_P, KX_G, KY_G, CX_P, CY_P, CX_G, CY_G,
  C_MESH, T_P, T_G, RHO_P0, RHO_G0, T_MESH, S_START, P_BASE, E_MEAN, E_AMP, OMEGA_M, E_PHASE, MU0,
  SEPARATION, W_P, W_G, INV_T_MESH, TOOTH_PAIR, FRICTION_RATE, H_P, H_G, KAPPA, Z_P, Z_G, TOOTH_ERRORS,
- S_MID, INV_PATH, Q_LIMIT) = range(N_PARAMS)
+ S_MID, INV_PATH, Q_LIMIT, BACKLASH, S_END, RELIEF_P, RELIEF_LEN_P, RELIEF_POW_P, RELIEF_G, RELIEF_LEN_G,
+ RELIEF_POW_G) = range(N_PARAMS)
 
 # rows of the per-tooth table: waviness phases (rad), then position and profile-slope errors (m)
 TEETH_PHASE_P, TEETH_PHASE_G, TEETH_POS_P, TEETH_POS_G, TEETH_SLOPE_P, TEETH_SLOPE_G = range(6)
@@ -90,8 +99,8 @@ def rhs(t, y, dy, P, bp, coef, sign, piece, kper, ext, t0, half, teeth, work):
     """Right-hand side of the equations of motion, each pair in or out of contact by the sign
     of its gap at this instant (see :func:`_rhs`); writes dy and returns the mesh force N.
     ``work`` is (2, slots) or larger."""
-    contact = np.ones(coef.shape[1] + 1)
-    scratch = np.empty((3, coef.shape[1] + 1))
+    contact = np.ones(coef.shape[1] + 2)
+    scratch = np.empty((3, coef.shape[1] + 2))
     n = _rhs(t, y, dy, P, bp, coef, sign, piece, kper, ext, t0, half, teeth, scratch, contact, True)
     for r in range(2):
         for j in range(coef.shape[1]):
@@ -110,9 +119,11 @@ def _rhs(t, y, dy, P, bp, coef, sign, piece, kper, ext, t0, half, teeth, work, c
     (rows ``TEETH_*``); each pair's deflection takes its own two teeth's. On return
     ``work[0]`` holds each pair slot's stiffness, ``work[1]`` its normal load and ``work[2]``
     its *gap* g_j = min(d_j, d_j + c q̇ / k), positive in contact (``work[2, slots]`` the lumped
-    mesh's). With tooth separation, ``contact[j]`` (``contact[slots]`` for the lumped mesh)
-    says whether a pair is in contact: held fixed over a (sub)step, so that RK4 keeps its order
-    (the step ends where a gap crosses zero); with ``decide`` it is set here from the gaps.
+    mesh's, ``work[2, slots + 1]`` the back flanks'). With tooth separation, ``contact[j]``
+    (``contact[slots]`` for the lumped mesh, ``contact[slots + 1]`` for the back flanks) says
+    whether a pair is in contact: held fixed over a (sub)step, so that RK4 keeps its order (the
+    step ends where a gap crosses zero); with ``decide`` it is set here from the gaps. Each
+    pair's deflection loses the tip relief of its two teeth at its place on the path.
     """
     rbp = P[RB_P]
     rbg = P[RB_G]
@@ -155,14 +166,24 @@ def _rhs(t, y, dy, P, bp, coef, sign, piece, kper, ext, t0, half, teeth, work, c
     separation = P[SEPARATION] != 0.0
     wavy = P[H_P] != 0.0 or P[H_G] != 0.0
     errors = P[TOOTH_ERRORS] != 0.0
+    relief = P[RELIEF_P] != 0.0 or P[RELIEF_G] != 0.0
     m = int(kper)
     n = 0.0
+    kd = 0.0                                             # Σ k_j d_j, for the lumped mesh and the back flanks
     for j in range(n_slots):
         work[1, j] = 0.0
         work[2, j] = 0.0
         if sign[piece, j] == 0.0:
             continue
         dj = delta                                       # this pair's deflection
+        if relief:                                       # material taken off near each tip
+            s = P[S_START] + (phase + j) * P[P_BASE]
+            x = (s - P[S_END]) / P[RELIEF_LEN_P] + 1.0 if P[RELIEF_P] != 0.0 else 0.0
+            if x > 0.0:
+                dj -= P[RELIEF_P] * x ** P[RELIEF_POW_P]
+            x = (P[S_START] - s) / P[RELIEF_LEN_G] + 1.0 if P[RELIEF_G] != 0.0 else 0.0
+            if x > 0.0:
+                dj -= P[RELIEF_G] * x ** P[RELIEF_POW_G]
         if wavy or errors:
             s = P[S_START] + (phase + j) * P[P_BASE]
             ip = (m - j) % int(P[Z_P])                   # the pinion and gear teeth of this pair
@@ -174,6 +195,7 @@ def _rhs(t, y, dy, P, bp, coef, sign, piece, kper, ext, t0, half, teeth, work, c
                 dj += (teeth[TEETH_POS_P, ip] + teeth[TEETH_POS_G, ig]
                        + (teeth[TEETH_SLOPE_P, ip] - teeth[TEETH_SLOPE_G, ig]) * (s - P[S_MID]) * P[INV_PATH])
         nj = work[0, j] * (dj + cq)
+        kd += work[0, j] * dj
         work[2, j] = min(dj, dj + cq)
         if per_pair and separation:
             if decide:
@@ -182,10 +204,10 @@ def _rhs(t, y, dy, P, bp, coef, sign, piece, kper, ext, t0, half, teeth, work, c
                 nj = 0.0
         work[1, j] = nj
         n += nj
+    lumped = kd / ktot if ktot > 0.0 else 0.0            # the stiffness-weighted deflection
     if not per_pair:
         # one mesh spring: lumped loss of contact, load shared in proportion to stiffness
-        lumped = n / ktot if ktot > 0.0 else 0.0         # the stiffness-weighted deflection + c q̇ / k
-        work[2, n_slots] = min(lumped - cq, lumped)
+        work[2, n_slots] = min(lumped, lumped + cq)
         if separation:
             if decide:
                 contact[n_slots] = 1.0 if work[2, n_slots] > 0.0 else 0.0
@@ -210,6 +232,17 @@ def _rhs(t, y, dy, P, bp, coef, sign, piece, kper, ext, t0, half, teeth, work, c
         ffx += fj
         tp += fj * (P[RHO_P0] + s)
         tg += fj * (P[RHO_G0] - s)
+    if P[BACKLASH] > 0.0 and separation:
+        # the back flanks: in contact past the backlash, with the drive side's stiffness and
+        # damping, and no friction; their load is negative (it pushes the teeth apart)
+        work[2, n_slots + 1] = min(-(lumped + P[BACKLASH]), -(lumped + P[BACKLASH] + cq))
+        if decide:
+            contact[n_slots + 1] = 1.0 if work[2, n_slots + 1] > 0.0 else 0.0
+        if contact[n_slots + 1] != 0.0:
+            back = ktot * (lumped + P[BACKLASH] + cq)
+            n += back
+            for j in range(n_slots):
+                work[1, j] += work[0, j] / ktot * back if ktot > 0.0 else 0.0
     for k in range(6):
         dy[k] = y[k + 6]
     dy[6] = (-P[KX_P] * y[0] - P[CX_P] * y[6] + ffx) * P[INV_M_P]
@@ -282,12 +315,13 @@ MAX_EVENTS = 32
 
 
 @njit(cache=True, error_model="numpy")
-def _flips(work, contact, sign, piece, n_slots, per_pair, flip):
+def _flips(work, contact, sign, piece, n_slots, per_pair, backlash, flip):
     """Mark in ``flip`` the contacts whose gap (``work[2]``) disagrees with ``contact``; how many."""
     count = 0
-    for j in range(n_slots + 1):
+    for j in range(n_slots + 2):
         flip[j] = 0.0
-        active = (j < n_slots and per_pair and sign[piece, j] != 0.0) or (j == n_slots and not per_pair)
+        active = ((j < n_slots and per_pair and sign[piece, j] != 0.0) or (j == n_slots and not per_pair)
+                  or (j == n_slots + 1 and backlash))
         if active and (work[2, j] > 0.0) != (contact[j] != 0.0):
             flip[j] = 1.0
             count += 1
@@ -356,9 +390,10 @@ def integrate(y0, t0, dt, n_steps, stride, P, bp, coef, sign, ext, teeth, out_y,
     fb = np.empty(12)
     yi = np.empty(12)
     n_slots = coef.shape[1]
-    work = np.empty((3, n_slots + 1))
-    contact = np.ones(n_slots + 1)
-    flip = np.zeros(n_slots + 1)
+    work = np.empty((3, n_slots + 2))
+    contact = np.ones(n_slots + 2)
+    flip = np.zeros(n_slots + 2)
+    backlash = P[BACKLASH] > 0.0
     stored = 0
     last = (n_steps // stride) * stride                  # the step of the last stored sample
     end = last + stride if tail else n_steps
@@ -403,7 +438,7 @@ def integrate(y0, t0, dt, n_steps, stride, P, bp, coef, sign, ext, teeth, out_y,
                                 contact, k1, k2, k3, k4, tmp, fn)
             if locate:
                 _rhs(nxt, y, fb, P, bp, coef, sign, piece, kp, ext, t0, half, teeth, work, contact, False)
-                if _flips(work, contact, sign, piece, n_slots, per_pair, flip) > 0:
+                if _flips(work, contact, sign, piece, n_slots, per_pair, backlash, flip) > 0:
                     # a gap changed sign in this sub-step: find where, along its interpolant, by the
                     # Illinois false position on the first such gap (signed: > 0 while it agrees)
                     jf = 0
@@ -435,7 +470,7 @@ def integrate(y0, t0, dt, n_steps, stride, P, bp, coef, sign, ext, teeth, out_y,
                                 g_lo *= 0.5
                         if hi - lo < 1e-13 or g_mid == 0.0:
                             break
-                    for j in range(n_slots + 1):
+                    for j in range(n_slots + 2):
                         flip[j] = 1.0 if j == jf else 0.0
                     # redo the sub-step up to the crossing, with the contact as it was
                     t_cross = ta + hi * h
@@ -444,7 +479,7 @@ def integrate(y0, t0, dt, n_steps, stride, P, bp, coef, sign, ext, teeth, out_y,
                         k1[i] = fa[i]
                     impulse += _rk4(ta, t_cross - ta, y, P, bp, coef, sign, piece, kp, ext, t0, half, teeth,
                                     work, contact, k1, k2, k3, k4, tmp, fn)
-                    for j in range(n_slots + 1):               # and switch it there
+                    for j in range(n_slots + 2):               # and switch it there
                         if flip[j] != 0.0:
                             contact[j] = 1.0 - contact[j]
                     ta = t_cross

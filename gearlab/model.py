@@ -300,6 +300,11 @@ def kernel_parameters(pair: GearPair, operating: Operating, scenario: Scenario,
         "S_MID": (s0 + s1) / 2, "INV_PATH": 1 / (s1 - s0),
         "Q_LIMIT": GROWTH_LIMIT * max(operating.torque / rb.pinion / k_mean,
                                       abs(scenario.te_mean) + scenario.te_amplitude, 1e-6),
+        "BACKLASH": scenario.backlash, "S_END": s1,
+        "RELIEF_P": p.tip_relief, "RELIEF_LEN_P": p.tip_relief_length or 1.0,
+        "RELIEF_POW_P": 1.0 if p.tip_relief_shape == "linear" else 2.0,
+        "RELIEF_G": g.tip_relief, "RELIEF_LEN_G": g.tip_relief_length or 1.0,
+        "RELIEF_POW_G": 1.0 if g.tip_relief_shape == "linear" else 2.0,
     })
 
 

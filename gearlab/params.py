@@ -106,6 +106,14 @@ class Gear:
         Bearing/shaft support stiffness off (x) and along (y) the line of action, N/m.
     damping_x, damping_y : float
         Support viscous damping off and along the line of action, N·s/m.
+    tip_relief : float
+        Profile modification: material removed at the tooth tip, measured along the line of
+        action, m (0: an unmodified involute). See :func:`gearlab.design_tip_relief`.
+    tip_relief_length : float
+        Length of the path of contact, from this gear's tip inwards, over which the relief
+        applies, m (it grows from 0 at its start to ``tip_relief`` at the tip).
+    tip_relief_shape : str
+        ``"linear"`` or ``"parabolic"`` growth of the relief along that length.
     """
 
     teeth: int = spec(12, 400, integer=True)
@@ -116,6 +124,9 @@ class Gear:
     stiffness_y: float = spec(0, 1e13, "N/m", lo_open=True)
     damping_x: float = spec(0, 1e9, "N·s/m", default=0.0)
     damping_y: float = spec(0, 1e9, "N·s/m", default=0.0)
+    tip_relief: float = spec(0, 1e-3, "m", default=0.0)
+    tip_relief_length: float = spec(0, 0.1, "m", default=0.0)
+    tip_relief_shape: str = choice(("linear", "parabolic"), "linear")
 
     def __post_init__(self) -> None:
         _validate(self)
@@ -176,6 +187,12 @@ class GearPair:
         if not eps >= 1.0:
             raise ValueError(f"GearPair has contact ratio {eps:.3f}: must be at least 1 "
                              "(raise the addendum or the tooth counts)")
+        s0, s1 = self.path_of_contact
+        for name in ("pinion", "gear"):
+            g = getattr(self, name)
+            if g.tip_relief > 0 and not 0 < g.tip_relief_length <= s1 - s0:
+                raise ValueError(f"GearPair.{name}.tip_relief_length = {g.tip_relief_length:g} m is out of range: "
+                                 f"must be in (0, {s1 - s0:.4g}] m (the path of contact) when tip_relief > 0")
         for name in ("pinion", "gear"):
             g, ra = getattr(self, name), getattr(self.tip_radius, name)
             disc = g.mass * ra**2 / 2
@@ -310,6 +327,11 @@ class Scenario:
         Phase φ of the harmonic error, rad.
     mu_mean : float
         Mean Coulomb coefficient of sliding friction μ0 (seed value 0.109). 0 turns friction off.
+    backlash : float
+        Circumferential backlash along the line of action, m; 0 (the default) has no back
+        flanks, as before: separated teeth then drift freely. With b > 0 and tooth separation,
+        the back flanks meet when the mesh deflection falls below −b, with the same stiffness
+        and damping as the drive side (a simplification: see docs/physics.md).
     tooth_separation : bool
         When true the mesh force cannot pull: the teeth lose contact when the mesh
         deflection reaches zero (Kahraman & Singh 1990). When false the mesh is linear.
@@ -381,6 +403,7 @@ class Scenario:
     te_phase: float = spec(-10 * math.pi, 10 * math.pi, "rad", default=0.0)
     mu_mean: float = spec(0, 1, default=0.109)
     tooth_separation: bool = True
+    backlash: float = spec(0, 1e-2, "m", default=0.0)
     random_error: bool = False
     random_friction: bool = False
     te_noise_std: float = spec(0, 1e-3, "m", default=5e-6)

@@ -143,6 +143,12 @@ class Response(Plottable):
         save_response(self, path)
 
     @property
+    def contact_fractions(self) -> dict:
+        """Fractions of the samples in drive-side contact, separated, and on the back flanks."""
+        return {"drive": float(np.mean(self.mesh_force > 0)), "separated": float(np.mean(self.mesh_force == 0)),
+                "back": float(np.mean(self.mesh_force < 0))}
+
+    @property
     def final_state(self) -> np.ndarray:
         """The state at the last sample (displacements then velocities, SI), to continue from."""
         return np.concatenate([self.displacement.array[-1], self.velocity.array[-1]])

@@ -23,6 +23,7 @@ and the mesh stiffness is the sum over the pairs in contact.
 from __future__ import annotations
 
 import math
+import warnings
 from dataclasses import dataclass
 
 import numpy as np
@@ -31,12 +32,12 @@ from ._plotting import Plottable
 from .geometry import half_tooth_angle_at_base, involute, tooth_profile
 from numpy.typing import ArrayLike
 
-from .params import GearPair, Operating
+from .params import GearPair, ImplausibleWarning, Operating
 
 __all__ = [
     "MeshStiffness", "Iso6336Stiffness", "cantilever_compliance", "hertz_compliance",
     "fillet_foundation_compliance", "tooth_pair_compliances", "tooth_pair_stiffness",
-    "mesh_stiffness", "iso6336_stiffness",
+    "mesh_stiffness", "iso6336_stiffness", "design_tip_relief",
 ]
 
 _GAUSS = np.polynomial.legendre.leggauss(48)
@@ -308,3 +309,35 @@ def iso6336_stiffness(pair: GearPair, operating: Operating | None = None) -> Iso
     c_single *= 1e9                                                 # N/(mm·µm) → N/m²
     return Iso6336Stiffness(single=c_single, mesh=c_single * (0.75 * pair.contact_ratio + 0.25),
                             face_width=pair.face_width)
+
+
+def design_tip_relief(pair: GearPair, torque: float, shape: str = "linear") -> GearPair:
+    """``pair`` with the classical tip relief for a design load on both gears.
+
+    The relief at each tip is the deflection of one tooth pair carrying the whole load
+    N = T / r_bp at the highest point of single contact of the pinion, s_A + p_b; it starts
+    there (the pinion's) and at the lowest point of single contact s_E − p_b (the gear's), so
+    it runs over (ε − 1) p_b from each tip: the load then passes between pairs without a jump
+    at the design load.
+
+    Parameters
+    ----------
+    pair : GearPair
+    torque : float
+        Pinion design torque, N·m.
+    shape : str
+        ``"linear"`` or ``"parabolic"``.
+    """
+    import dataclasses
+
+    if isinstance(torque, bool) or not isinstance(torque, (int, float)) or not (math.isfinite(torque) and torque > 0):
+        raise ValueError(f"design_tip_relief torque = {torque!r} N·m is out of range: must be positive")
+    s0, s1 = pair.path_of_contact
+    hpstc = s0 + pair.base_pitch
+    amount = torque / pair.base_radius.pinion / float(tooth_pair_stiffness(pair, np.array([hpstc]))[0])
+    length = s1 - s0 - pair.base_pitch
+    relief = dict(tip_relief=amount, tip_relief_length=length, tip_relief_shape=shape)
+    with warnings.catch_warnings():           # the pair was checked when it was made
+        warnings.simplefilter("ignore", ImplausibleWarning)
+        return dataclasses.replace(pair, pinion=dataclasses.replace(pair.pinion, **relief),
+                                   gear=dataclasses.replace(pair.gear, **relief))
