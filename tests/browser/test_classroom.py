@@ -97,6 +97,7 @@ def test_crafted_widget_messages_are_clamped_or_refused_and_the_kernel_carries_o
             out["message"] = c.states[message]["state"]["value"]
             return out
     out = in_thread(attack)
-    assert out["huge"] is not None and out["huge_value"] == 10000.0
+    from gearlab.ui import Dashboard
+    assert out["huge"] is not None and out["huge_value"] == Dashboard.controls_spec["speed_rpm"][1]["max"]
     assert out["text"] is None and out["list"] is None and out["index"] is None and out["nan"] is None
     assert out["ok"] is not None and "3000 rpm" in out["message"] and "⚠" not in out["message"]
