@@ -341,6 +341,15 @@ def poincare_gallery() -> dict:
     }
 
 
+def _design_relief() -> float:
+    from .stiffness import design_tip_relief
+    return design_tip_relief(presets.study_pair(), 2340.7).pinion.tip_relief
+
+
+def _static_deflection() -> float:
+    return 2340.7 / presets.study_pair().base_radius.pinion / _stiffness_values()[2]
+
+
 def _q(template: str, *values: Callable[[], str]):
     return lambda: template.format(*(v() for v in values))
 
@@ -508,6 +517,46 @@ EXERCISES: dict[str, Exercise] = {
         hint="L = 20 log10(|Γ| a_rms / 20 µPa), with |Γ| = ρ0 S / (2π r).",
         why="a pressure is an amplitude: its level is 20 log10 of the ratio (10 log10 is for powers).",
         worked=lambda: "|Γ| = {:.4g} Pa/(m/s²); L = 20 log10(|Γ| × 1 / 20e-6).".format(_gamma_100_hz())),
+    # 10 speed sweeps, resonance and separation
+    "superharmonic-speed": Exercise(
+        "At what pinion speed does the study pair's <i>second</i> mesh harmonic, 2 f_m, meet its mesh mode at "
+        "the mean stiffness (the superharmonic resonance)?",
+        lambda: _mesh_mode_hz("mean") * 60 / (2 * 33), rel_tol=0.02, unit="rpm",
+        hint="2 f_m = f_mode, with f_m = 33 n / 60.",
+        why="the excitation has harmonics at k f_m; the k-th meets the mode at 1/k of the primary resonance speed.",
+        worked=lambda: "n = 60 f_mode / (2 × 33) with f_mode = {}.".format(si(_mesh_mode_hz("mean"), "Hz", 4)),
+        slips=(("the primary resonance (f_m = f_mode), not the superharmonic one",
+                lambda: _mesh_mode_hz("mean") * 60 / 33),)),
+    "tip-relief-amount": Exercise(
+        "What tip relief does the classical rule give the study pair for its 2340.7 N·m design torque (the "
+        "deflection of one tooth pair carrying the whole load at the highest point of single contact)?",
+        _design_relief, rel_tol=0.02, unit="m",
+        hint="C = (T / r_bp) / k_pair(s at the highest point of single contact), with k_pair from "
+             "gearlab.tooth_pair_stiffness.",
+        why="at the design load the relieved pair then takes up the load exactly as the other releases it.",
+        worked=lambda: "gearlab.design_tip_relief(pair, 2340.7).pinion.tip_relief.",
+        slips=(("the mean mesh deflection T / (r_bp k̄) — the rule uses a single pair's stiffness",
+                _static_deflection),)),
+    # 11 parametric instability
+    "tongue-speed": Exercise(
+        "At what pinion speed does the study pair sit at the centre of its first parametric instability tongue "
+        "(f_m = 2 f_n, with f_n its mesh mode at the mean stiffness)?",
+        lambda: 2 * _mesh_mode_hz("mean") * 60 / 33, rel_tol=0.02, unit="rpm",
+        hint="The first Mathieu tongue is centred on ω_m = 2 ω_n.",
+        why="a stiffness varying at twice the natural frequency pumps energy in once per half cycle of the "
+            "vibration, as a child pumps a swing.",
+        worked=lambda: "n = 60 × 2 f_n / 33 with f_n = {}.".format(si(_mesh_mode_hz("mean"), "Hz", 4)),
+        slips=(("the primary resonance f_m = f_n — parametric instability needs twice the natural frequency",
+                lambda: _mesh_mode_hz("mean") * 60 / 33),)),
+    "smallest-unstable-swing": Exercise(
+        "With damping ratio ζ = 0.005, how large must the stiffness swing ε of k = k̄ (1 + ε cos ω_m t) be for "
+        "the centre of the first tongue to grow (single degree of freedom, small ε)?",
+        lambda: 4 * 0.005, rel_tol=0.02,
+        hint="At the tongue centre the growth rate is ω_n (ε/4 − ζ).",
+        why="the parametric pumping, ε ω_n / 4, must beat the damping's decay rate ζ ω_n.",
+        worked=lambda: "ε/4 > ζ, so ε > 4 ζ.",
+        slips=(("2ζ — the pumping rate is ε/4, not ε/2, of ω_n", lambda: 2 * 0.005),
+               ("ζ itself", lambda: 0.005))),
 }
 
 #: the predictions asked before the main interactive of lessons 03 on
@@ -556,6 +605,20 @@ PREDICTIONS: dict[str, Prediction] = {
         ("half as wide", "a quarter as wide", "the same", "√2 narrower"),
         "The interval scales as 1/√n: four times the realisations, <b>half</b> the width.",
         expected=lambda: "half as wide"),
+    "10-peak-speed": Prediction(
+        "Sweep the speed with the teeth kept in contact: near which pinion speed (rpm) will the RMS DTE peak? "
+        "(The mesh mode at the mean stiffness is about 3.57 kHz; the pinion has 33 teeth.)",
+        (), "f_m = f_mode at n = 60 × 3567 / 33 ≈ 6480 rpm; the sweep peaks a little lower, 6300–6400 rpm, "
+            "because damping and the stiffness variation shift it. With the teeth allowed to separate the "
+            "mesh softens and the response jumps far lower, near 4600–4700 rpm going up.",
+        expected=lambda: _mesh_mode_hz("mean") * 60 / 33, unit="rpm", rel_tol=0.05),
+    "11-bounded": Prediction(
+        "The mesh stiffness swings ±30 % at f_m = 2 f_n, damping ratio 0.5 %, the teeth kept in contact. "
+        "Does the vibration settle, or grow?",
+        ("it grows without bound", "it settles to a steady vibration", "it dies away"),
+        "It <b>grows</b>: inside the first tongue the parametric pumping (ε ω_n / 4) beats the damping "
+        "(ζ ω_n). gearlab stops such a run and says so rather than plot numbers of 1e78.",
+        expected=lambda: "it grows without bound"),
     "09-waviness-lines": Prediction(
         "Random waviness phases (each tooth its own): where do new spectral lines appear?",
         ("between the mesh harmonics, at shaft orders", "only at the mesh harmonics", "nowhere: only a broadband floor"),

@@ -10,19 +10,21 @@ import io
 from dataclasses import dataclass
 
 import ipywidgets as W
-import numpy as np
 
 from .. import presets
 from ..analysis import psd, std_table
 from ..meshdata import constant_stiffness, load_stiffness_csv, rectangular_stiffness, sinusoidal_stiffness
 from ..params import NOISE_MODELS, Operating, Scenario
 from ..simulate import simulate
-from ..stiffness import mesh_stiffness
+from ..stiffness import design_tip_relief, mesh_stiffness
 from ..plot import Panel, views
 from .base import TRACE_POINTS, App, close_widgets, preset_pair
 from .meshview import MeshView
 
-__all__ = ["Dashboard", "Settings", "TRACE_POINTS", "STIFFNESS_CHOICES"]
+__all__ = ["Dashboard", "Settings", "TRACE_POINTS", "STIFFNESS_CHOICES", "TIP_RELIEF"]
+
+#: tip relief: none, or the classical one for this torque or for the preset's design torque
+TIP_RELIEF = ("none", "designed for this torque", "designed for the preset's torque")
 
 #: where the mesh stiffness comes from; the shapes take the pair's own potential-energy values
 STIFFNESS_CHOICES = ("potential energy", "constant", "sinusoidal", "rectangular", "custom file")
@@ -38,6 +40,8 @@ class Settings:
     random_error: bool = False
     random_friction: bool = False
     tooth_separation: bool = True
+    backlash: float = 0.0
+    tip_relief: str = "none"
     te_noise_std: float = 5e-6
     noise_model: str = "band-limited"
     mu_mean: float = 0.109
@@ -52,8 +56,13 @@ class Settings:
     def parameters(self):
         """(pair, operating, scenario, duration) for the library; raises on a bad value."""
         pair = preset_pair(self.preset)
+        if self.tip_relief not in TIP_RELIEF:
+            raise ValueError(f"tip relief {self.tip_relief!r} is not one of {', '.join(TIP_RELIEF)}")
+        if self.tip_relief != "none" and self.torque > 0:
+            pair = design_tip_relief(pair, self.torque if self.tip_relief == "designed for this torque"
+                                     else presets.PRESETS[self.preset][1]().torque)
         scenario = Scenario(random_error=self.random_error, random_friction=self.random_friction,
-                            tooth_separation=self.tooth_separation,
+                            tooth_separation=self.tooth_separation, backlash=self.backlash,
                             te_noise_std=self.te_noise_std, noise_model=self.noise_model,
                             mu_mean=self.mu_mean, mu_std=self.mu_std,
                             contact_noise_std=self.contact_noise_std, seed=self.seed)
@@ -90,6 +99,9 @@ _CONTROLS = {
     "random_error": (W.Checkbox, dict(description="random transmission error")),
     "random_friction": (W.Checkbox, dict(description="random friction parameters")),
     "tooth_separation": (W.Checkbox, dict(description="teeth may separate")),
+    "backlash": (W.FloatSlider, dict(min=0, max=200e-6, step=5e-6, readout_format=".1e",
+                                     description="backlash (m), 0: none")),
+    "tip_relief": (W.Dropdown, dict(options=list(TIP_RELIEF), description="tip relief")),
     "te_noise_std": (W.FloatSlider, dict(min=0, max=20e-6, step=0.5e-6, readout_format=".1e",
                                          description="TE noise σ (m)")),
     "noise_model": (W.Dropdown, dict(options=list(NOISE_MODELS), description="noise model")),
@@ -144,7 +156,8 @@ class Dashboard(App):
             W.HTML("<h3 style='margin:4px 0'>gearlab explorer: vibration of a spur gear pair</h3>"),
             self.message,
             W.HBox([W.VBox([c[n] for n in ("preset", "speed_rpm", "torque", "duration", "coordinate",
-                                           "window", "stiffness", "tooth_separation")] + [self.upload]),
+                                           "window", "stiffness", "tooth_separation", "backlash",
+                                           "tip_relief")] + [self.upload]),
                     W.VBox([c[n] for n in ("random_error", "te_noise_std", "noise_model", "seed")]),
                     W.VBox([c[n] for n in ("random_friction", "mu_mean", "mu_std", "contact_noise_std")])],
                    layout=W.Layout(flex_flow="row wrap")),
@@ -181,11 +194,15 @@ class Dashboard(App):
 
     @staticmethod
     def _summary(settings, response) -> str:
-        apart = float(np.mean(response.mesh_force == 0))
+        f = response.contact_fractions
+        load = settings.torque / response.pair.base_radius.pinion
+        factor = f", dynamic factor {response.mesh_force.max() / load:.2f}" if load > 0 else ""
+        back = f", on the back flanks {f['back']:.0%}" if settings.backlash > 0 else ""
         return (f"{settings.preset} pair, {settings.speed_rpm:g} rpm, {settings.torque:g} N·m, "
                 f"{settings.stiffness} stiffness: "
                 f"f_m = {response.mesh_frequency:.0f} Hz, dt = {response.dt * 1e6:.2f} µs, "
-                f"{len(response.t)} samples; <b>teeth out of contact {apart:.0%} of the time</b>")
+                f"{len(response.t)} samples; <b>teeth out of contact {f['separated']:.0%} of the time{back}</b>"
+                f"{factor}")
 
     # -- drawing -------------------------------------------------------------------------
     def _render(self, r, b):

@@ -75,10 +75,17 @@ def test_every_exercise_is_an_answer_widget_used_once():
 def test_a_prediction_comes_before_the_main_interactive(path):
     cells = [c for c in json.loads(path.read_text())["cells"] if c["cell_type"] == "code"]
     sources = ["".join(c["source"]) for c in cells]
-    interactive = next(i for i, s in enumerate(sources)
-                       if re.search(r"Dashboard\(|monte_carlo\(", s) and "predict(" not in s)
+    # the first cell that runs the model for the student to look at; a prediction must come first
+    # (in an earlier cell, or earlier in the same cell, whose results it then hides)
+    runs = re.compile(r"Dashboard\(|monte_carlo\(|speed_sweep\(")
+    if not any(runs.search(s) for s in sources):           # a lesson whose interactive is its own runs
+        runs = re.compile(r"simulate\(")
+    interactive = next(i for i, s in enumerate(sources) if runs.search(s))
     predictions = [i for i, s in enumerate(sources) if re.search(r"predict\('([^']+)'\)", s)]
-    assert predictions and predictions[0] < interactive
+    assert predictions and predictions[0] <= interactive
+    if predictions[0] == interactive:
+        text = sources[interactive]
+        assert text.index("predict(") < runs.search(text).start()
     for i in predictions:
         assert re.search(r"predict\('([^']+)'\)", sources[i]).group(1) in PREDICTIONS
 

@@ -93,3 +93,29 @@ def test_the_seed_inertia_exceeds_what_its_mass_allows(study):
     assert math.sqrt(pair.pinion.inertia / pair.pinion.mass) > pair.pitch_radius.pinion
     assert pair.pinion.inertia > pair.pinion.mass * pair.tip_radius.pinion**2 / 2
     assert Operating(2000.0, 1.0)                      # (the operating point itself is ordinary)
+
+
+def test_the_first_tongue_edges_and_growth_rate_as_lesson_11_says():
+    """Unstable at f_m/f_n = 1.9 and 2.1, bounded at 1.7 and 2.3 (ε = 0.3, ζ = 0.005); the growth
+    rate at the centre is 70–100 % of the one-degree-of-freedom ω_n (ε/4 − ζ)."""
+    import dataclasses
+    import warnings
+    from gearlab import InstabilityWarning, modes, sinusoidal_stiffness
+    pair = dataclasses.replace(presets.study_pair(), mesh_damping_ratio=0.005)
+    k0 = gearlab.mesh_stiffness(pair).mean
+    f_n = max(modes(pair, k0).frequencies)
+    grows = {}
+    for ratio in (1.7, 1.9, 2.0, 2.1, 2.3):
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", InstabilityWarning)
+            r = gearlab.simulate(pair, Operating(ratio * f_n * 60 / 33, 2340.7),
+                                 Scenario(te_amplitude=1e-6, mu_mean=0.0, tooth_separation=False), duration=0.05,
+                                 transient=0.0, mesh=sinusoidal_stiffness(pair, k0, 0.3))
+        grows[ratio] = r.unstable
+        if ratio == 2.0:
+            per = round(r.sample_rate / r.mesh_frequency)
+            swing = np.array([np.ptp(r.dte[i:i + per]) for i in range(0, len(r.t) - per, per)])
+            t = np.arange(len(swing)) * per / r.sample_rate
+            rate = np.polyfit(t[len(t) // 2:], np.log(swing[len(t) // 2:]), 1)[0]
+    assert grows == {1.7: False, 1.9: True, 2.0: True, 2.1: True, 2.3: False}
+    assert 0.7 < rate / (2 * math.pi * f_n * (0.3 / 4 - 0.005)) < 1.0
