@@ -14,7 +14,7 @@ import numpy as np
 from distributed import Client, LocalCluster
 
 from gearlab import Scenario, presets, warmup
-from gearlab.sweep import speed_sweep
+from gearlab.sweep import speed_sweep, speed_sweeps_both_ways
 
 PAIR = presets.study_pair()
 SPEEDS = np.linspace(1000.0, 8000.0, 40)
@@ -52,11 +52,15 @@ def main():
     speeds = np.linspace(4000.0, 7000.0, 61)
     t0 = time.perf_counter()
     up, down = (speed_sweep(PAIR, 2340.7, speeds, duration=0.05, direction=d) for d in ("up", "down"))
+    t_serial = time.perf_counter() - t0
+    t0 = time.perf_counter()
+    up2, down2 = speed_sweeps_both_ways(PAIR, 2340.7, speeds, duration=0.05)
     t_both = time.perf_counter() - t0
     band = speeds[np.abs(up.rms_dte / down.rms_dte - 1) > 0.2]
-    print(f"61-point sweep up and down, 4000-7000 rpm, 0.05 s per point: {t_both:.2f} s in one process "
-          f"(each direction runs in order); up and down differ by > 20 % in RMS DTE at "
-          f"{band.min():.0f}-{band.max():.0f} rpm" if band.size else "; no hysteresis found")
+    print(f"61-point sweep up and down, 4000-7000 rpm, 0.05 s per point: {t_both:.2f} s on 2 processes "
+          f"({t_serial:.2f} s one after the other, ratio {t_serial / t_both:.2f}); identical: "
+          f"{np.array_equal(up.rms_dte, up2.rms_dte) and np.array_equal(down.rms_dte, down2.rms_dte)}; "
+          f"up and down differ by > 20 % in RMS DTE at {band.min():.0f}-{band.max():.0f} rpm")
 
 
 if __name__ == "__main__":

@@ -22,7 +22,7 @@ from .montecarlo import MonteCarloResult, monte_carlo
 from .params import Gear, GearPair, ImplausibleWarning, Operating, PerGear, Scenario
 from .simulate import InstabilityWarning, Response, simulate, warmup
 from .stiffness import MeshStiffness, design_tip_relief, iso6336_stiffness, mesh_stiffness, tooth_pair_stiffness
-from .sweep import SpeedSweep, speed_sweep
+from .sweep import SpeedSweep, speed_sweep, speed_sweeps_both_ways
 
 __all__ = ["Gear", "GearPair", "Operating", "PerGear", "Scenario", "ImplausibleWarning", "InstabilityWarning", "Response", "MeshTable",
            "simulate", "warmup", "mesh_stiffness", "tooth_pair_stiffness", "iso6336_stiffness", "design_tip_relief",
@@ -31,7 +31,7 @@ __all__ = ["Gear", "GearPair", "Operating", "PerGear", "Scenario", "ImplausibleW
            "monte_carlo", "iso1328_tolerances", "constant_stiffness", "sinusoidal_stiffness",
            "rectangular_stiffness", "stiffness_from_arrays", "load_stiffness_csv",
            "save_stiffness_csv", "TransmissionErrorTable", "load_te_csv", "load_response", "save_response",
-           "acoustics", "Spectrum", "Modes", "MeshStiffness", "MonteCarloResult", "SpeedSweep", "speed_sweep"]
+           "acoustics", "Spectrum", "Modes", "MeshStiffness", "MonteCarloResult", "SpeedSweep", "speed_sweep", "speed_sweeps_both_ways"]
 
 
 def __getattr__(name):

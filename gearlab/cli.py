@@ -43,7 +43,7 @@ from .params import ImplausibleWarning
 from .simulate import InstabilityWarning
 from .params import Operating, Scenario
 from .simulate import simulate
-from .sweep import speed_sweep
+from .sweep import speed_sweep, speed_sweeps_both_ways
 
 __all__ = ["main"]
 
@@ -221,9 +221,13 @@ def _sweep(args) -> int:
         raise ValueError(f"--out {args.out!r}: the file name must end in .csv")
     speeds = np.linspace(args.start, args.stop, args.points)
     directions = ("up", "down") if args.direction == "both" else (args.direction,)
-    sweeps = [speed_sweep(run.pair, run.operating.torque, speeds, run.scenario, duration=min(run.duration, 0.25),
-                          workers=args.workers, progress=not args.json, scheduler=args.scheduler,
-                          checkpoint=args.checkpoint, direction=d) for d in directions]
+    if args.direction == "both":                  # the two directions side by side, on two processes
+        sweeps = list(speed_sweeps_both_ways(run.pair, run.operating.torque, speeds, run.scenario,
+                                             duration=min(run.duration, 0.25), workers=args.workers))
+    else:
+        sweeps = [speed_sweep(run.pair, run.operating.torque, speeds, run.scenario, duration=min(run.duration, 0.25),
+                              workers=args.workers, progress=not args.json, scheduler=args.scheduler,
+                              checkpoint=args.checkpoint, direction=args.direction)]
     rows = [row for s in sweeps for row in s.rows()]
     if args.out:
         def write(text):

@@ -19,7 +19,7 @@ from .model import COORDINATES
 from .parallel import run_jobs
 from .params import GearPair, Operating, Scenario
 
-__all__ = ["SpeedSweep", "speed_sweep"]
+__all__ = ["SpeedSweep", "speed_sweep", "speed_sweeps_both_ways", "DIRECTIONS"]
 
 
 #: how the points of a sweep start: each afresh, or each from the previous speed's final state
@@ -173,6 +173,40 @@ def _sweep(pair, speeds, results, direction) -> SpeedSweep:
     rms, acc, factor, separated = (np.array(v) for v in zip(*results))
     return SpeedSweep(speed_rpm=speeds, mesh_frequency=speeds * pair.pinion.teeth / 60, rms_dte=rms,
                       acceleration_std=acc, dynamic_factor=factor, separated=separated, direction=direction)
+
+
+def _direction(args) -> SpeedSweep:
+    """One continued sweep (a job for :func:`gearlab.parallel.run_jobs`)."""
+    return _continued(*args, progress=False)
+
+
+def speed_sweeps_both_ways(pair: GearPair, torque: float, speeds_rpm: Sequence[float],
+                           scenario: Scenario | None = None, duration: float = 0.05, *,
+                           workers: int | None = None) -> tuple[SpeedSweep, SpeedSweep]:
+    """The up and the down continued sweeps of :func:`speed_sweep`, run side by side on two
+    processes; returns (up, down).
+
+    Parameters
+    ----------
+    pair : GearPair
+    torque : float
+        Pinion torque, N·m.
+    speeds_rpm : sequence of float
+        Pinion speeds, rpm.
+    scenario : Scenario, optional
+        Default ``Scenario()``.
+    duration : float
+        Recorded length of each run, s.
+    workers : int, optional
+        Processes (at most two are used).
+    """
+    speeds = np.asarray(speeds_rpm, dtype=float)
+    if speeds.ndim != 1 or len(speeds) == 0:
+        raise ValueError("speed_sweeps_both_ways speeds_rpm must be a non-empty sequence of speeds (rpm)")
+    scenario = Scenario() if scenario is None else scenario
+    jobs = [(pair, torque, speeds, scenario, duration, d) for d in ("up", "down")]
+    done = dict(run_jobs(_direction, jobs, min(2, workers or 2)))
+    return done[0], done[1]
 
 
 def _continued(pair, torque, speeds, scenario, duration, direction, progress) -> SpeedSweep:

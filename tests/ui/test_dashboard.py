@@ -226,7 +226,8 @@ def test_a_page_that_rewrites_a_sliders_max_cannot_send_past_the_dashboards_limi
     slider.value = 1.0
     dash.controls["speed_rpm"].max = 1e5
     dash.controls["speed_rpm"].value = 1e5
-    assert dash.controls["speed_rpm"].value == 15000.0 and dash.response.operating.speed_rpm == 15000.0
+    top = Dashboard.controls_spec["speed_rpm"][1]["max"]
+    assert top == 30000 and dash.controls["speed_rpm"].value == top and dash.response.operating.speed_rpm == top
     assert len(dash.response.t) < 60_000                  # 1 s at most, not 95 s
 
 

@@ -2,12 +2,10 @@
 (back-side contact, energy through impacts, order through impacts)."""
 
 import dataclasses
-import math
 
 import numpy as np
 import pytest
 
-import gearlab
 from gearlab import Operating, Scenario, design_tip_relief, presets, simulate
 from gearlab.stiffness import slot_positions, tooth_pair_stiffness
 from helpers import constant_table, free_run, with_supports
