@@ -617,7 +617,10 @@ PREDICTIONS: dict[str, Prediction] = {
         "Does the vibration settle, or grow?",
         ("it grows without bound", "it settles to a steady vibration", "it dies away"),
         "It <b>grows</b>: inside the first tongue the parametric pumping (ε ω_n / 4) beats the damping "
-        "(ζ ω_n). gearlab stops such a run and says so rather than plot numbers of 1e78.",
+        "(ζ ω_n). gearlab stops such a run and says so rather than plot numbers of 1e78. The scan below finds "
+        "the tongue's edges where the estimate 2(1 ± ε/4) puts them (unstable at 1.9 and 2.1, bounded at 1.7 "
+        "and 2.3), and a growth rate about 85 % of the one-degree-of-freedom estimate: the mesh mode also "
+        "moves the bearings, so only part of its stiffness is the mesh's, and only that part is modulated.",
         expected=lambda: "it grows without bound"),
     "09-waviness-lines": Prediction(
         "Random waviness phases (each tooth its own): where do new spectral lines appear?",
