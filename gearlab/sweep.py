@@ -82,20 +82,40 @@ def _point(args):
     return _measures(simulate(pair, operating, scenario, duration=duration), pair, operating.torque)
 
 
-def _read_checkpoint(path, speeds) -> dict:
-    """Finished points of an interrupted sweep with the same speeds: {index: result}."""
+def _fingerprint(pair, torque, speeds, scenario, duration) -> str:
+    """What a checkpoint belongs to: every input of the sweep, and the gearlab version."""
+    import dataclasses
+    import hashlib
+
+    from . import __version__
+    inputs = {"pair": dataclasses.asdict(pair), "torque": float(torque), "speeds": [float(v) for v in speeds],
+              "scenario": dataclasses.asdict(scenario), "duration": float(duration), "version": __version__}
+    return hashlib.sha256(json.dumps(inputs, sort_keys=True).encode()).hexdigest()
+
+
+def _read_checkpoint(path, speeds, fingerprint) -> dict:
+    """Finished points of an interrupted sweep of the same inputs: {index: result}. A file written
+    for other inputs (another torque, scenario, pair, speeds or version) is refused."""
     done = {}
-    if path is None or not os.path.exists(path):
+    if path is None or not os.path.exists(path) or os.path.getsize(path) == 0:
         return done
     with open(path) as fh:
-        for line in fh:
-            try:
-                row = json.loads(line)
-            except json.JSONDecodeError:          # a line cut short by the interruption
-                continue
-            i = row["index"]
-            if i < len(speeds) and row["speed_rpm"] == float(speeds[i]) and "dynamic_factor" in row:
-                done[i] = (row["rms_dte"], row["acceleration_std"], row["dynamic_factor"], row["separated"])
+        lines = fh.read().splitlines()
+    try:
+        head = json.loads(lines[0])
+    except (json.JSONDecodeError, IndexError):
+        head = {}
+    if head.get("fingerprint") != fingerprint:
+        raise ValueError(f"checkpoint {os.fspath(path)!r} was written for another sweep (other pair, torque, "
+                         "scenario, speeds, duration or gearlab version): remove it, or give another file")
+    for line in lines[1:]:
+        try:
+            row = json.loads(line)
+        except json.JSONDecodeError:          # a line cut short by the interruption
+            continue
+        i = row["index"]
+        if i < len(speeds) and row["speed_rpm"] == float(speeds[i]):
+            done[i] = (row["rms_dte"], row["acceleration_std"], row["dynamic_factor"], row["separated"])
     return done
 
 
@@ -152,8 +172,17 @@ def speed_sweep(pair: GearPair, torque: float, speeds_rpm: Sequence[float], scen
                              "it takes no checkpoint or scheduler")
         return _continued(pair, torque, speeds, scenario, duration, direction, progress)
     jobs = [(pair, Operating(float(s), torque), scenario, duration) for s in speeds]
-    results = _read_checkpoint(checkpoint, speeds)
+    fingerprint = _fingerprint(pair, torque, speeds, scenario, duration)
+    results = _read_checkpoint(checkpoint, speeds, fingerprint)
     log = open(checkpoint, "a") if checkpoint is not None else None
+    if log is not None:
+        if log.tell() == 0:
+            log.write(json.dumps({"fingerprint": fingerprint}) + "\n")
+        else:
+            with open(checkpoint, "rb") as fh:          # a line cut short must not swallow the next record
+                fh.seek(-1, os.SEEK_END)
+                if fh.read(1) != b"\n":
+                    log.write("\n")
     try:
         for i, result in run_jobs(_point, jobs, workers, progress, scheduler=scheduler, skip=results):
             results[i] = result

@@ -1,5 +1,6 @@
 """Sweeps and ensembles on Dask match local processes bit for bit, survive lost workers, resume."""
 
+import dataclasses
 import json
 import multiprocessing
 import os
@@ -98,3 +99,25 @@ def test_cli_ensemble_on_the_embedded_cluster(capsys):
     out = json.loads(capsys.readouterr().out)
     est = out["acceleration_std"]["pinion_y"]
     assert out["n"] == 4 and est["low"] < est["mean"] < est["high"]
+
+
+def test_a_checkpoint_from_another_sweep_is_refused_and_a_cut_line_swallows_nothing(tmp_path, reference):
+    """Found by the attack on the served pages: a checkpoint reused with another torque (or
+    random error) once returned the old results silently."""
+    path = tmp_path / "sweep.jsonl"
+    speed_sweep(PAIR, 2340.7, SPEEDS[:2], SC, duration=0.02, workers=1, checkpoint=path)
+    with pytest.raises(ValueError, match="was written for another sweep"):
+        speed_sweep(PAIR, 1000.0, SPEEDS[:2], SC, duration=0.02, workers=1, checkpoint=path)
+    with pytest.raises(ValueError, match="was written for another sweep"):
+        speed_sweep(PAIR, 2340.7, SPEEDS[:2], dataclasses.replace(SC, random_error=not SC.random_error),
+                    duration=0.02, workers=1, checkpoint=path)
+    # an interruption cut the last record short: the next run's records still land whole
+    cut = tmp_path / "cut.jsonl"
+    speed_sweep(PAIR, 2340.7, SPEEDS[:3], SC, duration=0.02, workers=1, checkpoint=cut)
+    text = cut.read_text()
+    cut.write_text(text[: len(text) - 25])                 # the last record loses its end
+    again = speed_sweep(PAIR, 2340.7, SPEEDS[:3], SC, duration=0.02, workers=1, checkpoint=cut)
+    assert np.array_equal(again.rms_dte, reference.rms_dte[:3])
+    assert all(line.startswith("{") for line in cut.read_text().splitlines())
+    rows = [json.loads(line) for line in cut.read_text().splitlines()[1:] if line.endswith("}")]
+    assert sorted(r["index"] for r in rows if "index" in r)[-1] == 2
