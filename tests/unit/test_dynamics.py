@@ -265,7 +265,7 @@ def test_the_period_mean_of_the_mesh_force_is_the_transmitted_load(study, sample
 def test_fourth_order_with_the_teeth_separating(study, mesh_model):
     """With contact loss located (each sub-step ends where a gap crosses zero), RK4 keeps its
     order with 46 % of the time separated: DTE and acceleration std against a run at dt/16.
-    (Without it the DTE converged at first order and was 12 % off at the automatic step.)"""
+    (Without it the std converged at first order and the DTE waveform at 0.6–2.5.)"""
     pair, _ = study
     op = Operating(5000.0, 2340.7)
     sc = Scenario(mesh_model=mesh_model)
