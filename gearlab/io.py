@@ -9,9 +9,11 @@ from __future__ import annotations
 
 import dataclasses
 import json
+import math
 import os
 import stat
 import tempfile
+import zipfile
 
 import numpy as np
 
@@ -121,6 +123,29 @@ def save_response(response: "Response", path: str | os.PathLike) -> None:
     _atomic_write(path, lambda fh: np.savez_compressed(fh, **arrays))
 
 
+#: the most bytes a saved response may expand to (5 million samples of every array)
+MAX_RESPONSE_BYTES = 2_000_000_000
+
+
+def _check_arrays(name: str, data: dict, config: dict) -> None:
+    """A loaded response's arrays and step must be what :func:`save_response` writes."""
+    def bad(what):
+        raise ValueError(f"{name!r} is not a gearlab response file ({what})")
+    dt = config.get("dt")
+    if isinstance(dt, bool) or not isinstance(dt, (int, float)) or not (math.isfinite(dt) and dt > 0):
+        bad(f"its step dt = {dt!r} is not a positive number of seconds")
+    t = np.asarray(data.get("t"))
+    if t.ndim != 1 or len(t) < 2 or not np.issubdtype(t.dtype, np.floating) or not np.all(np.isfinite(t)) \
+            or not np.all(np.diff(t) > 0):
+        bad("its times are not an increasing series of finite numbers")
+    shapes = {"displacement": (len(t), 6), "velocity": (len(t), 6), "acceleration": (len(t), 6),
+              "dte": (len(t),), "te": (len(t),), "mu": (len(t),), "mesh_force": (len(t),)}
+    for key, shape in shapes.items():
+        a = np.asarray(data.get(key))
+        if a.shape != shape or not np.issubdtype(a.dtype, np.floating) or not np.all(np.isfinite(a)):
+            bad(f"{key} is not {shape} finite numbers")
+
+
 def load_response(path: str | os.PathLike) -> "Response":
     """Read the response that :func:`save_response` wrote; its parameters are re-validated.
 
@@ -131,12 +156,21 @@ def load_response(path: str | os.PathLike) -> "Response":
     """
     from .simulate import Coordinates, Response
 
+    name = os.fspath(path)
     try:
+        with zipfile.ZipFile(path) as archive:         # refuse a zip bomb before expanding it
+            size = sum(info.file_size for info in archive.infolist())
+        if size > MAX_RESPONSE_BYTES:
+            raise ValueError(f"it would expand to {size / 1e9:.1f} GB, past the {MAX_RESPONSE_BYTES / 1e9:g} GB "
+                             "a response can hold")
         with np.load(path, allow_pickle=False) as z:
             data = {k: z[k] for k in z.files}
         config = json.loads(str(data["config"]))
-    except (OSError, ValueError, KeyError, EOFError) as exc:
-        raise ValueError(f"{os.fspath(path)!r} is not a gearlab response file ({exc})") from None
+        if not isinstance(config, dict):
+            raise ValueError("its configuration is not a table")
+    except (OSError, ValueError, KeyError, EOFError, zipfile.BadZipFile, RecursionError) as exc:
+        raise ValueError(f"{name!r} is not a gearlab response file ({exc})") from None
+    _check_arrays(name, data, config)
     pair, operating, scenario = parameters_from_config(config)
     return Response(
         t=data["t"], dt=config["dt"], displacement=Coordinates(data["displacement"]),

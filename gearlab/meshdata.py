@@ -199,6 +199,10 @@ def _source_name(path) -> str:
     return getattr(path, "name", None) or (os.fspath(path) if not hasattr(path, "read") else "upload")
 
 
+#: the most characters a table file may hold
+MAX_TABLE_CHARS = 50_000_000
+
+
 def read_csv_table(path, headers: list[tuple[str, ...]], what: str):
     """Read a numeric CSV whose header is one of ``headers``; return (header, columns...).
 
@@ -207,12 +211,18 @@ def read_csv_table(path, headers: list[tuple[str, ...]], what: str):
     """
     name = _source_name(path)
     try:
-        with (open(path, newline="") if not hasattr(path, "read") else path) as fh:
-            rows = [r for r in csv.reader(line for line in fh if not line.lstrip().startswith("#")) if r]
+        with (open(path, newline="", encoding="utf-8-sig") if not hasattr(path, "read") else path) as fh:
+            text = fh.read(MAX_TABLE_CHARS + 1)          # bounded: a device or a huge file is refused
+        if len(text) > MAX_TABLE_CHARS:
+            raise ValueError(f"{what} {name!r}: larger than {MAX_TABLE_CHARS // 10**6} MB; a table is much smaller")
+        lines = [line for line in text.lstrip("\ufeff").splitlines() if not line.lstrip().startswith("#")]
+        rows = [r for r in csv.reader(lines) if r]
     except OSError as exc:
         raise ValueError(f"{what} {name!r}: cannot read it ({exc.strerror})") from None
     except UnicodeDecodeError:
         raise ValueError(f"{what} {name!r}: not a text CSV file") from None
+    except csv.Error as exc:
+        raise ValueError(f"{what} {name!r}: not a CSV table ({exc})") from None
     if not rows:
         raise ValueError(f"{what} {name!r}: empty file")
     header = tuple(h.strip() for h in rows[0])
@@ -331,4 +341,4 @@ def load_te_csv(path: str | os.PathLike | TextIO, period: str = "mesh") -> Trans
     try:
         return TransmissionErrorTable(period, x, y)
     except ValueError as exc:
-        raise ValueError(f"transmission error file {os.fspath(path)!r}: {exc}") from None
+        raise ValueError(f"transmission error file {_source_name(path)!r}: {exc}") from None
