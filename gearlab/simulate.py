@@ -143,6 +143,12 @@ class Response(Plottable):
         save_response(self, path)
 
     @property
+    def dynamic_factor(self) -> float:
+        """Largest mesh force over the static load T_p / r_bp (dimensionless; NaN without torque)."""
+        static = self.operating.torque / self.pair.base_radius.pinion
+        return float(self.mesh_force.max() / static) if static > 0 else float("nan")
+
+    @property
     def contact_fractions(self) -> dict:
         """Fractions of the samples in drive-side contact, separated, and on the back flanks."""
         return {"drive": float(np.mean(self.mesh_force > 0)), "separated": float(np.mean(self.mesh_force == 0)),

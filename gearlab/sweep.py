@@ -70,16 +70,15 @@ class SpeedSweep(Plottable):
                                               self.dynamic_factor, self.separated, self.acceleration_std)]
 
 
-def _measures(r, pair, torque) -> tuple:
-    static = torque / pair.base_radius.pinion
-    return (float(np.std(r.dte)), [float(np.std(r.acceleration[c])) for c in COORDINATES],
-            float(r.mesh_force.max() / static) if static > 0 else float("nan"), float(np.mean(r.mesh_force == 0)))
+def _measures(r) -> tuple:
+    return (float(np.std(r.dte)), [float(np.std(r.acceleration[c])) for c in COORDINATES], r.dynamic_factor,
+            r.contact_fractions["separated"])
 
 
 def _point(args):
     from .simulate import simulate
     pair, operating, scenario, duration = args
-    return _measures(simulate(pair, operating, scenario, duration=duration), pair, operating.torque)
+    return _measures(simulate(pair, operating, scenario, duration=duration))
 
 
 def _fingerprint(pair, torque, speeds, scenario, duration) -> str:
@@ -248,7 +247,7 @@ def _continued(pair, torque, speeds, scenario, duration, direction, progress) ->
     for done, i in enumerate(order, 1):
         r = simulate(pair, Operating(float(speeds[i]), torque), scenario, duration=duration, initial_state=state)
         state = r.final_state
-        results[i] = _measures(r, pair, torque)
+        results[i] = _measures(r)
         if report:
             report(done, len(speeds))
     return _sweep(pair, speeds, [results[i] for i in range(len(speeds))], direction)

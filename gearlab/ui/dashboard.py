@@ -196,8 +196,7 @@ class Dashboard(App):
     @staticmethod
     def _summary(settings, response) -> str:
         f = response.contact_fractions
-        load = settings.torque / response.pair.base_radius.pinion
-        factor = f", dynamic factor {response.mesh_force.max() / load:.2f}" if load > 0 else ""
+        factor = f", dynamic factor {response.dynamic_factor:.2f}" if settings.torque > 0 else ""
         back = f", on the back flanks {f['back']:.0%}" if settings.backlash > 0 else ""
         return (f"{settings.preset} pair, {settings.speed_rpm:g} rpm, {settings.torque:g} N·m, "
                 f"{settings.stiffness} stiffness: "
