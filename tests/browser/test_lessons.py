@@ -9,6 +9,12 @@ from helpers import OUTPUT
 OUT = OUTPUT / "browser"
 
 
+# Pages are waited for by what they show, not by the "load" event: Voila's page loads resources
+# (fonts) from outside, whose failed name lookups on a closed network can hold "load" back for a
+# minute although the page works.
+OPEN = dict(wait_until="domcontentloaded", timeout=90_000)
+
+
 def _question(page, label):
     return page.locator(".gearlab-question", has_text=label)
 
@@ -16,8 +22,8 @@ def _question(page, label):
 def test_lesson_links_work_in_voila_and_time_to_the_first_interactive(lessons_server, browser):
     page = browser.new_page(viewport={"width": 1200, "height": 900})
     t0 = time.perf_counter()
-    page.goto(lessons_server + "voila/render/00_index.ipynb", timeout=90_000)
-    page.get_by_role("link", name="The spur pair: geometry, contact ratio, frequencies").click()
+    page.goto(lessons_server + "voila/render/00_index.ipynb", **OPEN)
+    page.get_by_role("link", name="The spur pair: geometry, contact ratio, frequencies").click(no_wait_after=True)
     page.wait_for_selector("text=Learning objectives", timeout=90_000)
     page.wait_for_selector(".widget-slider", timeout=90_000)            # the interactive is up
     first_interactive = time.perf_counter() - t0
@@ -25,10 +31,10 @@ def test_lesson_links_work_in_voila_and_time_to_the_first_interactive(lessons_se
     OUT.mkdir(parents=True, exist_ok=True)
     with open(OUT / "lesson_times.txt", "a") as fh:
         fh.write(f"index -> lesson 1 first interactive: {first_interactive:.1f} s\n")
-    page.get_by_role("link", name="02 Mesh stiffness by the potential-energy method →").first.click()
+    page.get_by_role("link", name="02 Mesh stiffness by the potential-energy method →").first.click(no_wait_after=True)
     page.wait_for_selector("text=One tooth as a cantilever", timeout=90_000)
     assert "Traceback" not in page.inner_text("body")
-    page.get_by_role("link", name="Index").first.click()
+    page.get_by_role("link", name="Index").first.click(no_wait_after=True)
     page.wait_for_selector("text=a self-paced course", timeout=60_000)
     page.close()
 
@@ -37,7 +43,7 @@ def test_an_exercise_is_answered_in_the_page_and_survives_a_reload(lessons_serve
     context = browser.new_context(viewport={"width": 1200, "height": 1000})
     page = context.new_page()
     t0 = time.perf_counter()
-    page.goto(lessons_server + "voila/render/01_spur_pair.ipynb", timeout=90_000)
+    page.goto(lessons_server + "voila/render/01_spur_pair.ipynb", **OPEN)
     q = _question(page, "Exercise 1.2.")
     q.wait_for(timeout=90_000)
     feedback = q.locator(".gearlab-feedback")
@@ -70,7 +76,7 @@ def test_an_exercise_is_answered_in_the_page_and_survives_a_reload(lessons_serve
     q1.locator(".gearlab-solution", has_text="Answer: 1.571").wait_for(timeout=30_000)
 
     # a reload (a new kernel) replays the answers from the browser's storage
-    page.reload(timeout=90_000)
+    page.reload(**OPEN)
     q = _question(page, "Exercise 1.2.")
     q.wait_for(timeout=90_000)
     page.wait_for_function("q => q.dataset.state === 'right'", arg=q.element_handle(), timeout=60_000)
@@ -82,7 +88,7 @@ def test_an_exercise_is_answered_in_the_page_and_survives_a_reload(lessons_serve
 
 def test_a_prediction_hides_its_explanation_until_committed(lessons_server, browser):
     page = browser.new_page(viewport={"width": 1200, "height": 1000})
-    page.goto(lessons_server + "voila/render/05_random_friction.ipynb", timeout=90_000)
+    page.goto(lessons_server + "voila/render/05_random_friction.ipynb", **OPEN)
     q = _question(page, "Predict first.")
     q.wait_for(timeout=90_000)
     explanation = q.locator(".gearlab-explanation")
@@ -101,7 +107,7 @@ def test_the_mesh_animation_moves_in_step_with_its_stiffness(lessons_server, bro
     from gearlab import mesh_stiffness, presets
     k = mesh_stiffness(presets.study_pair(), n=360)
     page = browser.new_page(viewport={"width": 1200, "height": 1000})
-    page.goto(lessons_server + "voila/render/02_mesh_stiffness.ipynb", timeout=90_000)
+    page.goto(lessons_server + "voila/render/02_mesh_stiffness.ipynb", **OPEN)
     view = page.locator(".gearlab-mesh").first
     view.wait_for(timeout=90_000)
     seen = []
@@ -137,10 +143,13 @@ def test_every_lesson_renders_without_an_error(lessons_server, browser):
     for path in sorted(pathlib.Path(__file__).resolve().parents[2].joinpath("lessons").glob("*.ipynb")):
         page = browser.new_page(viewport={"width": 1280, "height": 1000})
         t0 = time.perf_counter()
-        page.goto(lessons_server + f"voila/render/{path.name}", timeout=120_000)
-        page.wait_for_selector("text=Index" if path.name != "00_index.ipynb" else "text=Prerequisites",
-                               timeout=120_000)
-        page.wait_for_load_state("networkidle", timeout=120_000)
+        page.goto(lessons_server + f"voila/render/{path.name}", wait_until="domcontentloaded", timeout=120_000)
+        # the last cell is on the page once every cell before it has run
+        last = {"00_index.ipynb": "text=predictions in", "99_wrap_up.ipynb": "text=Where to go next"}
+        page.wait_for_selector(last.get(path.name, "hr"), timeout=120_000)
+        if path.name not in last:
+            page.wait_for_function("() => document.querySelectorAll('a[href=\"00_index.ipynb\"]').length >= 2",
+                                   timeout=120_000)
         times[path.name] = round(time.perf_counter() - t0, 1)
         body = page.inner_text("body")
         assert "Traceback" not in body and "There was an error" not in body, path.name
