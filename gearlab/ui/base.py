@@ -15,6 +15,7 @@ import logging
 import math
 import os
 import threading
+import time
 import warnings
 from dataclasses import fields
 from urllib.parse import parse_qs
@@ -297,11 +298,16 @@ class App(traitlets.HasTraits):
     def wait(self, timeout: float = 60.0) -> bool:
         """Block until the newest request is on the panels; True if it is. Works in a
         notebook cell too: a result that is ready is shown from the waiting thread."""
-        with self._cv:
-            done = self._cv.wait_for(lambda: self._pending is not None or self._delivered == self._generation,
-                                     timeout)
-        self._deliver()
-        return done and self._delivered == self._generation
+        deadline = time.monotonic() + timeout
+        while True:
+            with self._cv:
+                ready = self._cv.wait_for(lambda: self._pending is not None or self._delivered == self._generation,
+                                          max(0.0, deadline - time.monotonic()))
+            self._deliver()                  # a superseded result is dropped here; wait on for the newest
+            if self._delivered == self._generation:
+                return True
+            if not ready or time.monotonic() >= deadline:
+                return False
 
     def close(self) -> None:
         """Stop this dashboard: drop its pending runs and close every widget it made."""

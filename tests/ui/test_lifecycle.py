@@ -55,3 +55,14 @@ def test_a_closed_dashboard_ignores_what_arrives_later():
     d.close()
     d._request()
     assert d.result is shown and d.controls == {}
+
+
+def test_wait_returns_the_newest_even_when_an_older_result_arrives_first():
+    """A request superseded while it ran must not end the wait: it waits on for the newest."""
+    d = Dashboard(duration=0.02)
+    assert d.wait(120)
+    d.set(torque=1000.0)
+    threading.Event().wait(0.01)              # let the runner start on it
+    d.set(torque=1234.0)
+    assert d.wait(120) and d.response.operating.torque == 1234.0
+    d.close()
