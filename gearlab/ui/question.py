@@ -192,7 +192,9 @@ class Question(anywidget.AnyWidget):
         answer = answer[:MAX_ANSWER]
         self.attempts += 1
         verdict = check(self.name, answer) if self.kind == "exercise" else self._predicted(answer)
-        mark = "✅" if verdict.ok else ("❌" if self.kind == "exercise" else "🔎")
+        # marks every text font has (an emoji font is not on every student's machine)
+        mark = "<b style='color:#1a7f37'>✔</b>" if verdict.ok else (
+            "<b style='color:#b00020'>✘</b>" if self.kind == "exercise" else "<b>▶</b>")
         self.feedback = f"{mark} {html.escape(verdict.message)}"
         if self.kind == "prediction":
             self.explanation = self.item.explain()
