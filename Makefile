@@ -73,6 +73,7 @@ load-test: $(STAMP)
 	$(PY) benchmarks/load_test.py
 
 bench: $(STAMP) $(CHROMIUM)
+	$(PY) benchmarks/bench_kernel.py
 	$(PY) benchmarks/bench_core.py
 	$(PY) benchmarks/bench_random.py
 	$(PY) benchmarks/bench_dashboard.py

@@ -77,14 +77,32 @@ N_PARAMS = len(PARAMETERS)
  S_MID, INV_PATH, Q_LIMIT, BACKLASH, S_END, RELIEF_P, RELIEF_LEN_P, RELIEF_POW_P, RELIEF_G, RELIEF_LEN_G,
  RELIEF_POW_G) = range(N_PARAMS)
 
-# rows of the per-tooth table: waviness phases (rad), then position and profile-slope errors (m)
-TEETH_PHASE_P, TEETH_PHASE_G, TEETH_POS_P, TEETH_POS_G, TEETH_SLOPE_P, TEETH_SLOPE_G = range(6)
+# rows of the per-tooth table: cosine and sine of the waviness phases, then position and
+# profile-slope errors (m)
+(TEETH_COS_P, TEETH_SIN_P, TEETH_COS_G, TEETH_SIN_G, TEETH_POS_P, TEETH_POS_G, TEETH_SLOPE_P,
+ TEETH_SLOPE_G) = range(8)
 
 # columns of the tabulated random excitation, sampled every half step
 EXT_E, EXT_MU, EXT_S = 0, 1, 2
 
+#: the functions the integration calls at every stage: they allocate nothing, so they are
+#: compiled without numba's reference counting, whose atomic increments and decrements of
+#: every array argument otherwise cost more than the arithmetic (measured: 4×, see
+#: benchmarks/bench_kernel.py)
+_leaf = njit(cache=True, error_model="numpy", _nrt=False)
 
-@njit(cache=True, error_model="numpy")
+
+# the mesh geometry of one instant, as the right-hand side uses it (:func:`_geometry`): per pair
+# slot its stiffness (N/m), friction direction (±1, 0 out of contact), friction direction times
+# the smoothing factor, place s on the line of action (m), tip-relief loss (m), and the sine and
+# cosine of the waviness angles κ(ρ_p + s) and κ(ρ_g − s), in blocks of one value per slot; then
+# sin(ω_m t + φ_e)
+(GEO_K, GEO_SIGN, GEO_FRICTION, GEO_S, GEO_RELIEF, GEO_SIN_P, GEO_COS_P, GEO_SIN_G,
+ GEO_COS_G) = range(9)
+GEO_BLOCKS = 9
+
+
+@_leaf
 def _clenshaw(c, piece, j, x):
     """Chebyshev series sum_k c[piece, j, k] T_k(x)."""
     b1 = 0.0
@@ -94,47 +112,91 @@ def _clenshaw(c, piece, j, x):
     return x * b1 - b2 + c[piece, j, 0]
 
 
+@_leaf
+def _geometry(t, piece, kper, P, bp, coef, sign, geo, row):
+    """Write into ``geo[row]`` (``GEO_BLOCKS`` × slots + 1 values, see ``GEO_*``) the mesh
+    geometry at instant t, on table piece ``piece`` of mesh period ``kper``: everything of the
+    right-hand side that depends on time alone, so that it can be tabulated once per mesh period."""
+    n_slots = coef.shape[1]
+    phase = t * P[INV_T_MESH] - kper
+    a = bp[piece]
+    b = bp[piece + 1]
+    xc = (2.0 * phase - a - b) / (b - a)
+    for j in range(n_slots):
+        sg = sign[piece, j]
+        s = P[S_START] + (phase + j) * P[P_BASE]
+        k = 0.0
+        friction = 0.0
+        relief = 0.0
+        if sg != 0.0:
+            k = _clenshaw(coef, piece, j, xc)
+            friction = sg * math.tanh(P[FRICTION_RATE] * abs(s)) if P[FRICTION_RATE] != 0.0 else sg
+            if P[RELIEF_P] != 0.0:                       # material taken off near each tip
+                x = (s - P[S_END]) / P[RELIEF_LEN_P] + 1.0
+                if x > 0.0:
+                    relief += P[RELIEF_P] * x ** P[RELIEF_POW_P]
+            if P[RELIEF_G] != 0.0:
+                x = (P[S_START] - s) / P[RELIEF_LEN_G] + 1.0
+                if x > 0.0:
+                    relief += P[RELIEF_G] * x ** P[RELIEF_POW_G]
+        geo[row, GEO_K * n_slots + j] = k
+        geo[row, GEO_SIGN * n_slots + j] = sg
+        geo[row, GEO_FRICTION * n_slots + j] = friction
+        geo[row, GEO_S * n_slots + j] = s
+        geo[row, GEO_RELIEF * n_slots + j] = relief
+        wavy = P[H_P] != 0.0 or P[H_G] != 0.0
+        geo[row, GEO_SIN_P * n_slots + j] = math.sin(P[KAPPA] * (P[RHO_P0] + s)) if wavy else 0.0
+        geo[row, GEO_COS_P * n_slots + j] = math.cos(P[KAPPA] * (P[RHO_P0] + s)) if wavy else 0.0
+        geo[row, GEO_SIN_G * n_slots + j] = math.sin(P[KAPPA] * (P[RHO_G0] - s)) if wavy else 0.0
+        geo[row, GEO_COS_G * n_slots + j] = math.cos(P[KAPPA] * (P[RHO_G0] - s)) if wavy else 0.0
+    geo[row, GEO_BLOCKS * n_slots] = math.sin(P[OMEGA_M] * t + P[E_PHASE])
+
+
 @njit(cache=True, error_model="numpy")
 def rhs(t, y, dy, P, bp, coef, sign, piece, kper, ext, t0, half, teeth, work):
     """Right-hand side of the equations of motion, each pair in or out of contact by the sign
-    of its gap at this instant (see :func:`_rhs`); writes dy and returns the mesh force N.
+    of its gap at this instant (see :func:`_forces`); writes dy and returns the mesh force N.
     ``work`` is (2, slots) or larger."""
-    contact = np.ones(coef.shape[1] + 2)
-    scratch = np.empty((3, coef.shape[1] + 2))
-    n = _rhs(t, y, dy, P, bp, coef, sign, piece, kper, ext, t0, half, teeth, scratch, contact, True)
+    n_slots = coef.shape[1]
+    contact = np.ones(n_slots + 2)
+    scratch = np.empty((3, n_slots + 2))
+    geo = np.empty((1, GEO_BLOCKS * n_slots + 1))
+    _geometry(t, piece, kper, P, bp, coef, sign, geo, 0)
+    n = _forces(t, y, dy, P, geo, 0, kper, ext, t0, half, teeth, scratch, contact, True)
     for r in range(2):
-        for j in range(coef.shape[1]):
+        for j in range(n_slots):
             work[r, j] = scratch[r, j]
     return n
 
 
-@njit(cache=True, error_model="numpy")
-def _rhs(t, y, dy, P, bp, coef, sign, piece, kper, ext, t0, half, teeth, work, contact, decide):
-    """Right-hand side of the equations of motion; writes dy and returns the mesh force N.
+@_leaf
+def _forces(t, y, dy, P, geo, row, kper, ext, t0, half, teeth, work, contact, decide):
+    """Right-hand side of the equations of motion at instant t, whose mesh geometry ``geo[row]``
+    (of mesh period ``kper``, see :func:`_geometry`) is given; writes dy and returns the mesh force N.
 
-    ``piece`` is the mesh-table piece the current (sub)step lies in and ``kper`` the
-    mesh period it belongs to: contact and friction direction are constant within a
-    piece, which is what lets RK4 keep its order across contact changes. ``teeth``
-    holds, per pinion and gear tooth, the waviness phase and the manufacturing errors
-    (rows ``TEETH_*``); each pair's deflection takes its own two teeth's. On return
-    ``work[0]`` holds each pair slot's stiffness, ``work[1]`` its normal load and ``work[2]``
-    its *gap* g_j = min(d_j, d_j + c q̇ / k), positive in contact (``work[2, slots]`` the lumped
-    mesh's, ``work[2, slots + 1]`` the back flanks'). With tooth separation, ``contact[j]``
-    (``contact[slots]`` for the lumped mesh, ``contact[slots + 1]`` for the back flanks) says
-    whether a pair is in contact: held fixed over a (sub)step, so that RK4 keeps its order (the
-    step ends where a gap crosses zero); with ``decide`` it is set here from the gaps. Each
-    pair's deflection loses the tip relief of its two teeth at its place on the path.
+    Contact and friction direction are constant within a piece of the mesh table, which is
+    what lets RK4 keep its order across contact changes. ``teeth`` holds, per pinion and gear
+    tooth, the waviness phase and the manufacturing errors (rows ``TEETH_*``); each pair's
+    deflection takes its own two teeth's. On return ``work[0]`` holds each pair slot's
+    stiffness, ``work[1]`` its normal load and ``work[2]`` its *gap* g_j = min(d_j, d_j + c q̇ / k),
+    positive in contact (``work[2, slots]`` the lumped mesh's, ``work[2, slots + 1]`` the back
+    flanks'). With tooth separation, ``contact[j]`` (``contact[slots]`` for the lumped mesh,
+    ``contact[slots + 1]`` for the back flanks) says whether a pair is in contact: held fixed
+    over a (sub)step, so that RK4 keeps its order (the step ends where a gap crosses zero); with
+    ``decide`` it is set here from the gaps. Each pair's deflection loses the tip relief of its
+    two teeth at its place on the path.
     """
     rbp = P[RB_P]
     rbg = P[RB_G]
+    n_slots = (geo.shape[1] - 1) // GEO_BLOCKS
     # random excitation (linear interpolation between half-step samples)
     e_noise = 0.0
     mu_noise = 0.0
     s_noise = 0.0
     if ext.shape[0] > 1:
-        f = (t - t0) / half
-        i = int(math.floor(f))
-        if i < 0:
+        f = (t - t0) * (1.0 / half)
+        i = int(f)
+        if f < 0.0:
             i = 0
         elif i > ext.shape[0] - 2:
             i = ext.shape[0] - 2
@@ -142,7 +204,7 @@ def _rhs(t, y, dy, P, bp, coef, sign, piece, kper, ext, t0, half, teeth, work, c
         e_noise = (1.0 - w) * ext[i, EXT_E] + w * ext[i + 1, EXT_E]
         mu_noise = (1.0 - w) * ext[i, EXT_MU] + w * ext[i + 1, EXT_MU]
         s_noise = (1.0 - w) * ext[i, EXT_S] + w * ext[i + 1, EXT_S]
-    e = P[E_MEAN] + P[E_AMP] * math.sin(P[OMEGA_M] * t + P[E_PHASE]) + e_noise
+    e = P[E_MEAN] + P[E_AMP] * geo[row, GEO_BLOCKS * n_slots] + e_noise
     mu = P[MU0] + mu_noise
     if mu < 0.0:
         mu = 0.0
@@ -151,47 +213,35 @@ def _rhs(t, y, dy, P, bp, coef, sign, piece, kper, ext, t0, half, teeth, work, c
     qd = y[7] - y[10] + rbp * y[8] - rbg * y[11]
     delta = q + e
 
-    # mesh: stiffness of each pair slot on this piece, at this instant
-    phase = t * P[INV_T_MESH] - kper
-    a = bp[piece]
-    b = bp[piece + 1]
-    xc = (2.0 * phase - a - b) / (b - a)
-    n_slots = coef.shape[1]
     ktot = 0.0
     for j in range(n_slots):
-        work[0, j] = _clenshaw(coef, piece, j, xc) if sign[piece, j] != 0.0 else 0.0
+        work[0, j] = geo[row, GEO_K * n_slots + j]
         ktot += work[0, j]
-    cq = P[C_MESH] * qd / ktot if ktot > 0.0 else 0.0   # the mesh damping, shared like the stiffness
+    inv_k = 1.0 / ktot if ktot > 0.0 else 0.0
+    cq = P[C_MESH] * qd * inv_k                          # the mesh damping, shared like the stiffness
     per_pair = P[TOOTH_PAIR] != 0.0
     separation = P[SEPARATION] != 0.0
     wavy = P[H_P] != 0.0 or P[H_G] != 0.0
     errors = P[TOOTH_ERRORS] != 0.0
-    relief = P[RELIEF_P] != 0.0 or P[RELIEF_G] != 0.0
     m = int(kper)
     n = 0.0
     kd = 0.0                                             # Σ k_j d_j, for the lumped mesh and the back flanks
     for j in range(n_slots):
         work[1, j] = 0.0
         work[2, j] = 0.0
-        if sign[piece, j] == 0.0:
+        if geo[row, GEO_SIGN * n_slots + j] == 0.0:
             continue
-        dj = delta                                       # this pair's deflection
-        if relief:                                       # material taken off near each tip
-            s = P[S_START] + (phase + j) * P[P_BASE]
-            x = (s - P[S_END]) / P[RELIEF_LEN_P] + 1.0 if P[RELIEF_P] != 0.0 else 0.0
-            if x > 0.0:
-                dj -= P[RELIEF_P] * x ** P[RELIEF_POW_P]
-            x = (P[S_START] - s) / P[RELIEF_LEN_G] + 1.0 if P[RELIEF_G] != 0.0 else 0.0
-            if x > 0.0:
-                dj -= P[RELIEF_G] * x ** P[RELIEF_POW_G]
+        dj = delta - geo[row, GEO_RELIEF * n_slots + j]         # this pair's deflection
         if wavy or errors:
-            s = P[S_START] + (phase + j) * P[P_BASE]
             ip = (m - j) % int(P[Z_P])                   # the pinion and gear teeth of this pair
             ig = (m - j) % int(P[Z_G])
-            if wavy:
-                dj += (P[H_P] * math.sin(P[KAPPA] * (P[RHO_P0] + s) + teeth[TEETH_PHASE_P, ip])
-                       + P[H_G] * math.sin(P[KAPPA] * (P[RHO_G0] - s) + teeth[TEETH_PHASE_G, ig]))
-            if errors:                                   # pitch position, and profile slope across the path
+            if wavy:                                     # sin(κ(ρ + s) + φ) of each tooth's phase φ
+                dj += (P[H_P] * (geo[row, GEO_SIN_P * n_slots + j] * teeth[TEETH_COS_P, ip]
+                                 + geo[row, GEO_COS_P * n_slots + j] * teeth[TEETH_SIN_P, ip])
+                       + P[H_G] * (geo[row, GEO_SIN_G * n_slots + j] * teeth[TEETH_COS_G, ig]
+                                   + geo[row, GEO_COS_G * n_slots + j] * teeth[TEETH_SIN_G, ig]))
+            if errors:
+                s = geo[row, GEO_S * n_slots + j]                                   # pitch position, and profile slope across the path
                 dj += (teeth[TEETH_POS_P, ip] + teeth[TEETH_POS_G, ig]
                        + (teeth[TEETH_SLOPE_P, ip] - teeth[TEETH_SLOPE_G, ig]) * (s - P[S_MID]) * P[INV_PATH])
         nj = work[0, j] * (dj + cq)
@@ -204,7 +254,7 @@ def _rhs(t, y, dy, P, bp, coef, sign, piece, kper, ext, t0, half, teeth, work, c
                 nj = 0.0
         work[1, j] = nj
         n += nj
-    lumped = kd / ktot if ktot > 0.0 else 0.0            # the stiffness-weighted deflection
+    lumped = kd * inv_k                                  # the stiffness-weighted deflection
     if not per_pair:
         # one mesh spring: lumped loss of contact, load shared in proportion to stiffness
         work[2, n_slots] = min(lumped, lumped + cq)
@@ -214,24 +264,19 @@ def _rhs(t, y, dy, P, bp, coef, sign, piece, kper, ext, t0, half, teeth, work, c
             if contact[n_slots] == 0.0:
                 n = 0.0
         for j in range(n_slots):
-            work[1, j] = work[0, j] / ktot * n if ktot > 0.0 else 0.0
+            work[1, j] = work[0, j] * inv_k * n
 
     # sliding friction of each pair, reversing at the pitch point, on its own moment arms
     ffx = 0.0                                            # friction on the pinion, +x
     tp = 0.0
     tg = 0.0
-    for j in range(n_slots):
-        sg = sign[piece, j]
-        if sg == 0.0:
-            continue
-        s = P[S_START] + (phase + j) * P[P_BASE]
-        fj = sg * mu * work[1, j]
-        if P[FRICTION_RATE] != 0.0:
-            fj *= math.tanh(P[FRICTION_RATE] * abs(s))
-        s += s_noise
-        ffx += fj
-        tp += fj * (P[RHO_P0] + s)
-        tg += fj * (P[RHO_G0] - s)
+    if mu != 0.0:
+        for j in range(n_slots):
+            fj = geo[row, GEO_FRICTION * n_slots + j] * mu * work[1, j]
+            s = geo[row, GEO_S * n_slots + j] + s_noise
+            ffx += fj
+            tp += fj * (P[RHO_P0] + s)
+            tg += fj * (P[RHO_G0] - s)
     if P[BACKLASH] > 0.0 and separation:
         # the back flanks: in contact past the backlash, with the drive side's stiffness and
         # damping, and no friction; their load is negative (it pushes the teeth apart)
@@ -242,7 +287,7 @@ def _rhs(t, y, dy, P, bp, coef, sign, piece, kper, ext, t0, half, teeth, work, c
             back = ktot * (lumped + P[BACKLASH] + cq)
             n += back
             for j in range(n_slots):
-                work[1, j] += work[0, j] / ktot * back if ktot > 0.0 else 0.0
+                work[1, j] += work[0, j] * inv_k * back
     for k in range(6):
         dy[k] = y[k + 6]
     dy[6] = (-P[KX_P] * y[0] - P[CX_P] * y[6] + ffx) * P[INV_M_P]
@@ -259,26 +304,26 @@ def _rhs(t, y, dy, P, bp, coef, sign, piece, kper, ext, t0, half, teeth, work, c
     return n
 
 
-@njit(cache=True, error_model="numpy")
-def _rk4(t, h, y, P, bp, coef, sign, piece, kper, ext, t0, half, teeth, work, contact, k1, k2, k3, k4, tmp, n1):
-    """One classical RK4 step of length h from (t, y), in place; k1 must hold f(t, y) and n1
-    the mesh force there. Returns the impulse of the mesh force over the step by the same
-    quadrature, h (n1 + 2 n2 + 2 n3 + n4) / 6, N·s."""
+@_leaf
+def _rk4(t, h, y, P, geo, mid, end, kper, ext, t0, half, teeth, work, contact, k1, k2, k3, k4, tmp, n1):
+    """One classical RK4 step of length h from (t, y), in place, with the mesh geometry at its
+    middle and end in rows ``mid`` and ``end`` of ``geo``; k1 must hold f(t, y) and n1 the mesh force there. Returns the impulse
+    of the mesh force over the step by the same quadrature, h (n1 + 2 n2 + 2 n3 + n4) / 6, N·s."""
     for i in range(12):
         tmp[i] = y[i] + 0.5 * h * k1[i]
-    n2 = _rhs(t + 0.5 * h, tmp, k2, P, bp, coef, sign, piece, kper, ext, t0, half, teeth, work, contact, False)
+    n2 = _forces(t + 0.5 * h, tmp, k2, P, geo, mid, kper, ext, t0, half, teeth, work, contact, False)
     for i in range(12):
         tmp[i] = y[i] + 0.5 * h * k2[i]
-    n3 = _rhs(t + 0.5 * h, tmp, k3, P, bp, coef, sign, piece, kper, ext, t0, half, teeth, work, contact, False)
+    n3 = _forces(t + 0.5 * h, tmp, k3, P, geo, mid, kper, ext, t0, half, teeth, work, contact, False)
     for i in range(12):
         tmp[i] = y[i] + h * k3[i]
-    n4 = _rhs(t + h, tmp, k4, P, bp, coef, sign, piece, kper, ext, t0, half, teeth, work, contact, False)
+    n4 = _forces(t + h, tmp, k4, P, geo, end, kper, ext, t0, half, teeth, work, contact, False)
     for i in range(12):
         y[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
     return h / 6.0 * (n1 + 2.0 * n2 + 2.0 * n3 + n4)
 
 
-@njit(cache=True, error_model="numpy")
+@_leaf
 def _locate(mid_phase, bp):
     """Mesh period index and table piece that contain ``mid_phase`` (binary search)."""
     kper = math.floor(mid_phase)
@@ -294,7 +339,7 @@ def _locate(mid_phase, bp):
     return kper, lo
 
 
-@njit(cache=True, error_model="numpy")
+@_leaf
 def _next_break(ta, tb, tm, inv_tm, bp):
     """The first mesh-table breakpoint after ta (the end of ta's piece), or tb if that comes first.
 
@@ -309,12 +354,75 @@ def _next_break(ta, tb, tm, inv_tm, bp):
     return nxt
 
 
+@_leaf
+def _plan_step(t, dt, P, bp, coef, sign, offset, length, piece, kper, geo, first):
+    """Cut the step [t, t + dt] at the mesh-table breakpoints it contains, from row ``first`` on:
+    per sub-step its start (``offset`` from t), ``length``, table ``piece`` and mesh period, and in
+    rows 3 row … 3 row + 2 of ``geo`` the mesh geometry at its start, middle and end (the instants RK4 evaluates).
+    Returns the number of sub-steps and whether the last one's piece goes on past t + dt (so that
+    the right-hand side at the step's end is the next step's first)."""
+    tm = P[T_MESH]
+    inv_tm = P[INV_T_MESH]
+    tb = t + dt
+    ta = t
+    row = first
+    while True:
+        nxt = _next_break(ta, tb, tm, inv_tm, bp)
+        kp, pc = _locate(0.5 * (ta + nxt) * inv_tm, bp)
+        h = nxt - ta
+        offset[row] = ta - t
+        length[row] = h
+        piece[row] = pc
+        kper[row] = kp
+        _geometry(ta, pc, kp, P, bp, coef, sign, geo, 3 * row)
+        _geometry(ta + 0.5 * h, pc, kp, P, bp, coef, sign, geo, 3 * row + 1)
+        _geometry(ta + h, pc, kp, P, bp, coef, sign, geo, 3 * row + 2)
+        row += 1
+        if nxt >= tb:
+            break
+        ta = nxt
+    kn, pn = _locate(tb * inv_tm + 1e-9, bp)
+    return row - first, kn == kper[row - 1] and pn == piece[row - 1]
+
+
+@_leaf
+def _max_substeps(dt, P, bp):
+    """An upper bound on the sub-steps of one step of length dt."""
+    return (bp.shape[0] - 1) * (int(dt * P[INV_T_MESH]) + 2) + 1
+
+
+@njit(cache=True, error_model="numpy")
+def periodic_plan(n_per, P, bp, coef, sign):
+    """The sub-step plan (see :func:`_plan_step`) of every step of one mesh period cut into
+    ``n_per`` equal steps, period-relative: steps n and n + n_per share it. Returns (first
+    sub-step of each step, with the total last; whether each step's end continues its last
+    piece; offsets, lengths, pieces, mesh periods, geometry of the sub-steps with three rows of
+    scratch at its end)."""
+    dt = P[T_MESH] / n_per
+    rows = n_per * _max_substeps(dt, P, bp)
+    offset = np.empty(rows)
+    length = np.empty(rows)
+    piece = np.empty(rows, dtype=np.int64)
+    kper = np.empty(rows)
+    geo = np.empty((3 * rows + 3, GEO_BLOCKS * coef.shape[1] + 1))
+    first = np.empty(n_per + 1, dtype=np.int64)
+    goes_on = np.zeros(n_per, dtype=np.bool_)
+    row = 0
+    for i in range(n_per):
+        first[i] = row
+        count, goes_on[i] = _plan_step(i * dt, dt, P, bp, coef, sign, offset, length, piece, kper, geo, row)
+        row += count
+    first[n_per] = row
+    goes_on[n_per - 1] = False                           # the next period starts on piece 0
+    return first, goes_on, offset[:row], length[:row], piece[:row], kper[:row], geo[:3 * row + 3]
+
+
 #: the most contact changes located within one step (past it, a chattering contact is
 #: integrated as it comes, as without event location)
 MAX_EVENTS = 32
 
 
-@njit(cache=True, error_model="numpy")
+@_leaf
 def _flips(work, contact, sign, piece, n_slots, per_pair, backlash, flip):
     """Mark in ``flip`` the contacts whose gap (``work[2]``) disagrees with ``contact``; how many."""
     count = 0
@@ -328,16 +436,17 @@ def _flips(work, contact, sign, piece, n_slots, per_pair, backlash, flip):
     return count
 
 
-@njit(cache=True, error_model="numpy")
+@_leaf
 def _gap_at(ya, fa, yb, fb, h, s, ta, yi, dyi, P, bp, coef, sign, piece, kper, ext, t0, half, teeth, work,
-            contact, j):
-    """Gap j at fraction s of a (sub)step, on its cubic Hermite interpolant."""
+            contact, geo, row, j):
+    """Gap j at fraction s of a (sub)step, on its cubic Hermite interpolant (``geo[row]`` is scratch)."""
     _hermite(ya, fa, yb, fb, h, s, yi)
-    _rhs(ta + s * h, yi, dyi, P, bp, coef, sign, piece, kper, ext, t0, half, teeth, work, contact, False)
+    _geometry(ta + s * h, piece, kper, P, bp, coef, sign, geo, row)
+    _forces(ta + s * h, yi, dyi, P, geo, row, kper, ext, t0, half, teeth, work, contact, False)
     return work[2, j]
 
 
-@njit(cache=True, error_model="numpy")
+@_leaf
 def _hermite(ya, fa, yb, fb, h, s, out):
     """The cubic Hermite interpolant of a step of length h at fraction s."""
     s2 = s * s
@@ -352,7 +461,7 @@ def _hermite(ya, fa, yb, fb, h, s, out):
 
 @njit(cache=True, error_model="numpy", nogil=True)
 def integrate(y0, t0, dt, n_steps, stride, P, bp, coef, sign, ext, teeth, out_y, out_acc, out_f,
-              out_pairs, out_avg, tail):
+              out_pairs, out_avg, tail, n_per):
     """Fixed-step RK4 from t0, storing every ``stride``-th step: the state, the accelerations,
     the mesh force and the normal load of each pair slot at that instant, and in ``out_avg``
     the mesh force *averaged over the sample interval that starts there* (its impulse over
@@ -366,17 +475,19 @@ def integrate(y0, t0, dt, n_steps, stride, P, bp, coef, sign, ext, teeth, out_y,
     exactly on it, so the integrand is smooth inside every (sub)step. With tooth
     separation, each pair's (or the lumped mesh's) contact is held fixed over a sub-step,
     and a sub-step in which a gap changes sign is cut at the crossing — the root of the
-    gap along the step's cubic Hermite interpolant, by bisection — redone up to it, and the
-    contact switched there: the integration keeps its order through loss and recovery of
-    contact.
+    gap along the step's cubic Hermite interpolant, by Illinois false position — redone up
+    to it, and the contact switched there: the integration keeps its order through loss and
+    recovery of contact.
+
+    With ``n_per`` > 0, dt is T_m / n_per and t0 a whole number of steps: every step's
+    sub-steps and mesh geometry are then those of the same step of the first mesh period,
+    tabulated once (:func:`periodic_plan`); with 0 they are worked out at every step (the
+    reference path, the same to rounding).
 
     Returns the number of stored samples, or −(index + 1) of the first sample whose
     state was not finite or whose DTE q passed ``P[Q_LIMIT]`` in compression (the run stops
     there: it grows without bound, and nothing past it would be physical).
     """
-    tm = P[T_MESH]
-    inv_tm = P[INV_T_MESH]
-    half = 0.5 * dt
     separation = P[SEPARATION] != 0.0
     per_pair = P[TOOTH_PAIR] != 0.0
     y = y0.copy()
@@ -394,105 +505,139 @@ def integrate(y0, t0, dt, n_steps, stride, P, bp, coef, sign, ext, teeth, out_y,
     contact = np.ones(n_slots + 2)
     flip = np.zeros(n_slots + 2)
     backlash = P[BACKLASH] > 0.0
+    if n_per > 0:
+        first, goes_on, offset, length, piece, kper, geo = periodic_plan(n_per, P, bp, coef, sign)
+        n0 = int(round(t0 / dt))
+    else:
+        rows = _max_substeps(dt, P, bp)
+        first = np.zeros(2, dtype=np.int64)
+        goes_on = np.zeros(1, dtype=np.bool_)
+        offset = np.empty(rows)
+        length = np.empty(rows)
+        piece = np.empty(rows, dtype=np.int64)
+        kper = np.empty(rows)
+        geo = np.empty((3 * rows + 3, GEO_BLOCKS * n_slots + 1))
+        n0 = 0
+    cut = geo.shape[0] - 3                               # scratch rows: the geometry of a sub-step cut at a contact change
     stored = 0
     last = (n_steps // stride) * stride                  # the step of the last stored sample
     end = last + stride if tail else n_steps
     impulse = 0.0
+    fn = 0.0
+    have_k1 = False                                      # k1 (and fn, work) already hold f at the step start
     for n in range(end + 1):
         t = t0 + n * dt
-        tb = t + dt
-        # the first (sub)step ends at the next breakpoint after t, or at t + dt
-        ta = t
-        nxt = _next_break(ta, tb, tm, inv_tm, bp)
-        kp, piece = _locate(0.5 * (ta + nxt) * inv_tm, bp)
-        fn = _rhs(ta, y, k1, P, bp, coef, sign, piece, kp, ext, t0, half, teeth, work, contact, True)
-        if n > 0 and n % stride == 0:
-            out_avg[stored - 1] = impulse / (stride * dt)  # the sample interval that has just ended
-            impulse = 0.0
-        if n % stride == 0 and n <= last:
-            for i in range(12):
-                out_y[stored, i] = y[i]
-                if not math.isfinite(y[i]):
-                    return -(stored + 1)
-            if y[1] - y[4] + P[RB_P] * y[2] - P[RB_G] * y[5] > P[Q_LIMIT]:
-                return -(stored + 1)                     # a compression growing without bound: stop
-            # (a DTE far below zero is free flight of separated teeth with no torque to close
-            # them, which this model, without back flanks, lets drift: not a growing vibration)
-            for i in range(6):
-                out_acc[stored, i] = k1[6 + i]
-            out_f[stored] = fn
-            out_avg[stored] = fn
-            for j in range(n_slots):
-                out_pairs[stored, j] = work[1, j]
-            stored += 1
-        if n == end:
-            break
-        events = 0
-        while True:
-            locate = separation and events < MAX_EVENTS
-            if locate:
-                for i in range(12):
-                    ya[i] = y[i]
-                    fa[i] = k1[i]
-            step_impulse = _rk4(ta, nxt - ta, y, P, bp, coef, sign, piece, kp, ext, t0, half, teeth, work,
-                                contact, k1, k2, k3, k4, tmp, fn)
-            if locate:
-                _rhs(nxt, y, fb, P, bp, coef, sign, piece, kp, ext, t0, half, teeth, work, contact, False)
-                if _flips(work, contact, sign, piece, n_slots, per_pair, backlash, flip) > 0:
-                    # a gap changed sign in this sub-step: find where, along its interpolant, by the
-                    # Illinois false position on the first such gap (signed: > 0 while it agrees)
-                    jf = 0
-                    while flip[jf] == 0.0:
-                        jf += 1
-                    side = 1.0 if contact[jf] != 0.0 else -1.0
-                    h = nxt - ta
-                    hi, g_hi = 1.0, side * work[2, jf]           # the end's gaps are still in work
-                    lo, g_lo = 0.0, side * _gap_at(ya, fa, y, fb, h, 0.0, ta, yi, tmp, P, bp, coef, sign, piece,
-                                                   kp, ext, t0, half, teeth, work, contact, jf)
-                    if g_lo <= 0.0:                              # it agreed only marginally at the start
-                        g_lo = 1e-300
-                    kept = 0
-                    for _ in range(60):
-                        mid = hi - g_hi * (hi - lo) / (g_hi - g_lo) if g_hi != g_lo else 0.5 * (lo + hi)
-                        if not lo < mid < hi:
-                            mid = 0.5 * (lo + hi)
-                        g_mid = side * _gap_at(ya, fa, y, fb, h, mid, ta, yi, tmp, P, bp, coef, sign, piece, kp,
-                                               ext, t0, half, teeth, work, contact, jf)
-                        if g_mid > 0.0:
-                            lo, g_lo = mid, g_mid
-                            kept = kept + 1 if kept >= 0 else 1
-                            if kept >= 2:
-                                g_hi *= 0.5
-                        else:
-                            hi, g_hi = mid, g_mid
-                            kept = kept - 1 if kept <= 0 else -1
-                            if kept <= -2:
-                                g_lo *= 0.5
-                        if hi - lo < 1e-13 or g_mid == 0.0:
-                            break
-                    for j in range(n_slots + 2):
-                        flip[j] = 1.0 if j == jf else 0.0
-                    # redo the sub-step up to the crossing, with the contact as it was
-                    t_cross = ta + hi * h
-                    for i in range(12):
-                        y[i] = ya[i]
-                        k1[i] = fa[i]
-                    impulse += _rk4(ta, t_cross - ta, y, P, bp, coef, sign, piece, kp, ext, t0, half, teeth,
-                                    work, contact, k1, k2, k3, k4, tmp, fn)
-                    for j in range(n_slots + 2):               # and switch it there
-                        if flip[j] != 0.0:
-                            contact[j] = 1.0 - contact[j]
-                    ta = t_cross
-                    fn = _rhs(ta, y, k1, P, bp, coef, sign, piece, kp, ext, t0, half, teeth, work, contact, False)
-                    events += 1
-                    continue
+        if n_per > 0:
+            i = (n0 + n) % n_per
+            k_base = float((n0 + n) // n_per)
+        else:
+            i = 0
+            k_base = 0.0
+            count, goes_on[0] = _plan_step(t, dt, P, bp, coef, sign, offset, length, piece, kper, geo, 0)
+            first[1] = count
+        for r in range(first[i], first[i + 1]):
+            ta = t + offset[r]
+            h = length[r]
+            kp = kper[r] + k_base
+            pc = piece[r]
+            mid = 3 * r + 1                              # the geometry at the sub-step's middle and end
+            if not have_k1:
+                fn = _forces(ta, y, k1, P, geo, 3 * r, kp, ext, t0, dt / 2, teeth, work, contact, True)
+            have_k1 = False
+            if r == first[i]:
+                if n > 0 and n % stride == 0:
+                    out_avg[stored - 1] = impulse / (stride * dt)  # the sample interval that has just ended
+                    impulse = 0.0
+                if n % stride == 0 and n <= last:
+                    for c in range(12):
+                        out_y[stored, c] = y[c]
+                        if not math.isfinite(y[c]):
+                            return -(stored + 1)
+                    if y[1] - y[4] + P[RB_P] * y[2] - P[RB_G] * y[5] > P[Q_LIMIT]:
+                        return -(stored + 1)             # a compression growing without bound: stop
+                    # (a DTE far below zero is free flight of separated teeth with no torque to close
+                    # them, which this model, without back flanks, lets drift: not a growing vibration)
+                    for c in range(6):
+                        out_acc[stored, c] = k1[6 + c]
+                    out_f[stored] = fn
+                    out_avg[stored] = fn
+                    for j in range(n_slots):
+                        out_pairs[stored, j] = work[1, j]
+                    stored += 1
+                if n == end:
+                    return stored
+            # the right-hand side at the sub-step's end: to locate contact changes, and as the
+            # next step's start when the step ends inside this piece
+            at_end = r == first[i + 1] - 1 and goes_on[i]
+            events = 0
+            while True:
+                locate = separation and events < MAX_EVENTS
+                if locate:
+                    for c in range(12):
+                        ya[c] = y[c]
+                        fa[c] = k1[c]
+                step_impulse = _rk4(ta, h, y, P, geo, mid, mid + 1, kp, ext, t0, dt / 2, teeth, work, contact,
+                                    k1, k2, k3, k4, tmp, fn)
+                if not (locate or at_end):
+                    break
+                fn_end = _forces(ta + h, y, fb, P, geo, mid + 1, kp, ext, t0, dt / 2, teeth, work, contact, not locate)
+                if not (locate and _flips(work, contact, sign, pc, n_slots, per_pair, backlash, flip) > 0):
+                    if at_end:
+                        for c in range(12):
+                            k1[c] = fb[c]
+                        fn = fn_end
+                        have_k1 = True
+                    break
+                # a gap changed sign in this sub-step: find where, along its interpolant, by the
+                # Illinois false position on the first such gap (signed: > 0 while it agrees)
+                jf = 0
+                while flip[jf] == 0.0:
+                    jf += 1
+                side = 1.0 if contact[jf] != 0.0 else -1.0
+                hi, g_hi = 1.0, side * work[2, jf]           # the end's gaps are still in work
+                lo, g_lo = 0.0, side * _gap_at(ya, fa, y, fb, h, 0.0, ta, yi, tmp, P, bp, coef, sign, pc, kp,
+                                               ext, t0, dt / 2, teeth, work, contact, geo, cut, jf)
+                if g_lo <= 0.0:                              # it agreed only marginally at the start
+                    g_lo = 1e-300
+                kept = 0
+                for _ in range(60):
+                    mid = hi - g_hi * (hi - lo) / (g_hi - g_lo) if g_hi != g_lo else 0.5 * (lo + hi)
+                    if not lo < mid < hi:
+                        mid = 0.5 * (lo + hi)
+                    g_m = side * _gap_at(ya, fa, y, fb, h, mid, ta, yi, tmp, P, bp, coef, sign, pc, kp, ext, t0,
+                                         dt / 2, teeth, work, contact, geo, cut, jf)
+                    if g_m > 0.0:
+                        lo, g_lo = mid, g_m
+                        kept = kept + 1 if kept >= 0 else 1
+                        if kept >= 2:
+                            g_hi *= 0.5
+                    else:
+                        hi, g_hi = mid, g_m
+                        kept = kept - 1 if kept <= 0 else -1
+                        if kept <= -2:
+                            g_lo *= 0.5
+                    if hi - lo < 1e-13 or g_m == 0.0:
+                        break
+                # redo the sub-step up to the crossing, with the contact as it was
+                h_cross = hi * h
+                for c in range(12):
+                    y[c] = ya[c]
+                    k1[c] = fa[c]
+                _geometry(ta + 0.5 * h_cross, pc, kp, P, bp, coef, sign, geo, cut + 1)
+                _geometry(ta + h_cross, pc, kp, P, bp, coef, sign, geo, cut + 2)
+                impulse += _rk4(ta, h_cross, y, P, geo, cut + 1, cut + 2, kp, ext, t0, dt / 2, teeth, work, contact,
+                                k1, k2, k3, k4, tmp, fn)
+                contact[jf] = 1.0 - contact[jf]              # and switch it there
+                # the rest of the sub-step, from the crossing
+                h = ta + h - (ta + h_cross)
+                ta = ta + h_cross
+                _geometry(ta, pc, kp, P, bp, coef, sign, geo, cut)
+                _geometry(ta + 0.5 * h, pc, kp, P, bp, coef, sign, geo, cut + 1)
+                _geometry(ta + h, pc, kp, P, bp, coef, sign, geo, cut + 2)
+                mid = cut + 1
+                fn = _forces(ta, y, k1, P, geo, cut, kp, ext, t0, dt / 2, teeth, work, contact, False)
+                events += 1
             impulse += step_impulse
-            if nxt >= tb:
-                break
-            ta = nxt
-            nxt = _next_break(ta, tb, tm, inv_tm, bp)
-            kp, piece = _locate(0.5 * (ta + nxt) * inv_tm, bp)
-            fn = _rhs(ta, y, k1, P, bp, coef, sign, piece, kp, ext, t0, half, teeth, work, contact, True)
     return stored
 
 

@@ -204,18 +204,19 @@ def per_tooth_errors(pair: GearPair, scenario: Scenario) -> ToothErrors | None:
 
 
 def tooth_table(pair: GearPair, scenario: Scenario) -> np.ndarray:
-    """Everything the kernel needs per tooth, shape (6, max(z_p, z_g)): waviness phases
-    (rad, :func:`waviness_phases`), then the position and profile-slope errors (m, pinion then
-    gear, :func:`per_tooth_errors`; zeros without them). Each pair in contact takes its own
-    two teeth's, so the single-mesh model feels their stiffness-weighted mean and the
-    tooth-pair model each pair's own."""
+    """Everything the kernel needs per tooth, shape (8, max(z_p, z_g)): the cosine and sine of
+    the pinion's, then the gear's waviness phases (:func:`waviness_phases`), then the position and
+    profile-slope errors (m, pinion then gear, :func:`per_tooth_errors`; zeros without them).
+    Each pair in contact takes its own two teeth's, so the single-mesh model feels their
+    stiffness-weighted mean and the tooth-pair model each pair's own."""
     zp, zg = pair.pinion.teeth, pair.gear.teeth
-    table = np.zeros((6, max(zp, zg)))
-    table[:2] = waviness_phases(pair, scenario)
+    table = np.zeros((8, max(zp, zg)))
+    phases = waviness_phases(pair, scenario)
+    table[0:4:2], table[1:4:2] = np.cos(phases), np.sin(phases)
     errors = per_tooth_errors(pair, scenario)
     if errors is not None:
-        table[2, :zp], table[3, :zg] = errors.pinion_position, errors.gear_position
-        table[4, :zp], table[5, :zg] = errors.pinion_slope, errors.gear_slope
+        table[4, :zp], table[5, :zg] = errors.pinion_position, errors.gear_position
+        table[6, :zp], table[7, :zg] = errors.pinion_slope, errors.gear_slope
     return table
 
 
@@ -224,8 +225,8 @@ def composite_te(pair: GearPair, operating: Operating, table: MeshTable, t: np.n
     """The stiffness-weighted per-tooth error of the pairs in contact at times t, m, from the
     errors a :func:`tooth_table` holds: what ``Response.te`` reports of them."""
     zp, zg = pair.pinion.teeth, pair.gear.teeth
-    errors = ToothErrors(pinion_position=teeth[2, :zp], pinion_slope=teeth[4, :zp],
-                         gear_position=teeth[3, :zg], gear_slope=teeth[5, :zg])
+    errors = ToothErrors(pinion_position=teeth[4, :zp], pinion_slope=teeth[6, :zp],
+                         gear_position=teeth[5, :zg], gear_slope=teeth[7, :zg])
     return _per_tooth_te(pair, operating, table, t, errors)
 
 

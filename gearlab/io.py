@@ -35,7 +35,7 @@ def config_of(response) -> dict:
             "scenario": dataclasses.asdict(response.scenario), "dt": response.dt,
             "transient": response.transient, "duration": float(response.t[-1] - response.t[0]),
             "stability_limit": response.stability_limit, "limiting_mode": response.limiting_mode,
-            "unstable": response.unstable}
+            "unstable": response.unstable, "start": response.start}
 
 
 def parameters_from_config(config: dict) -> tuple[GearPair, Operating, Scenario]:
@@ -182,4 +182,4 @@ def load_response(path: str | os.PathLike) -> "Response":
         mesh=MeshTable(data["mesh_breakpoints"], data["mesh_coefficients"], data["mesh_signs"]),
         transient=config["transient"], stability_limit=config["stability_limit"],
         limiting_mode=config["limiting_mode"], version=config["gearlab_version"],
-        unstable=bool(config.get("unstable", False)))
+        unstable=bool(config.get("unstable", False)), start=str(config.get("start", "")))

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import functools
 import math
 import warnings
 from collections.abc import Mapping
@@ -13,8 +14,8 @@ from ._plotting import Plottable
 from . import _kernels as K
 from .excitation import composite_te, random_excitation, tooth_table
 from .meshdata import TransmissionErrorTable
-from .model import (AUTO_OMEGA_DT, COORDINATES, MeshTable, kernel_parameters, mesh_table, modes,
-                    stability_limit, static_state)
+from .model import (AUTO_OMEGA_DT, COORDINATES, GROWTH_LIMIT, MeshTable, kernel_parameters, mesh_damping,
+                    mesh_table, modes, stability_limit, static_state)
 from .params import GearPair, Operating, Scenario
 
 __all__ = ["Coordinates", "Response", "InstabilityWarning", "simulate", "warmup"]
@@ -30,6 +31,13 @@ MAX_SAMPLES = 5_000_000
 
 #: the most RK4 steps one run may take (a few minutes of computing)
 MAX_STEPS = 200_000_000
+
+#: Newton steps the periodic start may take before it falls back to a transient
+SHOOTING_STEPS = 8
+
+#: time constants of the least damped mode a random run settles for after its periodic start:
+#: its random part starts from rest and then has 1 − e⁻⁷ = 99.9 % of its stationary variance
+RANDOM_SETTLE = 3.5
 
 
 class Coordinates(Mapping):
@@ -66,7 +74,7 @@ class Response(Plottable):
     ----------
     t : ndarray
         Sample times, s, counted from the start of the run (the first sample follows
-        the discarded transient and falls at the start of a mesh period).
+        the discarded transient, if any, and falls at the start of a mesh period).
     dt : float
         Integration step, s.
     displacement, velocity, acceleration : Coordinates
@@ -97,12 +105,17 @@ class Response(Plottable):
     mesh : MeshTable
         The mesh stiffness used.
     transient : float
-        Length of the discarded start, s.
+        Length of the discarded start, s: 0 for a deterministic run that starts on its periodic
+        steady state (``start`` says how the run began).
     stability_limit : float
         RK4 stability limit of this model, s; ``limiting_mode`` names the mode.
     unstable : bool
         True when the run grew without bound and was stopped (an :class:`InstabilityWarning`
         said so): the arrays end where |DTE| passed a thousand times its physical scale.
+    start : str
+        How the run began: on its periodic steady state (found by shooting, with the largest
+        Floquet multiplier of that orbit), or from rest or a given state after a transient,
+        and why.
     """
 
     t: np.ndarray
@@ -125,6 +138,7 @@ class Response(Plottable):
     limiting_mode: str
     version: str
     unstable: bool = False
+    start: str = ""
 
     @property
     def mesh_frequency(self) -> float:
@@ -178,7 +192,8 @@ def simulate(pair: GearPair, operating: Operating, scenario: Scenario | None = N
              duration: float = 0.25, dt: float | None = None, *,
              transient: float | None = None, sample_rate: float | None = None,
              initial_state: np.ndarray | None = None,
-             mesh: MeshTable | None = None, te: TransmissionErrorTable | None = None) -> Response:
+             mesh: MeshTable | None = None, te: TransmissionErrorTable | None = None,
+             tabulate: bool = True) -> Response:
     """Integrate the six-coordinate spur-pair model by fixed-step RK4.
 
     Parameters
@@ -194,8 +209,15 @@ def simulate(pair: GearPair, operating: Operating, scenario: Scenario | None = N
         frequency ω_max of the model gives ω_max dt ≤ 0.5 with a whole number of steps
         per mesh period. A step past the RK4 stability limit raises ``ValueError``.
     transient : float, optional
-        Start to discard, s. By default ten time constants of the least damped mode,
-        at least 20 and at most 1000 mesh periods, rounded up to whole mesh periods.
+        Start to integrate and discard, s, rounded up to whole mesh periods. By default none:
+        the run starts on its periodic steady state, found by shooting over one mesh period
+        (Newton's method on the period map, from the static equilibrium or ``initial_state``;
+        for the linear model its first step is exact), and a random run then integrates
+        3.5 time constants of its least damped mode while its random part settles. Where the
+        excitation is not periodic in the mesh period (per-tooth errors, random waviness, a
+        measured TE, a step that does not divide the period) or no stable periodic orbit is
+        found (instability, chaos, a subharmonic response), it falls back to ten time constants,
+        at least 20 and at most 1000 mesh periods; ``Response.start`` says which, and why.
     sample_rate : float, optional
         Store only about this many samples per second (every k-th step), Hz; every
         step by default.
@@ -210,6 +232,10 @@ def simulate(pair: GearPair, operating: Operating, scenario: Scenario | None = N
     te : TransmissionErrorTable, optional
         A measured static transmission error, added to the scenario's harmonic and
         random parts.
+    tabulate : bool
+        Tabulate the mesh geometry once per mesh period when the step divides it (the
+        default, several times faster); ``False`` evaluates it at every stage (the reference
+        path: the same results to rounding).
 
     Returns
     -------
@@ -242,15 +268,11 @@ def simulate(pair: GearPair, operating: Operating, scenario: Scenario | None = N
         raise TypeError(f"simulate mesh must be a gearlab.MeshTable, got {type(mesh).__name__}")
     if te is not None and not isinstance(te, TransmissionErrorTable):
         raise TypeError(f"simulate te must be a gearlab.TransmissionErrorTable, got {type(te).__name__}")
-    table = mesh_table(pair) if mesh is None else mesh
-    k_min, k_max = table.extremes
-    k_mean = float(np.mean(table.stiffness(np.linspace(0, 1, 2001)[:-1])))
+    table, k_start, k_mean, k_max, w_max, dt_max, mode, decay = (
+        _pair_analysis(pair) if mesh is None else _analysis(pair, mesh))
     P = kernel_parameters(pair, operating, scenario, k_mean)
     t_mesh = P[K.T_MESH]
-    stiffest = modes(pair, k_max, P[K.C_MESH])
-    dt_max, mode = stability_limit(stiffest)
     if dt is None:
-        w_max = float(np.abs(stiffest.eigenvalues).max())
         dt = t_mesh / math.ceil(t_mesh * w_max / AUTO_OMEGA_DT)
     else:
         dt = _positive("dt", dt, 1.0, "s")
@@ -259,19 +281,34 @@ def simulate(pair: GearPair, operating: Operating, scenario: Scenario | None = N
                 f"simulate dt = {dt:.4g} s is past the RK4 stability limit {dt_max:.4g} s of this "
                 f"model, set by its {mode} at the stiffest mesh instant ({k_max:.3g} N/m); "
                 f"use dt <= {dt_max:.4g} s, or dt=None to choose an accurate step")
-    if transient is None:
-        md = modes(pair, k_mean, P[K.C_MESH])
-        decay = float(np.min(-md.eigenvalues.real))
-        transient = 10.0 / decay if decay > 0 else 0.0
-        transient = min(max(transient, 20 * t_mesh), 1000 * t_mesh)
-    elif isinstance(transient, bool) or not isinstance(transient, (int, float)) \
-            or not (math.isfinite(transient) and 0 <= transient <= 1e4):
+    if transient is not None and (isinstance(transient, bool) or not isinstance(transient, (int, float))
+                                  or not (math.isfinite(transient) and 0 <= transient <= 1e4)):
         raise ValueError(f"simulate transient = {transient!r} s is out of range: must be in [0, 1e4] s")
-    steps = (math.ceil(transient / t_mesh - 1e-9) * t_mesh + duration) / dt
-    if steps > MAX_STEPS:
-        raise ValueError(f"simulate would take {steps:.3g} RK4 steps (transient {transient:.3g} s and "
-                         f"duration {duration:g} s at dt {dt:.3g} s); the limit is {MAX_STEPS:,}: "
-                         "raise dt or shorten the run")
+    _check_steps(transient or 0.0, duration, dt, t_mesh)
+    y0 = static_state(pair, operating, scenario, k_start)
+    if initial_state is not None:
+        given = np.asarray(initial_state, dtype=float)
+        if given.shape != (12,) or not np.all(np.isfinite(given)):
+            raise ValueError(f"simulate initial_state must be 12 finite numbers (displacements in m and rad, then "
+                             f"velocities), got shape {given.shape}")
+        y0 = given.copy()
+    mesh_args = (P, table.breakpoints, table.coefficients, table.signs)
+    teeth = tooth_table(pair, scenario)
+    origin = "the given state" if initial_state is not None else "static equilibrium"
+    if transient is None:
+        try:
+            y0, start = _periodic_state(y0, dt, P, mesh_args, teeth, pair, scenario, te, tabulate)
+            # the random part of a random run starts from rest: let it settle to its stationary variance
+            transient = RANDOM_SETTLE / decay if scenario.is_random and decay > 0 else 0.0
+            if transient:
+                start += f", then {transient * 1e3:.3g} ms for the random excitation to settle"
+        except _NotPeriodic as why:
+            transient = 10.0 / decay if decay > 0 else 0.0
+            transient = min(max(transient, 20 * t_mesh), 1000 * t_mesh)
+            start = f"{origin}, then a {transient * 1e3:.3g} ms transient: {why}"
+    else:
+        start = f"{origin}, then a {transient * 1e3:.3g} ms transient (as asked)"
+    _check_steps(transient, duration, dt, t_mesh)
     n_tr = math.ceil(math.ceil(transient / t_mesh - 1e-9) * t_mesh / dt - 1e-9)  # whole mesh periods
     stride = 1 if sample_rate is None else max(1, round(1 / (_positive("sample_rate", sample_rate, 1e9, "Hz") * dt)))
     n_rec = math.ceil(duration / dt)
@@ -280,27 +317,20 @@ def simulate(pair: GearPair, operating: Operating, scenario: Scenario | None = N
         raise ValueError(f"simulate would store {n_out:,} samples (duration {duration:g} s at dt "
                          f"{dt:.3g} s); the limit is {MAX_SAMPLES:,}: shorten duration or set sample_rate")
 
-    y0 = static_state(pair, operating, scenario, float(table.stiffness(0.0)[0]))
-    if initial_state is not None:
-        start = np.asarray(initial_state, dtype=float)
-        if start.shape != (12,) or not np.all(np.isfinite(start)):
-            raise ValueError(f"simulate initial_state must be 12 finite numbers (displacements in m and rad, then "
-                             f"velocities), got shape {start.shape}")
-        y0 = start.copy()
     ext = random_excitation(pair, operating, scenario, table, dt, n_tr + n_rec + stride)  # + the last interval
     if te is not None:
         if not len(ext):
             ext = np.zeros((2 * (n_tr + n_rec + stride) + 1, 3))
         ext[:, K.EXT_E] += te(np.arange(len(ext)) * (dt / 2), pair, operating)
-    mesh_args = (P, table.breakpoints, table.coefficients, table.signs)
-    teeth = tooth_table(pair, scenario)
     def record(y_start, t_start):
-        return _run(y_start, t_start, dt, n_rec, stride, *mesh_args, ext[round(2 * t_start / dt):], teeth)
+        return _run(y_start, t_start, dt, n_rec, stride, *mesh_args, ext[round(2 * t_start / dt):], teeth,
+                    tabulate=tabulate)
 
     y_static, t0, stopped = y0, 0.0, None
     if n_tr:
         try:
-            y_tr, *_ = _run(y0, 0.0, dt, n_tr, n_tr, *mesh_args, ext[: 2 * n_tr + 1], teeth, tail=False)
+            y_tr, *_ = _run(y0, 0.0, dt, n_tr, n_tr, *mesh_args, ext[: 2 * n_tr + 1], teeth, tail=False,
+                            tabulate=tabulate)
             y0, t0 = y_tr[-1], n_tr * dt
         except _Stopped:
             pass                          # growing already in the transient: the record starts at rest
@@ -337,10 +367,45 @@ def simulate(pair: GearPair, operating: Operating, scenario: Scenario | None = N
         average_mesh_force=average, pair_loads=pair_loads,
         pair=pair, operating=operating, scenario=scenario, mesh=table,
         transient=t0, stability_limit=dt_max, limiting_mode=mode, version=__version__,
-        unstable=stopped is not None)
+        unstable=stopped is not None, start=start)
     if stopped is not None:
         warnings.warn(_growth_message(response, P[K.Q_LIMIT]), InstabilityWarning, stacklevel=2)
     return response
+
+
+def _check_steps(transient: float, duration: float, dt: float, t_mesh: float) -> None:
+    """Refuse a run of more than :data:`MAX_STEPS` steps (transient in whole mesh periods)."""
+    steps = (math.ceil(transient / t_mesh - 1e-9) * t_mesh + duration) / dt
+    if steps > MAX_STEPS:
+        raise ValueError(f"simulate would take {steps:.3g} RK4 steps (transient {transient:.3g} s and "
+                         f"duration {duration:g} s at dt {dt:.3g} s); the limit is {MAX_STEPS:,}: "
+                         "raise dt or shorten the run")
+
+
+def _analysis(pair: GearPair, table: MeshTable) -> tuple:
+    """What a run needs of its pair and mesh alone: (table, stiffness at phase 0, mean and
+    largest stiffness, N/m; highest natural frequency, rad/s; RK4 stability limit, s, and the
+    mode that sets it; decay rate of the least damped mode at the mean stiffness, 1/s)."""
+    k_max = table.extremes[1]
+    k_mean = float(np.mean(table.stiffness(np.linspace(0, 1, 2001)[:-1])))
+    c_mesh = mesh_damping(pair, k_mean)
+    stiffest = modes(pair, k_max, c_mesh)
+    dt_max, mode = stability_limit(stiffest)
+    decay = float(np.min(-modes(pair, k_mean, c_mesh).eigenvalues.real))
+    return (table, float(table.stiffness(0.0)[0]), k_mean, k_max, float(np.abs(stiffest.eigenvalues).max()),
+            dt_max, mode, decay)
+
+
+def _pair_analysis(pair: GearPair) -> tuple:
+    """:func:`_analysis` with the pair's potential-energy mesh, kept for the pairs used last (a
+    dashboard recomputes one pair at many settings); each run gets its own copy of the table."""
+    table, *rest = _kept_analysis(pair)
+    return (MeshTable(table.breakpoints.copy(), table.coefficients.copy(), table.signs.copy()), *rest)
+
+
+@functools.lru_cache(maxsize=32)
+def _kept_analysis(pair: GearPair) -> tuple:
+    return _analysis(pair, mesh_table(pair))
 
 
 def _growth_message(r: Response, limit: float) -> str:
@@ -359,6 +424,90 @@ def _growth_message(r: Response, limit: float) -> str:
             f"could not foresee; the response up to there has unstable=True")
 
 
+class _NotPeriodic(Exception):
+    """The run has no periodic steady state to start on; the message says why."""
+
+
+def _periodic_state(guess, dt, P, mesh_args, teeth, pair, scenario, te, tabulate):
+    """The state at t = 0 of the stable periodic steady state (period T_m) of the run's
+    deterministic part, by shooting from ``guess``; and a sentence saying how it was found.
+
+    Newton's method on F(y) = φ(y) − y, φ the map over one mesh period, with its Jacobian by
+    finite differences, in coordinates scaled by the run's deflection scale. The rigid rotation
+    Θ = I_p θ_p + I_g r θ_g and its rate are conserved by the equations of motion (the drive
+    holds the mean speed), so φ − I is singular along them: the unknowns are restricted to the
+    ten directions that keep both at the guess's values, an invariant subspace. Raises
+    :class:`_NotPeriodic` where the excitation is not periodic in T_m, Newton does not
+    converge, or the orbit found is unstable (a Floquet multiplier of modulus ≥ 1)."""
+    n_per = steps_per_period(P[K.T_MESH], dt)
+    zp, zg = pair.pinion.teeth, pair.gear.teeth
+    wavy = P[K.H_P] != 0 or P[K.H_G] != 0
+    if P[K.TOOTH_ERRORS]:
+        raise _NotPeriodic("the per-tooth errors repeat only once per revolution, not every mesh period")
+    if wavy and max(np.ptp(teeth[:2, :zp], axis=1).max(), np.ptp(teeth[2:4, :zg], axis=1).max()) > 0:
+        raise _NotPeriodic("the random waviness differs from tooth to tooth")
+    if te is not None:
+        raise _NotPeriodic("a measured transmission error need not repeat every mesh period")
+    if not n_per:
+        raise _NotPeriodic(f"the step {dt:.4g} s does not divide the mesh period {P[K.T_MESH]:.4g} s")
+    rb = pair.base_radius
+    deflection = P[K.Q_LIMIT] / GROWTH_LIMIT
+    scale = np.array([1, 1, 1 / rb.pinion, 1, 1, 1 / rb.gear] * 2) * deflection
+    scale[6:] *= P[K.OMEGA_M]
+    # the ten directions, in scaled coordinates: every coordinate but the two rotations, which
+    # move together only at fixed Θ = I_p θ_p + I_g r θ_g (and likewise for the rates)
+    weight = np.array([pair.pinion.inertia * scale[2], pair.gear.inertia * rb.pinion / rb.gear * scale[5]])
+    basis = np.zeros((12, 10))
+    for column, coordinate in enumerate((0, 1, 3, 4, 6, 7, 9, 10)):
+        basis[coordinate, column] = 1.0
+    basis[[2, 5], 8] = basis[[8, 11], 9] = np.array([-weight[1], weight[0]]) / np.hypot(*weight)
+    no_noise = np.zeros((0, 3))
+
+    def residual(y, P_run):
+        end = _run(y, 0.0, dt, n_per, n_per, P_run, *mesh_args[1:], no_noise, teeth, tail=False,
+                   tabulate=tabulate)[0][-1]
+        return basis.T @ ((end - y) / scale), end
+
+    def shoot(y, P_run, step, jacobian=None):
+        """Newton with a backtracking line search; ``step`` is the finite-difference step in
+        scaled units (the linear map is affine: any step is exact to rounding)."""
+        F, end = residual(y, P_run)
+        for done in range(SHOOTING_STEPS + 1):
+            if np.max(np.abs(F)) < 1e-9 and jacobian is not None:
+                return y, jacobian, done
+            if done == SHOOTING_STEPS:
+                break
+            if jacobian is None or done > 0:
+                jacobian = np.column_stack([residual(y + step * scale * b, P_run)[0] - F for b in basis.T]) / step
+            delta = scale * (basis @ np.linalg.solve(jacobian, -F))
+            for fraction in (1.0, 0.5, 0.25, 0.125):
+                trial = y + fraction * delta
+                F_trial, end = residual(trial, P_run)
+                if np.max(np.abs(F_trial)) < np.max(np.abs(F)):
+                    break
+            y, F = trial, F_trial
+        raise _NotPeriodic(f"Newton's method found no periodic orbit in {SHOOTING_STEPS} steps "
+                           "(the response may be chaotic or subharmonic)")
+
+    linear = P.copy()
+    linear[K.SEPARATION] = 0.0
+    try:
+        y, jacobian, done = shoot(guess, linear, 1e-2)               # the teeth held in contact: one step
+        if P[K.SEPARATION]:                                           # then with contact loss, if it happens
+            y, jacobian, more = shoot(y, P, 1e-6, jacobian)
+            done += more
+    except _Stopped:
+        raise _NotPeriodic("the response grows without bound from the periodic start") from None
+    except np.linalg.LinAlgError:
+        raise _NotPeriodic("the period map is singular there") from None
+    jacobian = jacobian + np.eye(basis.shape[1])                     # the monodromy matrix, reduced
+    multiplier = float(np.max(np.abs(np.linalg.eigvals(jacobian))))
+    if multiplier >= 1.0:
+        raise _NotPeriodic(f"the periodic orbit found is unstable (Floquet multiplier {multiplier:.4g})")
+    return y, (f"on its periodic steady state (shooting, {done} Newton step{'s' * (done != 1)}, largest Floquet "
+               f"multiplier {multiplier:.3g})")
+
+
 class _Stopped(FloatingPointError):
     """The kernel stopped a run that grew without bound; ``arrays`` hold the samples so far."""
 
@@ -367,17 +516,31 @@ class _Stopped(FloatingPointError):
         self.index, self.arrays = index, arrays
 
 
-def _run(y0, t0, dt, n_steps, stride, P, bp, coef, sign, ext, teeth, tail=True):
+def steps_per_period(t_mesh: float, dt: float) -> int:
+    """The whole number of steps dt in a mesh period t_mesh (both s), or 0 if it is not one
+    (or more than a run may take)."""
+    ratio = t_mesh / dt
+    if not 0.5 <= ratio <= MAX_STEPS:
+        return 0
+    n = round(ratio)
+    return n if abs(ratio - n) < 1e-9 * n else 0
+
+
+def _run(y0, t0, dt, n_steps, stride, P, bp, coef, sign, ext, teeth, tail=True, tabulate=True):
     """Call the kernel; a run that grows without bound raises :class:`_Stopped` (a
     ``FloatingPointError``) with the samples before it (``tail``: see
-    :func:`gearlab._kernels.integrate`)."""
+    :func:`gearlab._kernels.integrate`). With ``tabulate`` and a step that divides the mesh
+    period, from a start on a whole step, the kernel tabulates the mesh geometry once per period."""
+    n_per = steps_per_period(P[K.T_MESH], dt) if tabulate else 0
+    if n_per and abs(t0 / dt - round(t0 / dt)) > 1e-6:
+        n_per = 0
     n_out = n_steps // stride + 1
     out_y, out_acc, out_f = np.empty((n_out, 12)), np.empty((n_out, 6)), np.empty(n_out)
     out_pairs = np.empty((n_out, coef.shape[1]))
     out_avg = np.empty(n_out)
     got = K.integrate(np.ascontiguousarray(y0, float), float(t0), float(dt), int(n_steps),
                       int(stride), P, bp, coef, sign, ext, teeth, out_y, out_acc, out_f, out_pairs, out_avg,
-                      bool(tail))
+                      bool(tail), int(n_per))
     arrays = (out_y, out_acc, out_f, out_pairs, out_avg)
     if got < 0:
         raise _Stopped(f"the response became non-finite or grew past {P[K.Q_LIMIT]:.3g} m at "

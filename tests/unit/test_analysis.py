@@ -13,7 +13,7 @@ from gearlab.model import COORDINATES
 def runs(study):
     pair, op = study
     return (simulate(pair, op, duration=0.3),
-            simulate(pair, op, Scenario(random_error=True), duration=0.3))
+            simulate(pair, op, Scenario(random_error=True), duration=1.0))   # long enough for Welch ≈ var to 2 %
 
 
 def test_std_table(runs):

@@ -1,6 +1,6 @@
 """Regression: thousands of mesh periods into a run the sub-step search must still advance.
 
-The seed pair at 10000 rpm for 1 s is some 6000 mesh periods; there, a phase nudge of
+The seed pair at 10000 rpm for 1.1 s is some 6000 mesh periods; there, a phase nudge of
 1e-12 fell below the rounding of t / T_m and the kernel stepped by zero forever.
 """
 
@@ -10,7 +10,7 @@ import sys
 CODE = """
 import gearlab
 from gearlab import presets
-r = gearlab.simulate(presets.study_pair(), gearlab.Operating(10000.0, 0.0), duration=1.0)
+r = gearlab.simulate(presets.study_pair(), gearlab.Operating(10000.0, 0.0), duration=1.1)
 print(r.t[-1] * r.mesh_frequency)
 """
 

@@ -168,9 +168,11 @@ def test_waviness_phases_are_reproducible_and_leave_other_draws_alone():
     assert not np.array_equal(a, waviness_phases(UNITY, dataclasses.replace(RANDOM, seed=1)))
     periodic = waviness_phases(UNITY, dataclasses.replace(RANDOM, waviness="periodic", waviness_phase=1.0))
     assert np.all(periodic == 1.0)
-    # the TE noise of a run does not depend on whether the flanks are wavy
+    # the TE noise of a run does not depend on whether the flanks are wavy (the same start for
+    # both: random waviness has no periodic steady state to start on)
     noisy = dataclasses.replace(RANDOM, random_error=True)
-    assert np.array_equal(run(noisy, 0.01).te, run(dataclasses.replace(noisy, waviness="smooth"), 0.01).te)
+    assert np.array_equal(run(noisy, 0.01, transient=0.01).te,
+                          run(dataclasses.replace(noisy, waviness="smooth"), 0.01, transient=0.01).te)
 
 
 @pytest.mark.parametrize("field,value", [("mesh_model", "lumped"), ("waviness", "rough"),
