@@ -10,6 +10,8 @@ from __future__ import annotations
 
 import time
 
+import numpy as np
+
 import gearlab
 from gearlab import Scenario
 
@@ -53,6 +55,22 @@ def main():
               f"({times[workers] / 200 * 1e3:.1f} ms per realisation)")
     print(f"  parallel speed-up on 2 cores: {times[1] / times[2]:.2f}x")
     print(f"  pinion y acceleration std: {mc.std('pinion_y')} m/s² (mean [95 % CI])")
+
+    print("\none realisation of 1 s (random error + friction), this release against the previous path")
+    now = best_of(lambda: gearlab.simulate(PAIR, OP, sc, duration=1.0))
+    before = best_of(lambda: gearlab.simulate(PAIR, OP, sc, duration=1.0, tabulate=False, transient=0.0927))
+    print(f"  periodic start, tabulated kernel: {now * 1e3:6.1f} ms; full transient, reference kernel: "
+          f"{before * 1e3:6.1f} ms; ratio {before / now:.2f}x")
+
+    print("\nMonte Carlo: 1000 realisations of 1 s (random error + friction) on 2 cores (target <= 15 s)")
+    results = {}
+    for label, kw in (("local processes", {}), ("Dask LocalCluster", {"scheduler": "local"})):
+        t0 = time.perf_counter()
+        results[label] = gearlab.monte_carlo(PAIR, OP, sc, n=1000, duration=1.0, workers=2, **kw)
+        print(f"  {label:18s}: {time.perf_counter() - t0:6.2f} s")
+    local, dask = results.values()
+    print(f"  the same numbers on both: {np.array_equal(local.samples, dask.samples)}; "
+          f"pinion y acceleration std {local.std('pinion_y')} m/s²")
 
 
 if __name__ == "__main__":

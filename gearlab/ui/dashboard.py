@@ -6,6 +6,8 @@ The widget layer holds no physics: it turns control values into parameter object
 
 from __future__ import annotations
 
+import html
+
 import io
 from dataclasses import dataclass
 
@@ -202,7 +204,7 @@ class Dashboard(App):
                 f"{settings.stiffness} stiffness: "
                 f"f_m = {response.mesh_frequency:.0f} Hz, dt = {response.dt * 1e6:.2f} µs, "
                 f"{len(response.t)} samples; <b>teeth out of contact {f['separated']:.0%} of the time{back}</b>"
-                f"{factor}")
+                f"{factor}; started {html.escape(response.start)}")
 
     # -- drawing -------------------------------------------------------------------------
     def _render(self, r, b):
