@@ -16,7 +16,7 @@ from scipy import stats
 
 from ._plotting import Plottable
 from .model import COORDINATES
-from .parallel import run_jobs
+from .parallel import progress_bar, run_jobs
 from .params import GearPair, Operating, Scenario
 
 __all__ = ["Estimate", "MonteCarloResult", "spawn_seeds", "monte_carlo"]
@@ -79,14 +79,20 @@ class MonteCarloResult(Plottable):
         return _estimate(100 * (self.samples[changed, :, i] / self.samples[reference, :, i] - 1))
 
 
-def _one(args):
+#: realisations per job: enough that the cost of shipping a job (to a process or a Dask
+#: worker) is small beside it, few enough that progress moves and the load stays balanced
+CHUNK = 10
+
+
+def _chunk(args):
+    """The std tables of a run of realisations, shape (realisations, scenarios, coordinates)."""
     from .analysis import std_table
     from .simulate import simulate
 
-    pair, operating, scenarios, seed, duration = args
-    tables = [std_table(simulate(pair, operating, replace(sc, seed=seed), duration=duration))
-              for sc in scenarios]
-    return [[tab[c] for c in COORDINATES] for tab in tables]
+    pair, operating, scenarios, seeds, duration = args
+    tables = [[std_table(simulate(pair, operating, replace(sc, seed=seed), duration=duration)) for sc in scenarios]
+              for seed in seeds]
+    return [[[table[c] for c in COORDINATES] for table in row] for row in tables]
 
 
 def monte_carlo(pair: GearPair, operating: Operating, scenarios: Scenario | Sequence[Scenario],
@@ -130,8 +136,11 @@ def monte_carlo(pair: GearPair, operating: Operating, scenarios: Scenario | Sequ
     if isinstance(n, bool) or not isinstance(n, (int, np.integer)) or not 2 <= n <= 10**6:
         raise ValueError(f"monte_carlo n = {n!r} is out of range: must be an integer in [2, 1e6]")
     seeds = spawn_seeds(scenarios[0].seed, n)
-    jobs = [(pair, operating, scenarios, s, duration) for s in seeds]
+    starts = range(0, n, CHUNK)
+    jobs = [(pair, operating, scenarios, seeds[i:i + CHUNK], duration) for i in starts]
+    report = progress_bar(n, what="realisations") if progress is True else progress or None
     out = np.empty((len(scenarios), n, len(COORDINATES)))
-    for i, row in run_jobs(_one, jobs, workers, progress, scheduler=scheduler):
-        out[:, i] = row
+    for k, rows in run_jobs(_chunk, jobs, workers, report and (lambda done, _: report(min(n, done * CHUNK), n)),
+                            scheduler=scheduler):
+        out[:, starts[k]:starts[k] + len(rows)] = np.swapaxes(rows, 0, 1)
     return MonteCarloResult(samples=out, scenarios=scenarios, seeds=tuple(seeds))
