@@ -8,6 +8,7 @@ standard deviations of each realisation are kept.
 
 from __future__ import annotations
 
+import os
 from dataclasses import dataclass, replace
 from typing import Callable, Sequence
 
@@ -79,8 +80,8 @@ class MonteCarloResult(Plottable):
         return _estimate(100 * (self.samples[changed, :, i] / self.samples[reference, :, i] - 1))
 
 
-#: realisations per job: enough that the cost of shipping a job (to a process or a Dask
-#: worker) is small beside it, few enough that progress moves and the load stays balanced
+#: the most realisations per job: enough that the cost of shipping a job (to a process or a
+#: Dask worker) is small beside it, few enough that progress moves and the load stays balanced
 CHUNK = 10
 
 
@@ -136,11 +137,13 @@ def monte_carlo(pair: GearPair, operating: Operating, scenarios: Scenario | Sequ
     if isinstance(n, bool) or not isinstance(n, (int, np.integer)) or not 2 <= n <= 10**6:
         raise ValueError(f"monte_carlo n = {n!r} is out of range: must be an integer in [2, 1e6]")
     seeds = spawn_seeds(scenarios[0].seed, n)
-    starts = range(0, n, CHUNK)
-    jobs = [(pair, operating, scenarios, seeds[i:i + CHUNK], duration) for i in starts]
+    # in this process one at a time; elsewhere up to CHUNK, at least four jobs per worker
+    size = 1 if workers == 1 else max(1, min(CHUNK, n // (4 * (workers or os.cpu_count() or 1))))
+    starts = range(0, n, size)
+    jobs = [(pair, operating, scenarios, seeds[i:i + size], duration) for i in starts]
     report = progress_bar(n, what="realisations") if progress is True else progress or None
     out = np.empty((len(scenarios), n, len(COORDINATES)))
-    for k, rows in run_jobs(_chunk, jobs, workers, report and (lambda done, _: report(min(n, done * CHUNK), n)),
+    for k, rows in run_jobs(_chunk, jobs, workers, report and (lambda done, _: report(min(n, done * size), n)),
                             scheduler=scheduler):
         out[:, starts[k]:starts[k] + len(rows)] = np.swapaxes(rows, 0, 1)
     return MonteCarloResult(samples=out, scenarios=scenarios, seeds=tuple(seeds))
