@@ -8,11 +8,12 @@ point, positive towards the pinion tip (recess).
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 
 import numpy as np
 
-__all__ = ["involute", "path_of_contact", "half_tooth_angle_at_base", "tooth_profile", "gear_outline",
-           "contact_angles"]
+__all__ = ["involute", "path_of_contact", "half_tooth_angle_at_base", "tooth_profile", "RackFillet",
+           "rack_fillet", "gear_outline", "contact_angles"]
 
 
 def involute(angle):
@@ -66,12 +67,95 @@ def tooth_profile(roll, base_radius: float, alpha2: float):
     return r * np.cos(psi), r * np.sin(psi), dr_du * np.cos(psi) - r * np.sin(psi) * dpsi_du
 
 
+@dataclass(frozen=True)
+class RackFillet:
+    """The root fillet a standard rack cuts (the trochoid its rounded tip traces), in the
+    tooth's own frame.
+
+    The rack has the module m, pressure angle α and addendum h_f m (the gear's dedendum), and a
+    tip round of radius ρ = c* m / (1 − sin α), c* = h_f − h_a the clearance, or the full round
+    (π m / 4 − h_f m tan α) cos α / (1 − sin α) where that is smaller. The round's centre lies
+    v_c = h_f m − ρ below the pitch line and u_c = π m / 4 + v_c tan α + ρ / cos α from the
+    tooth's centre line along it. As the gear turns by φ and the rack moves by r φ, the point
+    of the round whose normal makes the angle γ with the pitch line (γ from α, where the round
+    meets the rack's straight flank, to π/2, its lowest point) touches the gear when
+    φ = (v_c / tan γ + u_c) / r, at
+
+        h = r sin φ − (v_c / sin γ + ρ) cos(γ − φ),   X = r cos φ − (v_c / sin γ + ρ) sin(γ − φ)
+
+    (half thickness and distance from the gear centre along the centre line). At γ = π/2 the
+    fillet meets the root circle at the angle θ_f = u_c / r from the centre line; at γ = α it
+    meets the involute, on the form circle.
+
+    Attributes
+    ----------
+    radius : float
+        ρ, the rack's tip radius, m.
+    root_angle : float
+        θ_f, the half angle of the tooth at the root circle, rad.
+    form_radius : float
+        Radius where the fillet meets the involute, m (the base radius where the rack would
+        undercut the involute, and then the fillet is not tangent to it).
+    undercut : bool
+        Whether the rack's straight flank reaches below the base circle (few teeth).
+    """
+
+    radius: float
+    root_angle: float
+    form_radius: float
+    undercut: bool
+    pitch_radius: float
+    centre: tuple
+
+    def profile(self, gamma) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """X (m), h (m) and dX/dγ (m) of the fillet points at the angles γ (rad, in [α, π/2])."""
+        g = np.asarray(gamma, dtype=float)
+        (u_c, v_c), r, rho = self.centre, self.pitch_radius, self.radius
+        phi = (v_c / np.tan(g) + u_c) / r
+        d = v_c / np.sin(g) + rho
+        X = r * np.cos(phi) - d * np.sin(g - phi)
+        h = r * np.sin(phi) - d * np.cos(g - phi)
+        dphi = -v_c / (r * np.sin(g) ** 2)
+        dd = -v_c * np.cos(g) / np.sin(g) ** 2
+        dX = -r * np.sin(phi) * dphi - dd * np.sin(g - phi) - d * np.cos(g - phi) * (1 - dphi)
+        return X, h, dX
+
+
+def rack_fillet(teeth: int, module: float, pressure_angle: float, addendum: float, dedendum: float) -> RackFillet:
+    """The root fillet of a standard gear cut by a rack (see :class:`RackFillet`).
+
+    Parameters
+    ----------
+    teeth : int
+        z.
+    module : float
+        m, m.
+    pressure_angle : float
+        α, rad.
+    addendum, dedendum : float
+        h_a and h_f, multiples of the module (the clearance c* = h_f − h_a rounds the rack's tip).
+    """
+    m, a = module, pressure_angle
+    r = teeth * m / 2
+    full_round = (math.pi * m / 4 - dedendum * m * math.tan(a)) * math.cos(a) / (1 - math.sin(a))
+    rho = max(0.0, min(max(dedendum - addendum, 0.0) * m / (1 - math.sin(a)), full_round))
+    v_c = dedendum * m - rho
+    u_c = math.pi * m / 4 + v_c * math.tan(a) + rho / math.cos(a)
+    # the lowest point of the rack's straight flank is generated on the line of action at
+    # v_t / sin α from the pitch point, v_t = v_c + ρ sin α its depth
+    rb = r * math.cos(a)
+    along = r * math.sin(a) - (v_c + rho * math.sin(a)) / math.sin(a)
+    return RackFillet(radius=rho, root_angle=u_c / r, form_radius=math.hypot(rb, max(along, 0.0)),
+                      undercut=along < 0, pitch_radius=r, centre=(u_c, v_c))
+
+
 def gear_outline(teeth: int, base_radius: float, tip_radius: float, root_radius: float, pressure_angle: float,
-                 points: int = 8) -> tuple[np.ndarray, np.ndarray]:
+                 points: int = 8, fillet: RackFillet | None = None) -> tuple[np.ndarray, np.ndarray]:
     """The closed outline of a whole standard gear at rotation 0 (tooth 0 centred on +x), m.
 
-    Each flank is its involute from the base (or root) circle to the tip, a radial line below
-    the base circle when the root lies inside it, with tip lands and root arcs between.
+    Each flank is its involute to the tip from the form circle, below it the root fillet a rack
+    cuts (``fillet``, :func:`rack_fillet`) or, without one, a radial line down to the root
+    circle; with tip lands and root arcs between.
 
     Parameters
     ----------
@@ -82,13 +166,18 @@ def gear_outline(teeth: int, base_radius: float, tip_radius: float, root_radius:
     pressure_angle : float
         α, rad.
     points : int
-        Points per flank.
+        Points per flank (each of involute and fillet).
+    fillet : RackFillet, optional
+        The tooth's root fillet.
     """
     psi_b = half_tooth_angle_at_base(teeth, pressure_angle)
-    r_low = max(base_radius, root_radius)
+    r_low = max(base_radius, root_radius, fillet.form_radius if fillet else 0.0)
     radii = np.linspace(r_low, tip_radius, points)
     psi = psi_b - involute(np.arccos(np.minimum(base_radius / radii, 1.0)))    # half angle at each radius
-    if root_radius < base_radius:
+    if fillet is not None:
+        X, h, _ = fillet.profile(np.linspace(math.pi / 2, pressure_angle, points)[:-1])   # root to form circle
+        radii, psi = np.concatenate([np.hypot(X, h), radii]), np.concatenate([np.arctan2(h, X), psi])
+    elif root_radius < base_radius:
         radii, psi = np.concatenate([[root_radius], radii]), np.concatenate([[psi_b], psi])
     xs, ys = [], []
     for k in range(teeth):

@@ -18,7 +18,7 @@ import anywidget
 import numpy as np
 import traitlets
 
-from ..geometry import contact_angles, gear_outline
+from ..geometry import contact_angles, gear_outline, rack_fillet
 from ..params import GearPair, Operating
 from ..stiffness import mesh_stiffness
 
@@ -174,8 +174,9 @@ class MeshView(anywidget.AnyWidget):
         alpha = pair.pressure_angle
         s0, s1 = pair.path_of_contact
         pb = pair.base_pitch
-        outlines = [gear_outline(zi, rb, ra, rf, alpha) for zi, rb, ra, rf in
-                    zip(z, pair.base_radius, pair.tip_radius, pair.root_radius)]
+        outlines = [gear_outline(zi, rb, ra, rf, alpha,
+                                 fillet=rack_fillet(zi, pair.module, alpha, pair.addendum, pair.dedendum))
+                    for zi, rb, ra, rf in zip(z, pair.base_radius, pair.tip_radius, pair.root_radius)]
         k = mesh_stiffness(pair, n=360)
         f_m = response.mesh_frequency
         n = max(2, int(round(response.sample_rate / f_m)))
