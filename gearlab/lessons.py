@@ -303,7 +303,7 @@ def _stability_limits() -> tuple[float, float]:
     """(undamped 2√2/ω, damped limit) of the study pair's highest mode, s."""
     from .simulate import simulate
     r = simulate(*_study(), duration=0.01)
-    return 2 * math.sqrt(2) / (_TWO_PI * 3878), r.stability_limit
+    return 2 * math.sqrt(2) / (_TWO_PI * 4294), r.stability_limit
 
 
 #: the kinds of motion of :func:`poincare_gallery`, by section label
@@ -314,7 +314,7 @@ GALLERY = {"A": "random", "B": "period-2", "C": "repeats each revolution", "D": 
 def poincare_gallery() -> dict:
     """Four runs whose Poincaré sections show the four kinds of motion of :data:`GALLERY`
     (lesson 07): band-limited random error; period-2 motion of a ±30 % sinusoidal stiffness
-    with 2 % damping at 13000 rpm, inside the first parametric tongue (f_m ≈ 2 f_n), held by
+    with 2 % damping at 14300 rpm, inside the first parametric tongue (f_m ≈ 2 f_n), held by
     tooth separation; per-tooth errors of the 28/28 unity pair, teeth in contact (the state
     repeats every revolution: 28 points); and the settled deterministic study pair.
 
@@ -333,7 +333,7 @@ def poincare_gallery() -> dict:
     unity = presets.unity_pair()
     return {
         "A": simulate(pair, op, Scenario(random_error=True, seed=2), duration=0.1),
-        "B": simulate(soft, Operating(13000.0, op.torque), Scenario(te_amplitude=0.0, mu_mean=0.0), duration=0.05,
+        "B": simulate(soft, Operating(14300.0, op.torque), Scenario(te_amplitude=0.0, mu_mean=0.0), duration=0.05,
                       mesh=sinusoidal_stiffness(soft, mesh_stiffness(soft).mean, 0.3)),
         "C": simulate(unity, presets.unity_operating(), Scenario(random_error=True, noise_model="per-tooth",
                                                                  tooth_separation=False, seed=4), duration=0.1),
@@ -403,15 +403,15 @@ EXERCISES: dict[str, Exercise] = {
                        "I_g = 0.061426 kg·m²; f = √(k/m_e)/2π.",
         slips=(("ω in rad/s instead of f in Hz", lambda: _torsional_hz(1.2e9) * _TWO_PI),)),
     "rk4-limit": Exercise(
-        "What is the largest stable RK4 step for an undamped mode at 3878 Hz?",
+        "What is the largest stable RK4 step for an undamped mode at 4294 Hz?",
         lambda: _stability_limits()[0], rel_tol=0.005, unit="s",
         hint="On the imaginary axis RK4 is stable for |ω dt| ≤ 2√2, with ω = 2π f.",
         why="RK4's stability region meets the imaginary axis at ±2√2 i; damping moves the eigenvalue left, "
             "which lets a damped mode take a slightly longer step.",
-        worked=lambda: "dt = 2√2 / (2π · 3878 Hz).",
+        worked=lambda: "dt = 2√2 / (2π · 4294 Hz).",
         slips=(("the damped limit the cell above prints — the question asks for the undamped mode",
                 lambda: _stability_limits()[1]),
-               ("2√2 divided by f in Hz, not by ω = 2π f", lambda: 2 * math.sqrt(2) / 3878))),
+               ("2√2 divided by f in Hz, not by ω = 2π f", lambda: 2 * math.sqrt(2) / 4294))),
     # 04 random transmission error
     "sigma-doubled": Exercise(
         _q("With the teeth kept in contact (a linear model), the pinion's y-acceleration std of the study pair is "
@@ -476,8 +476,8 @@ EXERCISES: dict[str, Exercise] = {
         "At what pinion speed does the mesh frequency of the study pair meet its mesh mode at the <i>mean</i> stiffness?",
         lambda: _mesh_mode_hz("mean") * 60 / 33, rel_tol=0.02, unit="rpm",
         hint="n = 60 f_mode / z_pinion, with f_mode = gearlab.modes(pair, k_mean).frequencies.max().",
-        why="the response peaks where f_m meets the mode of the mean stiffness (≈ 6480 rpm; 6300–6400 rpm in a "
-            "sweep with the teeth kept in contact); with separation the softening jump comes near 5000 rpm.",
+        why="the response peaks where f_m meets the mode of the mean stiffness (≈ 7160 rpm; near 7000 rpm in a "
+            "sweep with the teeth kept in contact); with separation the softening jump comes near 5300 rpm.",
         worked=lambda: "f_mode(k̄) = {} so n = 60 f / 33.".format(si(_mesh_mode_hz("mean"), "Hz", 4)),
         slips=(("the mode at the stiffest instant (double contact), not at the mean stiffness",
                 lambda: _mesh_mode_hz("max") * 60 / 33),)),
@@ -607,10 +607,10 @@ PREDICTIONS: dict[str, Prediction] = {
         expected=lambda: "half as wide"),
     "10-peak-speed": Prediction(
         "Sweep the speed with the teeth kept in contact: near which pinion speed (rpm) will the RMS DTE peak? "
-        "(The mesh mode at the mean stiffness is about 3.57 kHz; the pinion has 33 teeth.)",
-        (), "f_m = f_mode at n = 60 × 3567 / 33 ≈ 6480 rpm; the sweep peaks a little lower, 6300–6400 rpm, "
+        "(The mesh mode at the mean stiffness is about 3.94 kHz; the pinion has 33 teeth.)",
+        (), "f_m = f_mode at n = 60 × 3937 / 33 ≈ 7160 rpm; the sweep peaks a little lower, near 7000 rpm, "
             "because damping and the stiffness variation shift it. With the teeth allowed to separate the "
-            "mesh softens and the response jumps far lower, near 4600–4700 rpm going up.",
+            "mesh softens and the response jumps far lower, near 5300 rpm going up.",
         expected=lambda: _mesh_mode_hz("mean") * 60 / 33, unit="rpm", rel_tol=0.05),
     "11-bounded": Prediction(
         "The mesh stiffness swings ±30 % at f_m = 2 f_n, damping ratio 0.5 %, the teeth kept in contact. "

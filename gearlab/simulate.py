@@ -297,7 +297,8 @@ def simulate(pair: GearPair, operating: Operating, scenario: Scenario | None = N
     origin = "the given state" if initial_state is not None else "static equilibrium"
     if transient is None:
         try:
-            y0, start = _periodic_state(y0, dt, P, mesh_args, teeth, pair, scenario, te, tabulate)
+            y0, start = _periodic_state(y0, dt, P, mesh_args, teeth, pair, scenario, te, tabulate,
+                                        follow=initial_state is not None)
             # the random part of a random run starts from rest: let it settle to its stationary variance
             transient = RANDOM_SETTLE / decay if scenario.is_random and decay > 0 else 0.0
             if transient:
@@ -428,7 +429,7 @@ class _NotPeriodic(Exception):
     """The run has no periodic steady state to start on; the message says why."""
 
 
-def _periodic_state(guess, dt, P, mesh_args, teeth, pair, scenario, te, tabulate):
+def _periodic_state(guess, dt, P, mesh_args, teeth, pair, scenario, te, tabulate, follow):
     """The state at t = 0 of the stable periodic steady state (period T_m) of the run's
     deterministic part, by shooting from ``guess``; and a sentence saying how it was found.
 
@@ -438,7 +439,10 @@ def _periodic_state(guess, dt, P, mesh_args, teeth, pair, scenario, te, tabulate
     holds the mean speed), so φ − I is singular along them: the unknowns are restricted to the
     ten directions that keep both at the guess's values, an invariant subspace. Raises
     :class:`_NotPeriodic` where the excitation is not periodic in T_m, Newton does not
-    converge, or the orbit found is unstable (a Floquet multiplier of modulus ≥ 1)."""
+    converge, or the orbit found is unstable (a Floquet multiplier of modulus ≥ 1). With ``follow``
+    (a state given to continue from) and contact loss, Newton starts from the guess itself, so a
+    sweep stays on its branch; otherwise, and where that branch has ended, from the linear
+    model's orbit (exact in one step)."""
     n_per = steps_per_period(P[K.T_MESH], dt)
     zp, zg = pair.pinion.teeth, pair.gear.teeth
     wavy = P[K.H_P] != 0 or P[K.H_G] != 0
@@ -489,23 +493,31 @@ def _periodic_state(guess, dt, P, mesh_args, teeth, pair, scenario, te, tabulate
         raise _NotPeriodic(f"Newton's method found no periodic orbit in {SHOOTING_STEPS} steps "
                            "(the response may be chaotic or subharmonic)")
 
+    def stable(y, jacobian, done):
+        monodromy = jacobian + np.eye(basis.shape[1])                # reduced to the ten directions
+        multiplier = float(np.max(np.abs(np.linalg.eigvals(monodromy))))
+        if multiplier >= 1.0:
+            raise _NotPeriodic(f"the periodic orbit found is unstable (Floquet multiplier {multiplier:.4g})")
+        return y, (f"on its periodic steady state (shooting, {done} Newton step{'s' * (done != 1)}, largest "
+                   f"Floquet multiplier {multiplier:.3g})")
+
     linear = P.copy()
     linear[K.SEPARATION] = 0.0
     try:
+        if follow and P[K.SEPARATION]:
+            try:                                                      # a branch to follow: from the given state
+                return stable(*shoot(guess, P, 1e-6))
+            except _NotPeriodic:
+                pass                                                  # it ended (a jump): start afresh
         y, jacobian, done = shoot(guess, linear, 1e-2)               # the teeth held in contact: one step
         if P[K.SEPARATION]:                                           # then with contact loss, if it happens
             y, jacobian, more = shoot(y, P, 1e-6, jacobian)
             done += more
+        return stable(y, jacobian, done)
     except _Stopped:
         raise _NotPeriodic("the response grows without bound from the periodic start") from None
     except np.linalg.LinAlgError:
         raise _NotPeriodic("the period map is singular there") from None
-    jacobian = jacobian + np.eye(basis.shape[1])                     # the monodromy matrix, reduced
-    multiplier = float(np.max(np.abs(np.linalg.eigvals(jacobian))))
-    if multiplier >= 1.0:
-        raise _NotPeriodic(f"the periodic orbit found is unstable (Floquet multiplier {multiplier:.4g})")
-    return y, (f"on its periodic steady state (shooting, {done} Newton step{'s' * (done != 1)}, largest Floquet "
-               f"multiplier {multiplier:.3g})")
 
 
 class _Stopped(FloatingPointError):

@@ -1,8 +1,8 @@
 """Mesh stiffness of a spur pair by the potential-energy method, and ISO 6336 for comparison.
 
-Each tooth is a non-uniform Timoshenko cantilever clamped at the root circle: an
-involute flank above the base circle and a radial flank between root and base
-circle (Chen & Shao 2011). The contact force F acts along the line of action at an
+Each tooth is a non-uniform Timoshenko cantilever clamped at the root circle: the
+involute flank down to the form circle and the trochoidal root fillet a standard rack
+cuts below it (:func:`gearlab.geometry.rack_fillet`; Ma et al. 2015 integrate the same). The contact force F acts along the line of action at an
 angle α1 to the normal of the tooth centre line; its components bend, shear and
 compress the tooth, storing
 
@@ -29,7 +29,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ._plotting import Plottable
-from .geometry import half_tooth_angle_at_base, involute, tooth_profile
+from .geometry import half_tooth_angle_at_base, rack_fillet, tooth_profile
 from numpy.typing import ArrayLike
 
 from .params import GearPair, ImplausibleWarning, Operating
@@ -37,7 +37,7 @@ from .params import GearPair, ImplausibleWarning, Operating
 __all__ = [
     "MeshStiffness", "Iso6336Stiffness", "cantilever_compliance", "hertz_compliance",
     "fillet_foundation_compliance", "tooth_pair_compliances", "tooth_pair_stiffness",
-    "mesh_stiffness", "iso6336_stiffness", "design_tip_relief",
+    "mesh_stiffness", "iso6336_stiffness", "design_tip_relief", "OutsideFitWarning", "SAINSOT_RANGE",
 ]
 
 _GAUSS = np.polynomial.legendre.leggauss(48)
@@ -122,30 +122,46 @@ def fillet_foundation_compliance(u_f, S_f, theta_f, h_fi, alpha1, youngs_modulus
         Ls * r**2 + Ms * r + Ps * (1 + Qs * np.tan(alpha1)**2))
 
 
+class OutsideFitWarning(UserWarning):
+    """A fitted formula is used outside the range of the cases it was fitted on."""
+
+
+#: the range of the finite-element cases Sainsot's foundation fit was made on: h_fi = r_f / r_int
+#: and the root half angle θ_f, rad
+SAINSOT_RANGE = {"h_fi": (1.4, 7.0), "theta_f": (0.01, 0.12)}
+
+
 def _tooth_compliances(pair: GearPair, member: str, roll):
-    """Bending, shear, axial and foundation compliances of one member's tooth at contact roll u."""
+    """Bending, shear, axial and foundation compliances of one member's tooth at contact roll u.
+
+    The tooth is the one a standard rack cuts: the involute down to the form circle, then the
+    trochoidal root fillet down to the root circle (:func:`gearlab.geometry.rack_fillet`), both
+    integrated as the cantilever; the fillet's angle at the root circle is Sainsot's θ_f."""
     g = getattr(pair, member)
     rb, rf = getattr(pair.base_radius, member), getattr(pair.root_radius, member)
     a2 = half_tooth_angle_at_base(g.teeth, pair.pressure_angle)
+    fillet = rack_fillet(g.teeth, pair.module, pair.pressure_angle, pair.addendum, pair.dedendum)
     u_c = np.atleast_1d(np.asarray(roll, float))
     X_c, h_c, _ = tooth_profile(u_c, rb, a2)
     alpha1 = u_c - a2
-    # involute part, from the base circle (or the root circle if it lies above it)
-    u_root = math.sqrt(max(rf / rb, 1.0) ** 2 - 1)
-    uu, wu = _gauss_nodes(np.full_like(u_c, u_root), u_c)
-    X, h, dX = tooth_profile(uu, rb, a2)
-    X, h, w = [X], [h], [wu * dX]
-    if rf < rb:  # radial flank between root and base circle
-        Xr, wr = _gauss_nodes(np.full_like(u_c, rf * math.cos(a2)), np.full_like(u_c, rb * math.cos(a2)))
-        X.append(Xr), h.append(Xr * math.tan(a2)), w.append(wr)
-        theta_f = a2
-    else:
-        theta_f = a2 - float(involute(math.acos(rb / rf)))
-    X, h, w = (np.concatenate(v, axis=-1) for v in (X, h, w))
+    # the involute from the form circle to the contact point, then the fillet to the root circle
+    u_form = np.minimum(math.sqrt(max(fillet.form_radius / rb, 1.0) ** 2 - 1), u_c)
+    uu, wu = _gauss_nodes(u_form, u_c)
+    Xi, hi, dXi = tooth_profile(uu, rb, a2)
+    gamma, wg = _gauss_nodes(np.full_like(u_c, pair.pressure_angle), np.full_like(u_c, math.pi / 2))
+    Xf, hf, dXf = fillet.profile(gamma)
+    X, h, w = (np.concatenate(v, axis=-1) for v in ((Xi, Xf), (hi, hf), (wu * dXi, wg * np.abs(dXf))))
     E, nu, L = pair.youngs_modulus, pair.poisson_ratio, pair.face_width
     b, s, a = cantilever_compliance(X, h, w, X_c, h_c, alpha1, E, nu, L)
     u_f = X_c - rf - h_c * np.tan(alpha1)
-    f = fillet_foundation_compliance(u_f, 2 * rf * theta_f, theta_f, rf / g.bore_radius, alpha1, E, L)
+    theta_f, h_fi = fillet.root_angle, rf / g.bore_radius
+    for name, value in (("h_fi", h_fi), ("theta_f", theta_f)):
+        lo, hi_ = SAINSOT_RANGE[name]
+        if not lo <= value <= hi_:
+            warnings.warn(f"GearPair.{member}: Sainsot's gear-body compliance is fitted for {lo:g} ≤ {name} ≤ "
+                          f"{hi_:g}, and this tooth has {name} = {value:.3g}; its foundation compliance is an "
+                          "extrapolation", OutsideFitWarning, stacklevel=4)
+    f = fillet_foundation_compliance(u_f, 2 * rf * theta_f, theta_f, h_fi, alpha1, E, L)
     return {"bending": b, "shear": s, "axial": a, "foundation": f}
 
 

@@ -95,9 +95,9 @@ class Settings:
 # (widget factory, keyword arguments) for each setting; ranges clamp what the page may send
 _CONTROLS = {
     "preset": (W.Dropdown, dict(options=list(presets.PRESETS), description="preset")),
-    # up to 30000 rpm: past the first parametric tongue (f_m ≈ 2 f_n) of both presets, near
-    # 13000 rpm for the study pair and 27400 rpm for the unity pair
-    "speed_rpm": (W.FloatSlider, dict(min=100, max=30000, step=50, description="speed (rpm)")),
+    # up to 35000 rpm: past the first parametric tongue (f_m ≈ 2 f_n) of both presets, near
+    # 14300 rpm for the study pair and 30700 rpm for the unity pair
+    "speed_rpm": (W.FloatSlider, dict(min=100, max=35000, step=50, description="speed (rpm)")),
     "torque": (W.FloatSlider, dict(min=0, max=6000, step=10, description="torque (N·m)")),
     "random_error": (W.Checkbox, dict(description="random transmission error")),
     "random_friction": (W.Checkbox, dict(description="random friction parameters")),

@@ -112,7 +112,7 @@ def _contact_ratio(teeth, module, alpha, tip_radius):
 INDEPENDENT = {
     "contact-ratio-unity": _contact_ratio(28, 0.0254 / 8, math.radians(20), 0.09495 / 2),
     "mesh-frequency-3000": 33 * 3000 / 60,
-    "rk4-limit": 2 * math.sqrt(2) / (2 * math.pi * 3878),
+    "rk4-limit": 2 * math.sqrt(2) / (2 * math.pi * 4294),
     "ci-half-width": 2.0639 * 10 / 5,                              # t(0.975, 24) = 2.0639
     "mu-clipped-fraction": 0.5 * math.erfc(0.109 / 0.05 / math.sqrt(2)),
     "pitch-point-arm": 33 * 0.007 / 2 * math.sin(math.radians(20)),  # r_p sin α = r_bp tan α

@@ -227,7 +227,7 @@ def test_a_page_that_rewrites_a_sliders_max_cannot_send_past_the_dashboards_limi
     dash.controls["speed_rpm"].max = 1e5
     dash.controls["speed_rpm"].value = 1e5
     top = Dashboard.controls_spec["speed_rpm"][1]["max"]
-    assert top == 30000 and dash.controls["speed_rpm"].value == top and dash.response.operating.speed_rpm == top
+    assert top == 35000 and dash.controls["speed_rpm"].value == top and dash.response.operating.speed_rpm == top
     assert len(dash.response.t) < 60_000                  # 1 s at most, not 95 s
 
 

@@ -33,13 +33,13 @@ def test_the_worked_solution_opens_after_three_wrong_attempts_only():
     send(q, {"answer": "2e-4"})
     assert q.can_reveal
     send(q, {"reveal": True})
-    assert "2√2 / (2π · 3878 Hz)" in q.solution and "116.1 µs" in q.solution
+    assert "2√2 / (2π · 4294 Hz)" in q.solution and "104.8 µs" in q.solution
 
 
 def test_a_reload_replays_the_stored_answers():
     q = exercise("rk4-limit")
-    send(q, {"restore": ["1 s", "2 s", "3 s", "116 µs"], "revealed": True})
-    assert q.attempts == 4 and q.state == "right" and "116.1 µs" in q.solution
+    send(q, {"restore": ["1 s", "2 s", "3 s", "105 µs"], "revealed": True})
+    assert q.attempts == 4 and q.state == "right" and "104.8 µs" in q.solution
 
 
 def test_what_a_page_sends_is_escaped_and_bounded():

@@ -84,14 +84,14 @@ def test_rk4_global_error_falls_as_dt4_with_the_real_stiffness(study):
     tm = mesh_period(pair, op)
     sc = Scenario(tooth_separation=False)           # friction and harmonic TE on
     final = {}
-    for n in (40, 80, 160, 320, 2560):
+    for n in (80, 160, 320, 640, 5120):
         r = simulate(pair, op, sc, duration=20 * tm, dt=tm / n, transient=0.0)
         final[n] = r.displacement.array[20 * n]
-    err = [np.max(np.abs(final[n] - final[2560]) / np.abs(final[2560]).max()) for n in (40, 80, 160, 320)]
+    err = [np.max(np.abs(final[n] - final[5120]) / np.abs(final[5120]).max()) for n in (80, 160, 320, 640)]
     orders = np.log2(np.array(err[:-1]) / np.array(err[1:]))
-    # measured 4.59, 4.45, 4.30: fourth order, approached from above as dt shrinks
-    assert np.all((orders > 3.7) & (orders < 4.8)), orders
-    assert abs(orders[-1] - 4) < 0.4 and orders[-1] < orders[0]
+    # measured 3.55, 3.82, 3.92: fourth order, approached as dt shrinks
+    assert np.all((orders > 3.4) & (orders < 4.6)), orders
+    assert abs(orders[-1] - 4) < 0.15 and np.all(np.diff(np.abs(orders - 4)) < 0)
 
 
 def test_seed_time_step_is_refused_with_the_limit_and_mode(study):
@@ -264,10 +264,10 @@ def test_the_period_mean_of_the_mesh_force_is_the_transmitted_load(study, sample
 @pytest.mark.parametrize("mesh_model", ["single-mesh", "tooth-pair"])
 def test_fourth_order_with_the_teeth_separating(study, mesh_model):
     """With contact loss located (each sub-step ends where a gap crosses zero), RK4 keeps its
-    order with 46 % of the time separated: DTE and acceleration std against a run at dt/16.
+    order with 61 % of the time separated: DTE and acceleration std against a run at dt/16.
     (Without it the std converged at first order and the DTE waveform at 0.6–2.5.)"""
     pair, _ = study
-    op = Operating(5000.0, 2340.7)
+    op = Operating(5500.0, 2340.7)
     sc = Scenario(mesh_model=mesh_model)
     d0 = simulate(pair, op, sc, duration=0.005).dt
     runs = {k: simulate(pair, op, sc, duration=0.03, dt=d0 / k, transient=0.03, sample_rate=1 / d0)

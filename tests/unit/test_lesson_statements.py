@@ -17,15 +17,16 @@ def study():
 
 
 def test_the_response_peaks_at_the_mean_stiffness_mode_and_jumps_earlier_with_separation(study):
-    """Lesson 07: ≈ 6480 rpm from the mode at the mean stiffness, 6300–6400 rpm in a sweep with the
-    teeth in contact; with separation the peak comes near 5000 rpm."""
+    """Lesson 07: ≈ 7160 rpm from the mode at the mean stiffness, near 7000 rpm in a sweep with the
+    teeth in contact; with separation the jump comes near 5300 rpm."""
     pair, op = study
-    speeds = np.arange(5800, 7001, 100)
+    speeds = np.arange(6400, 7801, 100)
     linear = gearlab.speed_sweep(pair, op.torque, speeds, Scenario(tooth_separation=False), duration=0.05)
     peak = linear.peak()[1]
-    assert 6250 <= peak <= 6450 and peak == pytest.approx(solution("resonance-speed"), rel=0.035)
-    separated = gearlab.speed_sweep(pair, op.torque, np.arange(4000, 7001, 250), duration=0.05)
-    assert 4750 <= separated.peak()[1] <= 5250
+    assert 6900 <= peak <= 7100 and peak == pytest.approx(solution("resonance-speed"), rel=0.035)
+    separated = gearlab.speed_sweep(pair, op.torque, np.arange(4500, 8001, 100), duration=0.05, direction="up")
+    jump = separated.speed_rpm[np.argmax(np.diff(separated.rms_dte)) + 1]
+    assert 5100 <= jump <= 5500 and separated.peak()[1] == jump
 
 
 def test_the_magnitude_argument_uses_the_fluctuating_deflection(study):
@@ -84,7 +85,7 @@ def test_the_poincare_gallery_shows_its_four_kinds():
 def test_the_stability_limit_of_the_damped_mode_is_longer(study):
     """Lesson 03 / exercise 3.2: the damped limit the page prints exceeds the undamped 2√2/ω."""
     r = gearlab.simulate(*study, duration=0.01)
-    assert 2 * math.sqrt(2) / (2 * math.pi * 3878) < r.stability_limit < 1.1 * 2 * math.sqrt(2) / (2 * math.pi * 3878)
+    assert 2 * math.sqrt(2) / (2 * math.pi * 4294) < r.stability_limit < 1.1 * 2 * math.sqrt(2) / (2 * math.pi * 4294)
 
 
 def test_the_seed_inertia_exceeds_what_its_mass_allows(study):

@@ -36,7 +36,7 @@ def test_tooth_pair_equals_single_mesh_when_nothing_tells_the_pairs_apart():
 
 
 def test_pair_loads_add_up_and_follow_contact():
-    r = run(RANDOM)
+    r = run(RANDOM, op=presets.unity_operating(90.4))             # seed 002's heaviest torque: every pair loaded
     assert np.allclose(r.pair_loads.sum(axis=1), r.mesh_force, rtol=1e-12, atol=1e-9)
     assert r.pair_loads.min() >= 0                               # tooth-pair separation: never pulls
     # a slot out of contact carries nothing (samples on a contact change can go either way)
@@ -230,9 +230,11 @@ def test_smooth_flanks_radiate_only_mesh_harmonics_and_random_phases_add_lines_b
 
 
 def test_non_mesh_lines_rise_6_db_per_doubling_of_the_waviness():
-    """Seed 002: "with an octave increase in H there is a 6 dB increase … at non-mesh harmonics"."""
-    a = sound_pressure_levels(run(RANDOM, 0.1))
-    b = sound_pressure_levels(run(dataclasses.replace(RANDOM, waviness_pinion=2e-6), 0.1))
+    """Seed 002: "with an octave increase in H there is a 6 dB increase … at non-mesh harmonics": a
+    property of its linear model (with separation allowed, 2 µm unloads the teeth 3.6 % of the time)."""
+    linear = dataclasses.replace(RANDOM, tooth_separation=False)
+    a = sound_pressure_levels(run(linear, 0.1))
+    b = sound_pressure_levels(run(dataclasses.replace(linear, waviness_pinion=2e-6), 0.1))
     mask = a.non_mesh() & (a.line_total > a.line_total[a.non_mesh()].max() - 20)
     rise = np.median(b.line_total[mask] - a.line_total[mask])
     assert rise == pytest.approx(20 * math.log10(2), abs=0.5)

@@ -64,13 +64,13 @@ def test_relief_arguments_are_checked():
 
 
 def test_backlash_brings_the_back_flanks_into_contact():
-    op = Operating(5000.0, TORQUE)
+    op = Operating(5400.0, TORQUE)                                     # past the jump: the teeth fly apart
     free = simulate(STUDY, op, duration=0.05)
     b = 50e-6
     back = simulate(STUDY, op, Scenario(backlash=b), duration=0.05)
     f = back.contact_fractions
     assert f["back"] > 0.05 and abs(sum(f.values()) - 1) < 1e-12 and free.contact_fractions["back"] == 0
-    assert back.mesh_deflection.min() > free.mesh_deflection.min()  # held by the back flanks
+    assert free.mesh_deflection.min() < -b / 2                      # without back flanks they fly that far
     assert np.all(back.mesh_force[back.mesh_deflection > -b] >= 0)  # the back side pushes only past −b
 
 
