@@ -89,13 +89,43 @@ def test_double_contact_is_stiffer_than_single(study):
     assert k.stiffness[double].min() > 1.4 * k.stiffness[~double].max()
 
 
-def test_mean_mesh_stiffness_is_of_the_iso_order(study):
-    pair, op = study
-    iso = iso6336_stiffness(pair, op)
-    ratio = mesh_stiffness(pair).mean / iso.mesh_total
-    assert 0.7 < ratio < 1.3
-    single = mesh_stiffness(pair).pairs.max()
-    assert 0.7 < single / iso.single_total < 1.3
+@pytest.mark.parametrize("preset", ["study", "unity"])
+def test_mean_mesh_stiffness_is_within_12_percent_of_iso(preset):
+    """With the rack-cut fillet: +7 % (study) and −1.4 % (unity) against ISO 6336-1's c_γα·b; with
+    the radial flank of 0.2.0 they were −13 % and −23 %."""
+    pair = presets.PRESETS[preset][0]()
+    iso = iso6336_stiffness(pair)
+    assert mesh_stiffness(pair).mean / iso.mesh_total == pytest.approx(1.0, abs=0.12)
+    assert 0.7 < mesh_stiffness(pair).pairs.max() / iso.single_total < 1.3
+
+
+def test_the_foundation_sees_the_fillets_root_angle_and_warns_outside_sainsots_range(study):
+    """θ_f is where the rack-cut fillet meets the root circle (0.0913 rad for the study pinion, not
+    the base half angle 0.0625 rad); a bore that leaves r_f / r_int outside [1.4, 7] is warned about."""
+    import dataclasses
+    import warnings
+
+    from gearlab.stiffness import OutsideFitWarning, tooth_pair_compliances
+    pair, _ = study
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", OutsideFitWarning)          # the presets are inside the range
+        base = tooth_pair_compliances(pair, np.array([0.0]))["pinion_foundation"]
+    thin = dataclasses.replace(pair, pinion=dataclasses.replace(pair.pinion, bore_radius=0.1))   # r_f/r_int 1.07
+    with pytest.warns(OutsideFitWarning, match="h_fi = 1.07"):
+        tooth_pair_compliances(thin, np.array([0.0]))
+    # the foundation compliance by hand with the fillet's θ_f
+    from gearlab.geometry import half_tooth_angle_at_base, rack_fillet, tooth_profile
+    from gearlab.stiffness import fillet_foundation_compliance
+    rb, rf = pair.base_radius.pinion, pair.root_radius.pinion
+    theta_f = rack_fillet(33, pair.module, pair.pressure_angle, pair.addendum, pair.dedendum).root_angle
+    assert theta_f == pytest.approx(0.0913, abs=5e-4)
+    roll = pair.curvature_radius(np.array([0.0])).pinion / rb
+    a2 = half_tooth_angle_at_base(33, pair.pressure_angle)
+    X_c, h_c, _ = tooth_profile(roll, rb, a2)
+    by_hand = fillet_foundation_compliance(X_c - rf - h_c * np.tan(roll - a2), 2 * rf * theta_f, theta_f,
+                                           rf / pair.pinion.bore_radius, roll - a2, pair.youngs_modulus,
+                                           pair.face_width)
+    assert base == pytest.approx(by_hand, rel=1e-12)
 
 
 def test_iso6336_by_hand_with_the_smaller_wheel_first(study):
