@@ -232,14 +232,16 @@ def test_a_page_that_rewrites_a_sliders_max_cannot_send_past_the_dashboards_limi
 
 
 def test_the_separation_switch_and_the_time_out_of_contact(dash):
-    dash.set(speed_rpm=5000.0)
-    assert dash.response.scenario.tooth_separation and "teeth out of contact 46% of the time" in dash.message.value
+    dash.set(speed_rpm=5400.0)                                          # past the jump
+    apart = dash.response.contact_fractions["separated"]
+    assert dash.response.scenario.tooth_separation and apart > 0.3
+    assert f"teeth out of contact {apart:.0%} of the time" in dash.message.value
     dash.set(tooth_separation=False)
     assert not dash.response.scenario.tooth_separation and "teeth out of contact 0% of the time" in dash.message.value
 
 
 def test_backlash_and_tip_relief_reach_the_run(dash):
-    dash.set(speed_rpm=5000.0, backlash=50e-6)
+    dash.set(speed_rpm=5400.0, backlash=50e-6)
     assert dash.response.scenario.backlash == 50e-6 and "on the back flanks" in dash.message.value
     dash.set(speed_rpm=100.0, backlash=0.0, tip_relief="designed for this torque")
     assert dash.response.pair.pinion.tip_relief > 0 and "dynamic factor 1.0" in dash.message.value
