@@ -141,6 +141,19 @@ def main():
         base, fast, ref = (min(times[k]) / n_steps for k in ("base", "fast", "ref"))
         print(f"  {label:58s} {base * 1e9:6.1f} ns {fast * 1e9:7.1f} ns {fast / base:5.1f}x "
               f"{ref * 1e9:7.1f} ns {ref / base:5.1f}x")
+    # what a dashboard update computes: the explorer's default 0.2 s run and its spectrum, for the
+    # settings a student toggles, by this release's path and by the previous one's (the reference
+    # kernel after the full transient, ten time constants)
+    print("\ndashboard update compute (simulate 0.2 s + PSD, best of 9)")
+    for label, scenario in (("deterministic", gearlab.Scenario()),
+                            ("random error", gearlab.Scenario(random_error=True)),
+                            ("random error and friction", gearlab.Scenario(random_error=True, random_friction=True))):
+        def update(**kw):
+            gearlab.psd(gearlab.simulate(PAIR, OP, scenario, duration=0.2, **kw), "pinion_y")
+        now = best_of(update, 9)
+        before = best_of(lambda: update(tabulate=False, transient=0.0927), 9)
+        print(f"  {label:28s} {now * 1e3:6.1f} ms, previous path {before * 1e3:6.1f} ms: {before / now:.2f}x faster")
+
 
 if __name__ == "__main__":
     main()
