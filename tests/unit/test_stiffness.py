@@ -162,3 +162,48 @@ def test_kernel_table_reproduces_the_stiffness(study):
 def test_mesh_stiffness_rejects_bad_n(study, n):
     with pytest.raises(ValueError, match="mesh_stiffness n"):
         mesh_stiffness(study[0], n=n)
+
+
+def test_every_energy_term_counts_against_an_independent_quadrature(study):
+    """One tooth pair at the pitch point rebuilt term by term with scipy's adaptive quadrature over
+    the tooth the rack cuts (the involute in its roll parameter, the fillet in its angle γ): the
+    library's stiffness must be 1 / (their sum) to 1e-7, which no longer holds if any one term
+    (bending, shear, axial, foundation or Hertz, of either gear; the smallest is 0.4 %) is dropped."""
+    from scipy.integrate import quad
+
+    from gearlab.geometry import half_tooth_angle_at_base, rack_fillet, tooth_profile
+    from gearlab.stiffness import fillet_foundation_compliance, hertz_compliance
+
+    pair, _ = study
+    E_, nu = pair.youngs_modulus, pair.poisson_ratio
+    G_, L_ = E_ / (2 * (1 + nu)), pair.face_width
+    total, terms = hertz_compliance(E_, nu, L_), {}
+    for member in ("pinion", "gear"):
+        z = getattr(pair, member).teeth
+        rb, rf = getattr(pair.base_radius, member), getattr(pair.root_radius, member)
+        a2 = half_tooth_angle_at_base(z, pair.pressure_angle)
+        fillet = rack_fillet(z, pair.module, pair.pressure_angle, pair.addendum, pair.dedendum)
+        u_c = float(getattr(pair.curvature_radius(np.array([0.0])), member)[0] / rb)
+        X_c, h_c, _ = (float(v) for v in tooth_profile(u_c, rb, a2))
+        a1 = u_c - a2
+        c, s = math.cos(a1), math.sin(a1)
+
+        def energy(X, h, dX):                       # (bending, shear, axial) integrands per unit of the parameter
+            arm = c * (X_c - X) - s * h_c
+            inertia, area = 2 * h**3 * L_ / 3, 2 * h * L_
+            return np.array([arm**2 / (E_ * inertia), 1.2 * c**2 / (G_ * area), s**2 / (E_ * area)]) * abs(dX)
+
+        u_form = math.sqrt((fillet.form_radius / rb) ** 2 - 1)
+        parts = [(lambda u, k: energy(*(float(v) for v in tooth_profile(u, rb, a2)))[k], u_form, u_c),
+                 (lambda g, k: energy(*(float(v) for v in fillet.profile(g)))[k], pair.pressure_angle, math.pi / 2)]
+        for k, name in enumerate(("bending", "shear", "axial")):
+            terms[f"{member}_{name}"] = sum(quad(f, lo, hi, args=(k,), epsabs=0, epsrel=1e-11)[0]
+                                            for f, lo, hi in parts)
+        terms[f"{member}_foundation"] = float(fillet_foundation_compliance(
+            X_c - rf - h_c * math.tan(a1), 2 * rf * fillet.root_angle, fillet.root_angle,
+            rf / getattr(pair, member).bore_radius, a1, E_, L_))
+    total += sum(terms.values())
+    assert float(tooth_pair_stiffness(pair, np.array([0.0]))[0]) == pytest.approx(1 / total, rel=1e-7)
+    assert min(terms.values()) / total > 1e3 * 1e-7                    # each term far above the tolerance
+    single, double = mesh_stiffness(pair).stiffness.min(), mesh_stiffness(pair).stiffness.max()
+    assert (single, double) == pytest.approx((0.933e9, 1.672e9), rel=2e-3) and 1.7 < double / single < 1.9
