@@ -18,6 +18,7 @@ with a ``RuntimeWarning``.
 from __future__ import annotations
 
 import os
+import sys
 import warnings
 from collections import Counter
 from concurrent.futures import ProcessPoolExecutor, as_completed
@@ -52,10 +53,21 @@ def progress_bar(total: int, done: int = 0, what: str = "runs") -> Callable[[int
     return update
 
 
+def _die_with_parent(parent: int) -> None:
+    """Pool worker initializer: end this worker when ``parent`` (the process that started it)
+    dies, even by SIGKILL, instead of lingering with its memory (Linux: PR_SET_PDEATHSIG)."""
+    if sys.platform.startswith("linux"):
+        import ctypes
+        import signal
+        ctypes.CDLL(None).prctl(1, signal.SIGTERM)      # PR_SET_PDEATHSIG = 1
+    if os.getppid() != parent:                           # it died before the request took hold
+        os._exit(1)
+
+
 def _local(fn, jobs: dict, workers: int, retries: int) -> Iterator:
     attempts = Counter()
     while jobs:
-        pool = ProcessPoolExecutor(max_workers=workers)
+        pool = ProcessPoolExecutor(max_workers=workers, initializer=_die_with_parent, initargs=(os.getpid(),))
         futures = {pool.submit(fn, job): i for i, job in jobs.items()}
         try:
             for future in as_completed(futures):

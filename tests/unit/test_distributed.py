@@ -121,3 +121,30 @@ def test_a_checkpoint_from_another_sweep_is_refused_and_a_cut_line_swallows_noth
     assert all(line.startswith("{") for line in cut.read_text().splitlines())
     rows = [json.loads(line) for line in cut.read_text().splitlines()[1:] if line.endswith("}")]
     assert sorted(r["index"] for r in rows if "index" in r)[-1] == 2
+
+
+def test_pool_workers_end_when_their_parent_is_killed(tmp_path):
+    """A killed parent (SIGKILL: no chance to shut its pool down) must not leave its workers
+    running with their memory: the attack on the served dashboards found them lingering."""
+    import subprocess
+    import sys
+    import time
+
+    import psutil
+    script = tmp_path / "parent.py"
+    script.write_text("import gearlab\nif __name__ == '__main__':\n"
+                      "    gearlab.monte_carlo(gearlab.presets.study_pair(), gearlab.presets.study_operating(),\n"
+                      "                        gearlab.Scenario(random_error=True), n=400, duration=1.0, workers=2)\n")
+    parent = subprocess.Popen([sys.executable, str(script)])
+    try:
+        deadline = time.monotonic() + 60
+        while len(psutil.Process(parent.pid).children()) < 2 and time.monotonic() < deadline:
+            time.sleep(0.2)
+        workers = psutil.Process(parent.pid).children()
+        assert len(workers) == 2
+        time.sleep(1.0)                                    # working
+    finally:
+        parent.send_signal(signal.SIGKILL)
+        parent.wait()
+    gone, alive = psutil.wait_procs(workers, timeout=10)
+    assert not alive, [p.pid for p in alive]
