@@ -11,8 +11,10 @@ HOST   ?= 127.0.0.1
 # preheated kernels (apps/voila.json has 8): set POOL to the class size
 POOL   ?=
 CHROMIUM := /usr/bin/chromium
-# the same flags as gearlab.ui.serve.VOILA_FLAGS
-VOILA_FLAGS := --no-browser --Voila.ip=127.0.0.1 --show_tracebacks=False --strip_sources=True
+# the same flags as gearlab.ui.serve.VOILA_FLAGS (loopback, no tracebacks, idle kernels of closed pages culled)
+VOILA_FLAGS := --no-browser --Voila.ip=127.0.0.1 --show_tracebacks=False --strip_sources=True \
+               --MappingKernelManager.cull_idle_timeout=1800 --MappingKernelManager.cull_interval=120 \
+               --MappingKernelManager.cull_connected=False
 
 LAB    := $(VENV)/.lab
 

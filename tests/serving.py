@@ -37,7 +37,7 @@ def free_port() -> int:
 
 
 def start_voila(notebook, log_path, port: int | None = None, env: dict | None = None,
-                timeout: float = 60.0, classroom: bool = False) -> tuple[subprocess.Popen, str]:
+                timeout: float = 60.0, classroom: bool = False, flags: tuple = ()) -> tuple[subprocess.Popen, str]:
     """Serve ``notebook`` with Voila; return the process and its base URL once it answers.
 
     ``notebook`` may be a directory: Voila then serves every notebook in it, each at
@@ -45,7 +45,8 @@ def start_voila(notebook, log_path, port: int | None = None, env: dict | None = 
     ``make serve`` does, with the ``voila.json`` beside it (preheated kernel pool, culling).
 
     Voila's output goes to ``log_path``; ``env`` adds environment variables (for example
-    ``NUMBA_CACHE_DIR``) to the server and so to its kernels.
+    ``NUMBA_CACHE_DIR``) to the server and so to its kernels; ``flags`` replace the
+    :data:`VOILA_FLAGS` of the same option and add the others.
     """
     port = free_port() if port is None else port
     voila = pathlib.Path(sys.executable).with_name("voila")
@@ -54,7 +55,8 @@ def start_voila(notebook, log_path, port: int | None = None, env: dict | None = 
         target, cwd = [], notebook
     else:
         target, cwd = ([notebook.name], notebook.parent) if classroom else ([str(notebook)], None)
-    proc = subprocess.Popen([str(voila), *target, f"--port={port}", *VOILA_FLAGS],
+    options = {f.split("=")[0]: f for f in (*VOILA_FLAGS, *flags)}       # the later of the same option
+    proc = subprocess.Popen([str(voila), *target, f"--port={port}", *options.values()],
                             stdout=open(log_path, "w"), stderr=subprocess.STDOUT, cwd=cwd,
                             env={**os.environ, **(env or {})})
     url = f"http://127.0.0.1:{port}/"

@@ -8,8 +8,12 @@ import os
 
 __all__ = ["VOILA_FLAGS", "wait_for_request"]
 
-#: what every gearlab Voila server runs with: loopback only, no tracebacks or sources shown
-VOILA_FLAGS = ("--no-browser", "--Voila.ip=127.0.0.1", "--show_tracebacks=False", "--strip_sources=True")
+#: what every gearlab Voila server runs with: loopback only, no tracebacks or sources shown, and a
+#: kernel whose page has gone (closed, navigated away) shut down after 30 min idle, as
+#: ``apps/voila.json`` does for ``make serve`` (a page still open keeps its kernel)
+VOILA_FLAGS = ("--no-browser", "--Voila.ip=127.0.0.1", "--show_tracebacks=False", "--strip_sources=True",
+               "--MappingKernelManager.cull_idle_timeout=1800", "--MappingKernelManager.cull_interval=120",
+               "--MappingKernelManager.cull_connected=False")
 
 
 def wait_for_request() -> None:

@@ -101,3 +101,32 @@ def test_crafted_widget_messages_are_clamped_or_refused_and_the_kernel_carries_o
     assert out["huge"] is not None and out["huge_value"] == Dashboard.controls_spec["speed_rpm"][1]["max"]
     assert out["text"] is None and out["list"] is None and out["index"] is None and out["nan"] is None
     assert out["ok"] is not None and "3000 rpm" in out["message"] and "⚠" not in out["message"]
+
+
+def test_the_kernel_of_a_closed_page_is_shut_down_once_idle_and_an_open_one_is_kept():
+    """`make app` and `make lessons` cull as `make serve` does (VOILA_FLAGS), here with seconds
+    instead of 30 minutes: a page that has gone gives its kernel back; one still open keeps it."""
+    OUTPUT.mkdir(parents=True, exist_ok=True)
+    proc, url = start_voila(ROOT / "apps" / "explorer.ipynb", OUTPUT / "voila-cull.log",
+                            flags=("--MappingKernelManager.cull_idle_timeout=4",
+                                   "--MappingKernelManager.cull_interval=1"))
+    server = psutil.Process(proc.pid)
+
+    def kernels():
+        return [c for c in server.children(recursive=True) if "ipykernel" in " ".join(c.cmdline())]
+
+    async def visits():
+        kept = await DashboardClient.open(url)
+        async with await DashboardClient.open(url) as gone:
+            assert await gone.wait_for_dashboard("f_m =") and await kept.wait_for_dashboard("f_m =")
+        assert len(kernels()) == 2
+        deadline = time.time() + 40
+        while len(kernels()) > 1 and time.time() < deadline:
+            await asyncio.sleep(0.5)
+        left = len(kernels())
+        kept.close()
+        return left
+    try:
+        assert in_thread(visits) == 1
+    finally:
+        stop(proc)
