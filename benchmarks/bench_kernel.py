@@ -20,6 +20,7 @@ import numpy as np
 from numba import njit
 
 import gearlab
+from bench_random import best_of              # (this directory is on the path of a script run from it)
 from gearlab import _kernels as K
 from gearlab.excitation import random_excitation, tooth_table
 from gearlab.model import kernel_parameters, mesh_table, static_state
@@ -79,15 +80,6 @@ def minimal_rk4(y0, dt, n_steps, P, k_hi, k_lo, eps, out_y):
             y[i] += dt / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
             out_y[n, i] = y[i]
     return y
-
-
-def best_of(fn, repeat=7):
-    best = float("inf")
-    for _ in range(repeat):
-        t0 = time.perf_counter()
-        fn()
-        best = min(best, time.perf_counter() - t0)
-    return best
 
 
 RELIEVED = gearlab.design_tip_relief(PAIR, OP.torque)

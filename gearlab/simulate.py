@@ -441,8 +441,9 @@ def _periodic_state(guess, dt, P, mesh_args, teeth, pair, scenario, te, tabulate
     :class:`_NotPeriodic` where the excitation is not periodic in T_m, Newton does not
     converge, or the orbit found is unstable (a Floquet multiplier of modulus ≥ 1). With ``follow``
     (a state given to continue from) and contact loss, Newton starts from the guess itself, so a
-    sweep stays on its branch; otherwise, and where that branch has ended, from the linear
-    model's orbit (exact in one step)."""
+    sweep stays on its branch (where the branch has ended the run falls back to the transient
+    from the guess, which shows the jump); otherwise from the linear model's orbit (exact in
+    one step)."""
     n_per = steps_per_period(P[K.T_MESH], dt)
     zp, zg = pair.pinion.teeth, pair.gear.teeth
     wavy = P[K.H_P] != 0 or P[K.H_G] != 0
@@ -504,11 +505,8 @@ def _periodic_state(guess, dt, P, mesh_args, teeth, pair, scenario, te, tabulate
     linear = P.copy()
     linear[K.SEPARATION] = 0.0
     try:
-        if follow and P[K.SEPARATION]:
-            try:                                                      # a branch to follow: from the given state
-                return stable(*shoot(guess, P, 1e-6))
-            except _NotPeriodic:
-                pass                                                  # it ended (a jump): start afresh
+        if follow and P[K.SEPARATION]:                                # a branch to follow: from the given state
+            return stable(*shoot(guess, P, 1e-6))                     # (where it has ended, the transient jumps)
         y, jacobian, done = shoot(guess, linear, 1e-2)               # the teeth held in contact: one step
         if P[K.SEPARATION]:                                           # then with contact loss, if it happens
             y, jacobian, more = shoot(y, P, 1e-6, jacobian)
