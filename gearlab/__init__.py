@@ -7,7 +7,7 @@ Three lines for a demo::
     print(gearlab.std_table(r).to_text())
 """
 
-__version__ = "0.2.0"
+__version__ = "0.2.1"
 
 from . import acoustics, analysis, presets
 from .analysis import (Spectrum, compare, phase_portrait, poincare_section, psd, random_error_effect,

@@ -4,7 +4,7 @@ A configuration has the tables ``[pair]``, ``[pair.pinion]``, ``[pair.gear]``, `
 ``[scenario]`` and ``[run]`` (duration, dt, transient, sample_rate), plus ``gearlab_version``
 at the top. :func:`save_config` writes one, :func:`load_config` reads and validates it::
 
-    gearlab_version = "0.2.0"
+    gearlab_version = "0.2.1"
     [operating]
     speed_rpm = 2000.0
     torque = 2340.7
