@@ -297,7 +297,7 @@ def simulate(pair: GearPair, operating: Operating, scenario: Scenario | None = N
     origin = "the given state" if initial_state is not None else "static equilibrium"
     if transient is None:
         try:
-            y0, start = _periodic_state(y0, dt, P, mesh_args, teeth, pair, scenario, te, tabulate,
+            y0, start = _periodic_state(y0, dt, P, mesh_args, teeth, pair, te, tabulate,
                                         follow=initial_state is not None)
             # the random part of a random run starts from rest: let it settle to its stationary variance
             transient = RANDOM_SETTLE / decay if scenario.is_random and decay > 0 else 0.0
@@ -429,7 +429,7 @@ class _NotPeriodic(Exception):
     """The run has no periodic steady state to start on; the message says why."""
 
 
-def _periodic_state(guess, dt, P, mesh_args, teeth, pair, scenario, te, tabulate, follow):
+def _periodic_state(guess, dt, P, mesh_args, teeth, pair, te, tabulate, follow):
     """The state at t = 0 of the stable periodic steady state (period T_m) of the run's
     deterministic part, by shooting from ``guess``; and a sentence saying how it was found.
 
@@ -471,23 +471,23 @@ def _periodic_state(guess, dt, P, mesh_args, teeth, pair, scenario, te, tabulate
     def residual(y, P_run):
         end = _run(y, 0.0, dt, n_per, n_per, P_run, *mesh_args[1:], no_noise, teeth, tail=False,
                    tabulate=tabulate)[0][-1]
-        return basis.T @ ((end - y) / scale), end
+        return basis.T @ ((end - y) / scale)
 
     def shoot(y, P_run, step, jacobian=None):
         """Newton with a backtracking line search; ``step`` is the finite-difference step in
         scaled units (the linear map is affine: any step is exact to rounding)."""
-        F, end = residual(y, P_run)
+        F = residual(y, P_run)
         for done in range(SHOOTING_STEPS + 1):
             if np.max(np.abs(F)) < 1e-9 and jacobian is not None:
                 return y, jacobian, done
             if done == SHOOTING_STEPS:
                 break
             if jacobian is None or done > 0:
-                jacobian = np.column_stack([residual(y + step * scale * b, P_run)[0] - F for b in basis.T]) / step
+                jacobian = np.column_stack([residual(y + step * scale * b, P_run) - F for b in basis.T]) / step
             delta = scale * (basis @ np.linalg.solve(jacobian, -F))
             for fraction in (1.0, 0.5, 0.25, 0.125):
                 trial = y + fraction * delta
-                F_trial, end = residual(trial, P_run)
+                F_trial = residual(trial, P_run)
                 if np.max(np.abs(F_trial)) < np.max(np.abs(F)):
                     break
             y, F = trial, F_trial
