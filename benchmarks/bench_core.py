@@ -103,13 +103,13 @@ def main():
           f"{steps / wall / 1e6:.2f} M steps/s incl. the {r.transient * 1e3:.1f} ms transient")
 
     # the cost of locating contact loss: the same run and step, the teeth allowed to separate
-    # (46 % of the time apart at 5000 rpm) or held in contact
-    fast = gearlab.Operating(5000.0, OP.torque)
+    # (about 60 % of the time apart at 5400 rpm, past the jump) or held in contact
+    fast = gearlab.Operating(5400.0, OP.torque)
     walls = {}
     for separation in (False, True):
         sc = gearlab.Scenario(tooth_separation=separation)
         walls[separation], rs = best_of(lambda sc=sc: gearlab.simulate(PAIR, fast, sc, duration=1.0, dt=r.dt))
-    print(f"\nevent location, 5000 rpm, 1 s at dt = {r.dt:.4g} s ({np.mean(rs.mesh_force == 0):.0%} of the time apart): "
+    print(f"\nevent location, 5400 rpm, 1 s at dt = {r.dt:.4g} s ({np.mean(rs.mesh_force == 0):.0%} of the time apart): "
           f"{walls[True] * 1e3:.1f} ms with separation, {walls[False] * 1e3:.1f} ms in contact: "
           f"ratio {walls[True] / walls[False]:.2f}")
 
