@@ -20,6 +20,7 @@ from __future__ import annotations
 import dataclasses
 import math
 import os
+import warnings
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Callable, Sequence, TextIO
 
@@ -27,7 +28,10 @@ import numpy as np
 
 from ._plotting import Plottable
 from .meshdata import read_csv_table
-from .params import GearPair, Operating, Scenario
+from .params import GearPair, ImplausibleWarning, Operating, Scenario
+
+#: a sound pressure level above this, dB re 20 µPa, is warned about as implausible for a gearbox
+IMPLAUSIBLE_LEVEL = 140.0
 
 if TYPE_CHECKING:
     from .simulate import Response
@@ -365,8 +369,13 @@ def sound_pressure_levels(response: "Response", transfer_functions: TransferFunc
         amp = np.sqrt(rms_sq[d])
         levels[d] = _db(g_h * amp[bins])
         levels["line_" + d] = _db(g_l * amp[keep])
+    total = _energy_sum(levels["loa"], levels["oloa"])
+    if total.size and total.max() > IMPLAUSIBLE_LEVEL:
+        warnings.warn(f"a mesh harmonic reaches {total.max():.1f} dB re 20 µPa, above any gearbox's "
+                      f"({IMPLAUSIBLE_LEVEL:g} dB is a jet engine at 30 m); check the run it comes from",
+                      ImplausibleWarning, stacklevel=2)
     return SoundLevels(harmonics=orders, frequencies=orders * f_m, loa=levels["loa"], oloa=levels["oloa"],
-                       total=_energy_sum(levels["loa"], levels["oloa"]), line_frequencies=line_f,
+                       total=total, line_frequencies=line_f,
                        line_loa=levels["line_loa"], line_oloa=levels["line_oloa"],
                        line_total=_energy_sum(levels["line_loa"], levels["line_oloa"]),
                        member=member, transfer_functions=tf)

@@ -16,7 +16,7 @@ from .excitation import composite_te, random_excitation, tooth_table
 from .meshdata import TransmissionErrorTable
 from .model import (AUTO_OMEGA_DT, COORDINATES, GROWTH_LIMIT, MeshTable, kernel_parameters, mesh_damping,
                     mesh_table, modes, stability_limit, static_state)
-from .params import GearPair, Operating, Scenario
+from .params import GearPair, ImplausibleWarning, Operating, Scenario
 
 __all__ = ["Coordinates", "Response", "InstabilityWarning", "simulate", "warmup"]
 
@@ -31,6 +31,9 @@ MAX_SAMPLES = 5_000_000
 
 #: the most RK4 steps one run may take (a few minutes of computing)
 MAX_STEPS = 200_000_000
+
+#: a run whose |DTE| passes this fraction of the module is warned about as implausible
+IMPLAUSIBLE_DTE = 0.1
 
 #: Newton steps the periodic start may take before it falls back to a transient
 SHOOTING_STEPS = 8
@@ -371,6 +374,11 @@ def simulate(pair: GearPair, operating: Operating, scenario: Scenario | None = N
         unstable=stopped is not None, start=start)
     if stopped is not None:
         warnings.warn(_growth_message(response, P[K.Q_LIMIT]), InstabilityWarning, stacklevel=2)
+    elif (peak := float(np.max(np.abs(response.dte)))) > IMPLAUSIBLE_DTE * pair.module:
+        warnings.warn(f"the DTE reaches {peak * 1e3:.3g} mm, {peak / pair.module:.0%} of the module: far beyond the "
+                      "micrometres of elastic tooth deflection this linear-elastic model is made for (teeth this "
+                      "far apart or this deep in each other are not in it); check the load and the stiffness",
+                      ImplausibleWarning, stacklevel=2)
     return response
 
 

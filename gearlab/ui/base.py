@@ -24,6 +24,7 @@ import ipywidgets as W
 import traitlets
 
 from .. import presets
+from ..params import ImplausibleWarning
 from ..simulate import InstabilityWarning
 from ..plot import Panel
 from ..plot.views import POINTS as TRACE_POINTS
@@ -324,23 +325,26 @@ class App(traitlets.HasTraits):
     def _compute(self, job):
         settings, custom = job
         try:
-            with warnings.catch_warnings():
+            with warnings.catch_warnings(record=True) as caught:
                 warnings.simplefilter("ignore", InstabilityWarning)    # said on the page instead
+                warnings.simplefilter("always", ImplausibleWarning)
                 result = self._run(settings, custom)
             response = result[0] if isinstance(result, tuple) else result
             if response.unstable:
                 raise ValueError("these settings make the response grow without bound (parametric "
                                  "instability: the mesh frequency near twice a natural frequency with too "
                                  "little damping), so there is nothing to plot")
-            return settings, result, None
+            doubts = sorted({str(w.message) for w in caught if issubclass(w.category, ImplausibleWarning)})
+            return settings, result, None, "".join(
+                f"<br><span style='color:#9a5b00'>⚠ implausible: {html.escape(d, quote=False)}</span>" for d in doubts)
         except (ValueError, TypeError, FloatingPointError) as exc:
-            return settings, None, str(exc)
+            return settings, None, str(exc), ""
         except Exception as exc:                              # never a traceback in the page
             log.exception("gearlab dashboard run failed")
-            return settings, None, f"unexpected error ({type(exc).__name__}); the last good result is kept"
+            return settings, None, f"unexpected error ({type(exc).__name__}); the last good result is kept", ""
 
     def _show(self, outcome) -> None:
-        settings, result, error = outcome
+        settings, result, error, doubts = outcome
         if error is not None:
             self.message.value = (f"<span style='color:#b00020'>⚠ {html.escape(error, quote=False)}</span>"
                                   + (" — the plots show the last good run." if self.result else ""))
@@ -352,7 +356,7 @@ class App(traitlets.HasTraits):
             self.message.value = (f"<span style='color:#b00020'>⚠ could not draw this run "
                                   f"({type(exc).__name__}); the last good result is kept</span>")
             return
-        self.message.value = self._summary(settings, result) + self._note
+        self.message.value = self._summary(settings, result) + doubts + self._note
         self._put(drawing)
         self.result = result
         self._note = ""

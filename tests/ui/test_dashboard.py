@@ -247,3 +247,10 @@ def test_backlash_and_tip_relief_reach_the_run(dash):
     assert dash.response.pair.pinion.tip_relief > 0 and "dynamic factor 1.0" in dash.message.value
     dash.set(tip_relief="none")
     assert dash.response.pair.pinion.tip_relief == 0 and "dynamic factor 1.6" in dash.message.value
+
+
+def test_an_implausible_run_is_said_on_the_page():
+    d = Dashboard(background=False, duration=0.05, preset="unity", torque=6000.0)
+    assert "⚠ implausible: the DTE reaches" in d.message.value and "of the module" in d.message.value
+    d.set(torque=22.6)
+    assert "implausible" not in d.message.value

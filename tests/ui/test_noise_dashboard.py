@@ -53,8 +53,10 @@ def test_a_bad_upload_shows_its_error_and_keeps_the_last_plots(dash):
     assert np.array_equal(before, dash.spl_panel.mark("all lines").y)
     good = b"frequency_Hz,loa_Pa_per_m_s2,oloa_Pa_per_m_s2\n10,1.0,1.0\n20000,1.0,1.0\n"
     dash._uploaded({"new": [{"content": good}]})
-    assert "⚠" not in dash.message.value and "upload" in dash.message.value
-    # |Γ| = 1 against the estimate's 0.063: every level up by 20 log10(1 / 0.063) = 24 dB
+    assert "#b00020" not in dash.message.value and "upload" in dash.message.value     # no error: taken
+    # |Γ| = 1 against the estimate's 0.063: every level up by 20 log10(1 / 0.063) = 24 dB, past 150 dB,
+    # which the page calls implausible
+    assert "⚠ implausible: a mesh harmonic reaches 15" in dash.message.value
     assert dash.levels.transfer_functions.source == "measured: upload"
 
 

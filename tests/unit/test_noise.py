@@ -353,3 +353,19 @@ def test_the_piston_resistance_equals_its_radiated_directivity(ka):
 def test_every_level_still_says_it_is_an_estimate():
     tf = radiator_estimate()
     assert tf.is_estimate and tf.source.startswith("estimate: baffled piston")
+
+
+def test_implausible_results_are_warned_about_and_plausible_ones_are_not():
+    """Issue 18, finding 8: within the dashboards' ranges the unity pair at 6000 N·m gives a DTE
+    of a whole module and levels of a jet engine; both are said, an ordinary run says nothing."""
+    import warnings
+
+    from gearlab.params import ImplausibleWarning
+    heavy = presets.unity_operating(6000.0)
+    with pytest.warns(ImplausibleWarning, match=r"the DTE reaches 3.\d+ mm, 9\d% of the module"):
+        r = run(presets.noise_scenario(), 0.05, op=heavy)
+    with pytest.warns(ImplausibleWarning, match=r"a mesh harmonic reaches 1[5-9]\d\.\d dB"):
+        sound_pressure_levels(r)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", ImplausibleWarning)
+        sound_pressure_levels(run(presets.noise_scenario(), 0.05))           # seed 002's 22.6 N·m
