@@ -143,7 +143,8 @@ def test_every_lesson_renders_without_an_error(lessons_server, browser):
     for path in sorted(pathlib.Path(__file__).resolve().parents[2].joinpath("lessons").glob("*.ipynb")):
         page = browser.new_page(viewport={"width": 1280, "height": 1000})
         t0 = time.perf_counter()
-        page.goto(lessons_server + f"voila/render/{path.name}", wait_until="domcontentloaded", timeout=240_000)
+        page.goto(lessons_server + f"voila/render/{path.name}", wait_until="domcontentloaded",
+                  timeout=360_000)       # see TIME_LIMIT in tests/notebooks/test_notebooks.py
         # the last cell is on the page once every cell before it has run
         last = {"00_index.ipynb": "text=predictions in", "99_wrap_up.ipynb": "text=Where to go next"}
         page.wait_for_selector(last.get(path.name, "hr"), timeout=120_000)
