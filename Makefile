@@ -11,10 +11,12 @@ HOST   ?= 127.0.0.1
 # preheated kernels (apps/voila.json has 8): set POOL to the class size
 POOL   ?=
 CHROMIUM := /usr/bin/chromium
-# the same flags as gearlab.ui.serve.VOILA_FLAGS (loopback, no tracebacks, idle kernels of closed pages culled)
+# the same flags as gearlab.ui.serve.VOILA_FLAGS (loopback, no tracebacks, idle kernels of closed pages
+# culled, a kernel client that never sleeps through a kernel's reply)
 VOILA_FLAGS := --no-browser --Voila.ip=127.0.0.1 --show_tracebacks=False --strip_sources=True \
                --MappingKernelManager.cull_idle_timeout=1800 --MappingKernelManager.cull_interval=120 \
-               --MappingKernelManager.cull_connected=False
+               --MappingKernelManager.cull_connected=False \
+               --KernelManager.client_class=gearlab.ui.serve.RepollingKernelClient
 
 LAB    := $(VENV)/.lab
 

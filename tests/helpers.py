@@ -13,6 +13,18 @@ from gearlab.model import kernel_parameters
 from gearlab.simulate import _run
 
 
+def execute_notebook(nb, timeout: float, path=None):
+    """Run ``nb`` top to bottom in a fresh kernel as the servers do: through gearlab's
+    :class:`~gearlab.ui.serve.RepollingKernelClient` (a missed wake-up once held a notebook for its
+    whole time limit); ``path`` is the folder it runs in. Returns the executed notebook."""
+    from nbclient import NotebookClient
+    from traitlets.config import Config
+    config = Config({"KernelManager": {"client_class": "gearlab.ui.serve.RepollingKernelClient"}})
+    resources = {"metadata": {"path": str(path)}} if path else {}
+    return NotebookClient(nb, timeout=timeout, kernel_name="python3", resources=resources,
+                          config=config).execute()
+
+
 #: where tests leave what a person should look at (screenshots, logs)
 OUTPUT = pathlib.Path(__file__).resolve().parents[1] / "test-output"
 

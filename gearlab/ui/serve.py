@@ -1,19 +1,70 @@
-"""What the served notebooks need: the flags every gearlab Voila server runs with, and the
-wait for a student's request in a preheated kernel. (Starting servers and driving browsers
-is the tests' and benchmarks' business: ``tests/serving.py``.)"""
+"""What the served notebooks need: the flags every gearlab Voila server runs with, the kernel
+client it talks to kernels through, and the wait for a student's request in a preheated kernel.
+(Starting servers and driving browsers is the tests' and benchmarks' business:
+``tests/serving.py``.)"""
 
 from __future__ import annotations
 
 import os
+import time
+from queue import Empty
 
-__all__ = ["VOILA_FLAGS", "wait_for_request"]
+from jupyter_client.asynchronous import AsyncKernelClient
+from jupyter_client.channels import AsyncZMQSocketChannel
+from traitlets import Type
 
-#: what every gearlab Voila server runs with: loopback only, no tracebacks or sources shown, and a
+__all__ = ["VOILA_FLAGS", "RepollingKernelClient", "REPOLL", "wait_for_request"]
+
+#: the longest a wait for a kernel's message goes without looking at the socket again, s
+REPOLL = 1.0
+
+
+class _RepollingChannel(AsyncZMQSocketChannel):
+    """A kernel channel whose waits look at the socket again every :data:`REPOLL` seconds."""
+
+    async def get_msg(self, timeout: float | None = None) -> dict:
+        """The next message, waiting up to ``timeout`` s (None: as long as it takes).
+
+        Raises
+        ------
+        queue.Empty
+            When none came within ``timeout``.
+        """
+        deadline = None if timeout is None else time.monotonic() + timeout
+        while True:
+            left = REPOLL if deadline is None else min(REPOLL, max(0.0, deadline - time.monotonic()))
+            try:
+                return await super().get_msg(timeout=left)
+            except Empty:
+                if deadline is not None and time.monotonic() >= deadline:
+                    raise
+
+
+class RepollingKernelClient(AsyncKernelClient):
+    """The kernel client of gearlab's servers and notebook tests: jupyter_client's, except that a
+    wait for a kernel's reply or output looks at the socket again at least every
+    :data:`REPOLL` s.
+
+    The wait of an asyncio ZeroMQ socket is woken by an edge-triggered descriptor, and a missed
+    edge leaves a message that has arrived unread until the wait's own timeout: in fresh-clone
+    test runs a lesson page waited forever (Voila waits for a cell without a timeout) and a
+    notebook run waited out its whole cell time limit, each time with the kernel idle, its reply
+    sent. Looking again costs a timer a second; a missed wake-up then costs under a second.
+    """
+
+    shell_channel_class = Type(_RepollingChannel)
+    iopub_channel_class = Type(_RepollingChannel)
+    stdin_channel_class = Type(_RepollingChannel)
+    control_channel_class = Type(_RepollingChannel)
+
+#: what every gearlab Voila server runs with: loopback only, no tracebacks or sources shown, a
 #: kernel whose page has gone (closed, navigated away) shut down after 30 min idle, as
-#: ``apps/voila.json`` does for ``make serve`` (a page still open keeps its kernel)
+#: ``apps/voila.json`` does for ``make serve`` (a page still open keeps its kernel), and the
+#: :class:`RepollingKernelClient`
 VOILA_FLAGS = ("--no-browser", "--Voila.ip=127.0.0.1", "--show_tracebacks=False", "--strip_sources=True",
                "--MappingKernelManager.cull_idle_timeout=1800", "--MappingKernelManager.cull_interval=120",
-               "--MappingKernelManager.cull_connected=False")
+               "--MappingKernelManager.cull_connected=False",
+               "--KernelManager.client_class=gearlab.ui.serve.RepollingKernelClient")
 
 
 def wait_for_request() -> None:

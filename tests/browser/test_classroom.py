@@ -113,7 +113,14 @@ def test_the_kernel_of_a_closed_page_is_shut_down_once_idle_and_an_open_one_is_k
     server = psutil.Process(proc.pid)
 
     def kernels():
-        return [c for c in server.children(recursive=True) if "ipykernel" in " ".join(c.cmdline())]
+        found = []
+        for child in server.children(recursive=True):
+            try:
+                if "ipykernel" in " ".join(child.cmdline()):
+                    found.append(child)
+            except psutil.Error:            # one that has just ended (a zombie, or gone)
+                pass
+        return found
 
     async def visits():
         kept = await DashboardClient.open(url)

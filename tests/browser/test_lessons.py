@@ -144,7 +144,7 @@ def test_every_lesson_renders_without_an_error(lessons_server, browser):
         page = browser.new_page(viewport={"width": 1280, "height": 1000})
         t0 = time.perf_counter()
         page.goto(lessons_server + f"voila/render/{path.name}", wait_until="domcontentloaded",
-                  timeout=360_000)       # see TIME_LIMIT in tests/notebooks/test_notebooks.py
+                  timeout=180_000)
         # the last cell is on the page once every cell before it has run
         last = {"00_index.ipynb": "text=predictions in", "99_wrap_up.ipynb": "text=Where to go next"}
         page.wait_for_selector(last.get(path.name, "hr"), timeout=120_000)

@@ -2,7 +2,7 @@
 dashboard's ``wait()`` returns with the newest result on its panels instead of timing out."""
 
 import nbformat
-from nbclient import NotebookClient
+from helpers import execute_notebook
 
 CELLS = [
     """import gearlab
@@ -28,7 +28,7 @@ print('waited', d.trace_panel.mark('pinion').y.shape)""",
 
 def test_plots_are_widgets_and_wait_works_in_a_kernel():
     nb = nbformat.v4.new_notebook(cells=[nbformat.v4.new_code_cell(c) for c in CELLS])
-    NotebookClient(nb, timeout=180, kernel_name="python3").execute()
+    execute_notebook(nb, 180)
     errors = [o for c in nb.cells for o in c.outputs if o.output_type == "error"]
     assert not errors, errors[0].evalue if errors else ""
     for cell in nb.cells[1:7]:

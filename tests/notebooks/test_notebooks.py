@@ -9,19 +9,16 @@ import time
 
 import nbformat
 import pytest
-from nbclient import NotebookClient
 
 from gearlab.lessons import EXERCISES, PREDICTIONS, check, solution
-from helpers import OUTPUT
+from helpers import OUTPUT, execute_notebook
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 APPS = sorted((ROOT / "apps").glob("*.ipynb"))
 LESSONS = sorted((ROOT / "lessons").glob("*.ipynb"))
-# s per notebook. Every lesson runs in 2-11 s here; in two fresh-clone CI runs (one last session, one this)
-# lesson 10 alone took ~190 s once, unexplained (not reproduced with a cold numba cache: 25 s), so the
-# limit leaves room for that rather than failing the whole suite on it; the times are written to
-# test-output/notebook_times.txt
-TIME_LIMIT = 300
+# s per notebook: every one runs in 2-11 s here (25 s with a cold numba cache); the times are written
+# to test-output/notebook_times.txt
+TIME_LIMIT = 120
 
 
 def _text(path, kind=None):
@@ -33,8 +30,7 @@ def _text(path, kind=None):
 def test_notebook_executes(path):
     nb = nbformat.read(path, as_version=4)
     t0 = time.perf_counter()
-    NotebookClient(nb, timeout=TIME_LIMIT, kernel_name="python3",
-                   resources={"metadata": {"path": str(path.parent)}}).execute()
+    execute_notebook(nb, TIME_LIMIT, path.parent)
     elapsed = time.perf_counter() - t0
     OUTPUT.mkdir(exist_ok=True)
     with open(OUTPUT / "notebook_times.txt", "a") as fh:

@@ -49,10 +49,10 @@ def test_progress_is_a_tqdm_bar_that_counts_results_in_hand(capsys):
 
 def test_progress_in_a_notebook_is_a_widget():
     import nbformat
-    from nbclient import NotebookClient
+    from helpers import execute_notebook
     nb = nbformat.v4.new_notebook(cells=[nbformat.v4.new_code_cell(
         "from gearlab.parallel import progress_bar\nb = progress_bar(2)\nb(2, 2)\nimport tqdm.notebook\nprint(isinstance(b.bar, tqdm.notebook.tqdm))")])
-    NotebookClient(nb, timeout=60, kernel_name="python3").execute()
+    execute_notebook(nb, 60)
     outputs = nb.cells[0].outputs
     assert any("application/vnd.jupyter.widget-view+json" in o.get("data", {}) for o in outputs)
     assert "True" in "".join(o.get("text", "") for o in outputs)
