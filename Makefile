@@ -11,6 +11,11 @@ HOST   ?= 127.0.0.1
 # preheated kernels (apps/voila.json has 8): set POOL to the class size
 POOL   ?=
 CHROMIUM := /usr/bin/chromium
+# the class log's PostgreSQL, for its tests (Debian's; SQLite needs nothing)
+POSTGRES := /usr/lib/postgresql
+# a class log (SQLite file or postgresql:// URL): make serve/lessons record answers to it, make class shows them
+CLASS_LOG ?=
+CLASS_PORT ?= 8867
 # the same flags as gearlab.ui.serve.VOILA_FLAGS (loopback, no tracebacks, idle kernels of closed pages
 # culled, a kernel client that never sleeps through a kernel's reply)
 VOILA_FLAGS := --no-browser --Voila.ip=127.0.0.1 --show_tracebacks=False --strip_sources=True \
@@ -19,8 +24,10 @@ VOILA_FLAGS := --no-browser --Voila.ip=127.0.0.1 --show_tracebacks=False --strip
                --KernelManager.client_class=gearlab.ui.serve.RepollingKernelClient
 
 LAB    := $(VENV)/.lab
+# the servers run in apps/ and lessons/, so a relative SQLite path is made absolute (a URL is kept)
+LOGGING := $(if $(CLASS_LOG),GEARLAB_CLASS_LOG=$(if $(findstring ://,$(CLASS_LOG)),$(CLASS_LOG),$(abspath $(CLASS_LOG))))
 
-.PHONY: app noise serve lessons lab demo test test-all properties-long bench load-test clean
+.PHONY: app noise serve lessons class lab demo test test-all properties-long bench load-test clean
 
 $(STAMP): pyproject.toml
 	test -x $(PY) || $(PYTHON) -m venv $(VENV)
@@ -32,6 +39,9 @@ $(STAMP): pyproject.toml
 # the browser tests drive Debian's Chromium (Playwright cannot download its own here)
 $(CHROMIUM):
 	apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq chromium
+
+$(POSTGRES):
+	apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq postgresql
 
 app: $(STAMP)
 	@echo "gearlab explorer: open http://127.0.0.1:$(PORT)/ (Ctrl-C stops it)"
@@ -45,11 +55,17 @@ noise: $(STAMP)
 # hides tracebacks and sources (see docs/classroom.md for sizing and JupyterHub)
 serve: $(STAMP)
 	@echo "gearlab $(APP) for a class: http://$(HOST):$(PORT)/ (Ctrl-C stops it)"
-	cd apps && ../$(VENV)/bin/voila $(APP).ipynb --port=$(PORT) --Voila.ip=$(HOST) $(if $(POOL),--pool_size=$(POOL))
+	cd apps && $(LOGGING) ../$(VENV)/bin/voila $(APP).ipynb --port=$(PORT) --Voila.ip=$(HOST) $(if $(POOL),--pool_size=$(POOL))
 
 lessons: $(STAMP)
 	@echo "gearlab lessons: open http://127.0.0.1:$(PORT)/voila/render/00_index.ipynb (Ctrl-C stops it)"
-	cd lessons && ../$(VENV)/bin/voila --port=$(PORT) $(VOILA_FLAGS)
+	cd lessons && $(LOGGING) ../$(VENV)/bin/voila --port=$(PORT) $(VOILA_FLAGS)
+
+# the instructor's live view of CLASS_LOG, on its own port: serve it to the instructor only
+class: $(STAMP)
+	@test -n "$(CLASS_LOG)" || { echo "make class needs CLASS_LOG=<SQLite file or postgresql:// URL>, the log make serve/lessons write"; exit 2; }
+	@echo "gearlab class view of $(CLASS_LOG): open http://127.0.0.1:$(CLASS_PORT)/ (Ctrl-C stops it)"
+	GEARLAB_CLASS_LOG=$(CLASS_LOG) $(VENV)/bin/voila apps/class.ipynb --port=$(CLASS_PORT) $(VOILA_FLAGS)
 
 # the lessons in JupyterLab (JupyterLab is installed for this target only: the [lab] extra)
 $(LAB): $(STAMP)
@@ -63,10 +79,10 @@ lab: $(LAB)
 demo: $(STAMP)
 	$(PY) -m gearlab.demo
 
-test: $(STAMP) $(CHROMIUM)
+test: $(STAMP) $(CHROMIUM) $(POSTGRES)
 	$(PY) -m pytest
 
-test-all: $(STAMP) $(CHROMIUM)
+test-all: $(STAMP) $(CHROMIUM) $(POSTGRES)
 	$(PY) -m pytest -m ''
 
 # the property-based suite with 500 examples per test instead of 30 (about half a minute)

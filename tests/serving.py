@@ -12,9 +12,12 @@ import time
 import urllib.error
 import urllib.request
 
+from typing import Callable
+
 from gearlab.ui.serve import VOILA_FLAGS
 
-__all__ = ["VOILA_FLAGS", "CHROMIUM", "CHROMIUM_FLAGS", "DRAWN_JS", "free_port", "start_voila", "stop"]
+__all__ = ["VOILA_FLAGS", "CHROMIUM", "CHROMIUM_FLAGS", "DRAWN_JS", "free_port", "start_voila", "stop",
+           "start_postgres"]
 
 #: Debian's Chromium, and the flags it needs headless on a closed network
 CHROMIUM = "/usr/bin/chromium"
@@ -82,3 +85,36 @@ def stop(proc: subprocess.Popen) -> None:
     except subprocess.TimeoutExpired:
         proc.kill()
         proc.wait(10)
+
+
+def start_postgres() -> tuple[str, Callable[[], None]]:
+    """A real PostgreSQL server (Debian's, installed by ``make test``) in a folder of its own, on a
+    free loopback port; returns its ``postgresql://`` URL and the function that stops it and
+    removes the folder.
+
+    PostgreSQL will not run as root, so when the tests do, the cluster belongs to the
+    ``postgres`` user the Debian package makes (in a folder directly under the temporary
+    directory, which that user can reach).
+    """
+    import glob
+    import shutil
+    import tempfile
+    bins = sorted(glob.glob("/usr/lib/postgresql/*/bin"))
+    if not bins:
+        raise RuntimeError("PostgreSQL is not installed: `make test` installs Debian's postgresql")
+    initdb, pg_ctl = (os.path.join(bins[-1], b) for b in ("initdb", "pg_ctl"))
+    folder = pathlib.Path(tempfile.mkdtemp(prefix="gearlab-pg-"))
+    data, port = folder / "data", free_port()
+    as_user = ["runuser", "-u", "postgres", "--"] if os.geteuid() == 0 else []
+    if as_user:
+        shutil.chown(folder, "postgres")
+    subprocess.run([*as_user, initdb, "-D", str(data), "-U", "gearlab", "--auth=trust", "-E", "UTF8"],
+                   check=True, capture_output=True)
+    subprocess.run([*as_user, pg_ctl, "-D", str(data), "-l", str(folder / "postgres.log"), "-w", "start",
+                    "-o", f"-p {port} -k {folder} -c listen_addresses=127.0.0.1"],
+                   check=True, capture_output=True)
+
+    def stop_postgres() -> None:
+        subprocess.run([*as_user, pg_ctl, "-D", str(data), "-m", "immediate", "stop"], capture_output=True)
+        shutil.rmtree(folder, ignore_errors=True)
+    return f"postgresql://gearlab@127.0.0.1:{port}/postgres", stop_postgres

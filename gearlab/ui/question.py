@@ -8,20 +8,26 @@ after three wrong attempts the worked solution (computed by gearlab) can be reve
 explanation appears once the student has committed to a prediction.
 
 Answers are kept in the browser's storage (per question), so a reload or a new kernel replays
-them; the checking itself is always done here, in Python.
+them; the checking itself is always done here, in Python. Where the server keeps a class log
+(``GEARLAB_CLASS_LOG``, :mod:`gearlab.classroom`) every attempt goes to it too, for the
+instructor's live view; nothing from it is ever sent to a student's page.
 """
 
 from __future__ import annotations
 
 import html
+import logging
 
 import anywidget
 import ipywidgets as W
 import traitlets
 
+from .. import classroom
 from ..lessons import EXERCISES, PREDICTIONS, Feedback, check, parse_answer, si
 
 __all__ = ["Question", "Predict", "exercise", "predict"]
+
+_logger = logging.getLogger(__name__)
 
 #: the longest answer taken from a page, characters
 MAX_ANSWER = 200
@@ -34,6 +40,15 @@ function render({ model, el }) {
   const load = () => { try { return JSON.parse(localStorage.getItem(key)) || {answers: []}; }
                        catch (e) { return {answers: []}; } };
   const save = (s) => { try { localStorage.setItem(key, JSON.stringify(s)); } catch (e) {} };
+  const newId = () => Date.now().toString(36) + "-" + Math.random().toString(36).slice(2, 12);
+  // a pseudonym for the class log, made once per browser (the hub's user name replaces it)
+  const student = () => {
+    try {
+      let id = localStorage.getItem("gearlab:v1:student");
+      if (!id) { id = "s-" + newId(); localStorage.setItem("gearlab:v1:student", id); }
+      return id;
+    } catch (e) { return ""; }
+  };
   const box = document.createElement("div");
   box.className = "gearlab-question";
   box.style.cssText = "border:1px solid #c8d3e0;border-left:4px solid #3b6ea5;border-radius:4px;" +
@@ -108,17 +123,20 @@ function render({ model, el }) {
   button.addEventListener("click", () => {
     const value = read();
     if (!value.trim()) return;
-    const s = load(); s.answers.push(value); save(s);
-    model.send({ answer: value });
+    const attempt = newId();
+    const s = load(); s.answers.push({ a: value, id: attempt }); save(s);
+    model.send({ answer: value, attempt: attempt, student: student() });
   });
   reveal.addEventListener("click", () => {
     const s = load(); s.revealed = true; save(s);
     model.send({ reveal: true });
   });
-  const saved = load();
-  if (saved.answers.length && model.get("attempts") === 0) {
-    read.set(saved.answers[saved.answers.length - 1]);
-    model.send({ restore: saved.answers.slice(-20), revealed: !!saved.revealed });
+  // answers kept before attempts had ids are plain strings
+  const saved = load().answers.map((x) => (typeof x === "string" ? { a: x, id: "" } : x));
+  if (saved.length && model.get("attempts") === 0) {
+    read.set(saved[saved.length - 1].a);
+    model.send({ restore: saved.slice(-20).map((x) => ({ answer: x.a, attempt: x.id })),
+                 revealed: !!load().revealed, student: student() });
   }
 }
 export default { render };
@@ -171,27 +189,36 @@ class Question(anywidget.AnyWidget):
     def _message(self, _, content, buffers) -> None:
         if not isinstance(content, dict):
             return
+        student = content.get("student")
         if "answer" in content:
-            self.submit(str(content["answer"]))
+            self.submit(str(content["answer"]), attempt=content.get("attempt"), student=student)
         elif isinstance(content.get("restore"), list):
-            for answer in content["restore"][-20:]:
-                self.submit(str(answer))
+            for item in content["restore"][-20:]:
+                item = item if isinstance(item, dict) else {"answer": item}
+                self.submit(str(item.get("answer", "")), attempt=item.get("attempt"), student=student)
             if content.get("revealed"):
                 self.reveal()
         elif content.get("reveal"):
             self.reveal()
 
-    def submit(self, answer: str) -> Feedback:
-        """Judge one answer as the page would (the typed text, with or without its unit).
+    def submit(self, answer: str, attempt: object = None, student: object = None) -> Feedback:
+        """Judge one answer as the page would (the typed text, with or without its unit), and
+        keep it in the class log where the server has one (:mod:`gearlab.classroom`).
 
         Parameters
         ----------
         answer : str
             What the student typed or chose.
+        attempt : str, optional
+            The id the page gave this attempt: an attempt sent again is logged once. Without
+            one (an old page's replay) the answer is judged but not logged again.
+        student : str, optional
+            The page's pseudonym for the student (:func:`gearlab.classroom.student_id`).
         """
         answer = answer[:MAX_ANSWER]
         self.attempts += 1
         verdict = check(self.name, answer) if self.kind == "exercise" else self._predicted(answer)
+        self._log(answer, verdict, attempt, student)
         # marks every text font has (an emoji font is not on every student's machine)
         mark = "<b style='color:#1a7f37'>✔</b>" if verdict.ok else (
             "<b style='color:#b00020'>✘</b>" if self.kind == "exercise" else "<b>▶</b>")
@@ -203,6 +230,17 @@ class Question(anywidget.AnyWidget):
             self.state = "right" if verdict.ok else "wrong"
             self.can_reveal = self.can_reveal or (not verdict.ok and self.attempts >= ATTEMPTS_BEFORE_SOLUTION)
         return verdict
+
+    def _log(self, answer: str, verdict: Feedback, attempt: object, student: object) -> None:
+        log = classroom.from_environment()
+        if log is None or not isinstance(attempt, str) or not attempt:
+            return
+        graded = self.kind == "exercise" or self.item.expected is not None
+        try:
+            log.record(classroom.student_id(student), self.key, answer, verdict.ok if graded else None,
+                       attempt=attempt)
+        except Exception as exc:          # the student's page goes on; the page keeps the answer
+            _logger.warning("the class log did not take an answer to %s: %s", self.key, exc)
 
     def _predicted(self, answer: str) -> Feedback:
         expected = self.item.expected() if self.item.expected else None
