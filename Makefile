@@ -16,6 +16,9 @@ POSTGRES := /usr/lib/postgresql
 # a class log (SQLite file or postgresql:// URL): make serve/lessons record answers to it, make class shows them
 CLASS_LOG ?=
 CLASS_PORT ?= 8867
+# make hub: JupyterHub with configurable-http-proxy (npm, on Debian's nodejs) installed into .hub/
+HUB_PASSWORD ?=
+CHP := .hub/node_modules/.bin/configurable-http-proxy
 # the same flags as gearlab.ui.serve.VOILA_FLAGS (loopback, no tracebacks, idle kernels of closed pages
 # culled, a kernel client that never sleeps through a kernel's reply)
 VOILA_FLAGS := --no-browser --Voila.ip=127.0.0.1 --show_tracebacks=False --strip_sources=True \
@@ -27,7 +30,7 @@ LAB    := $(VENV)/.lab
 # the servers run in apps/ and lessons/, so a relative SQLite path is made absolute (a URL is kept)
 LOGGING := $(if $(CLASS_LOG),GEARLAB_CLASS_LOG=$(if $(findstring ://,$(CLASS_LOG)),$(CLASS_LOG),$(abspath $(CLASS_LOG))))
 
-.PHONY: app noise serve lessons class lab demo test test-all properties-long bench load-test clean
+.PHONY: app noise serve lessons class hub lab demo test test-all properties-long bench load-test clean
 
 $(STAMP): pyproject.toml
 	test -x $(PY) || $(PYTHON) -m venv $(VENV)
@@ -42,6 +45,10 @@ $(CHROMIUM):
 
 $(POSTGRES):
 	apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq postgresql
+
+$(CHP):
+	command -v npm >/dev/null || { apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq nodejs npm; }
+	npm install --silent --no-audit --no-fund --prefix .hub configurable-http-proxy@5
 
 app: $(STAMP)
 	@echo "gearlab explorer: open http://127.0.0.1:$(PORT)/ (Ctrl-C stops it)"
@@ -67,6 +74,13 @@ class: $(STAMP)
 	@echo "gearlab class view of $(CLASS_LOG): open http://127.0.0.1:$(CLASS_PORT)/ (Ctrl-C stops it)"
 	GEARLAB_CLASS_LOG=$(CLASS_LOG) $(VENV)/bin/voila apps/class.ipynb --port=$(CLASS_PORT) $(VOILA_FLAGS)
 
+# JupyterHub on this machine (deploy/jupyterhub_config.py): students log in at http://127.0.0.1:8000/
+# with any name and HUB_PASSWORD, each gets a server of their own with the lessons and dashboards
+hub: $(STAMP) $(CHP)
+	@test -n "$(HUB_PASSWORD)" || { echo "make hub needs HUB_PASSWORD=<the class's shared password> (or see docs/classroom.md for LTI)"; exit 2; }
+	@echo "gearlab hub: open http://127.0.0.1:8000/ (Ctrl-C stops it)"
+	$(LOGGING) GEARLAB_HUB_PASSWORD=$(HUB_PASSWORD) $(VENV)/bin/jupyterhub -f deploy/jupyterhub_config.py
+
 # the lessons in JupyterLab (JupyterLab is installed for this target only: the [lab] extra)
 $(LAB): $(STAMP)
 	$(PY) -m pip install --quiet -e '.[all,lab]'
@@ -79,10 +93,10 @@ lab: $(LAB)
 demo: $(STAMP)
 	$(PY) -m gearlab.demo
 
-test: $(STAMP) $(CHROMIUM) $(POSTGRES)
+test: $(STAMP) $(CHROMIUM) $(POSTGRES) $(CHP)
 	$(PY) -m pytest
 
-test-all: $(STAMP) $(CHROMIUM) $(POSTGRES)
+test-all: $(STAMP) $(CHROMIUM) $(POSTGRES) $(CHP)
 	$(PY) -m pytest -m ''
 
 # the property-based suite with 500 examples per test instead of 30 (about half a minute)

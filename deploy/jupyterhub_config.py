@@ -1,0 +1,110 @@
+"""JupyterHub for a gearlab class: each student logs in and gets a server of their own that serves
+the dashboards and the lessons through Voila (``/user/<name>/voila/render/apps/explorer.ipynb``,
+``…/lessons/00_index.ipynb``), culled when idle. ``make hub`` runs it on this machine with the
+local spawner and configurable-http-proxy; ``docs/classroom.md`` says how to run it for a class.
+
+Everything a site changes is an environment variable (``make hub`` sets them from its own):
+
+=========================  ==========================================================  ==============
+variable                   what                                                        default
+=========================  ==========================================================  ==============
+GEARLAB_HUB_IP, _PORT      where students connect                                      127.0.0.1 8000
+GEARLAB_HUB_STATE          the hub's database, cookie secret and the students' homes   ../.hub/state
+GEARLAB_HUB_AUTH           ``shared-password`` (a test or workshop: any name, one      shared-password
+                           password) or ``lti13`` (a course platform: Moodle, Canvas…)
+GEARLAB_HUB_PASSWORD       the shared password (required with ``shared-password``)
+GEARLAB_HUB_ADMIN          the instructor's user name: admin, may open the class view  instructor
+GEARLAB_HUB_IDLE           a student's server idle this long is stopped, s             1800
+GEARLAB_CLASS_LOG          the class log every student's kernels write to              (none)
+=========================  ==========================================================  ==============
+"""
+
+import os
+import pathlib
+import shutil
+import sys
+
+from gearlab.ui.serve import VOILA_FLAGS
+
+ROOT = pathlib.Path(__file__).resolve().parents[1]
+STATE = pathlib.Path(os.environ.get("GEARLAB_HUB_STATE", ROOT / ".hub" / "state")).resolve()
+STATE.mkdir(parents=True, exist_ok=True)
+BIN = pathlib.Path(sys.executable).parent
+env = os.environ.get
+c = get_config()  # noqa: F821 (JupyterHub's config loader defines it)
+
+# --- where it listens, and its state -------------------------------------------------------------
+c.JupyterHub.ip = env("GEARLAB_HUB_IP", "127.0.0.1")
+c.JupyterHub.port = int(env("GEARLAB_HUB_PORT", "8000"))
+c.JupyterHub.hub_port = int(env("GEARLAB_HUB_API_PORT", "8081"))
+c.JupyterHub.db_url = f"sqlite:///{STATE / 'jupyterhub.sqlite'}"
+c.JupyterHub.cookie_secret_file = str(STATE / "jupyterhub_cookie_secret")
+c.ConfigurableHTTPProxy.pid_file = str(STATE / "proxy.pid")
+c.ConfigurableHTTPProxy.api_url = f"http://127.0.0.1:{env('GEARLAB_HUB_PROXY_API_PORT', '8001')}"
+proxy = ROOT / ".hub" / "node_modules" / ".bin" / "configurable-http-proxy"
+c.ConfigurableHTTPProxy.command = [str(proxy) if proxy.exists() else shutil.which("configurable-http-proxy")
+                                   or "configurable-http-proxy"]
+
+# --- who may log in --------------------------------------------------------------------------------
+admin = env("GEARLAB_HUB_ADMIN", "instructor")
+c.Authenticator.admin_users = {admin}
+auth = env("GEARLAB_HUB_AUTH", "shared-password")
+if auth == "shared-password":
+    if not env("GEARLAB_HUB_PASSWORD"):
+        sys.exit("GEARLAB_HUB_PASSWORD is not set: the shared-password login needs one "
+                 "(make hub HUB_PASSWORD=…), or set GEARLAB_HUB_AUTH=lti13 for a course platform")
+    c.JupyterHub.authenticator_class = "dummy"
+    c.DummyAuthenticator.password = env("GEARLAB_HUB_PASSWORD")
+    c.Authenticator.allow_all = True
+elif auth == "lti13":
+    # pip install jupyterhub-ltiauthenticator; the platform's values come from its LTI tool registration
+    c.JupyterHub.authenticator_class = "ltiauthenticator.lti13.auth.LTI13Authenticator"
+    c.LTI13Authenticator.issuer = env("GEARLAB_LTI_ISSUER")
+    c.LTI13Authenticator.client_id = [env("GEARLAB_LTI_CLIENT_ID")]
+    c.LTI13Authenticator.authorize_url = env("GEARLAB_LTI_AUTHORIZE_URL")
+    c.LTI13Authenticator.jwks_endpoint = env("GEARLAB_LTI_JWKS_URL")
+    c.LTI13Authenticator.username_key = "sub"          # the platform's opaque id: pseudonymous
+    c.Authenticator.allow_all = True
+else:
+    sys.exit(f"GEARLAB_HUB_AUTH = {auth!r}: it is one of shared-password, lti13")
+
+# --- each student's server: the dashboards and lessons through Voila -------------------------------
+# The local spawner runs every student's server as this machine's user, each with a home of its
+# own; on a cluster, KubeSpawner (deploy/z2jh-values.yaml) runs each in a container of its own.
+c.JupyterHub.spawner_class = "simple"
+c.SimpleLocalProcessSpawner.home_dir_template = str(STATE / "users" / "{username}")
+c.Spawner.cmd = [str(BIN / "jupyterhub-singleuser")]
+c.Spawner.notebook_dir = str(ROOT)
+c.Spawner.default_url = "/voila/render/lessons/00_index.ipynb"
+kernel_flags = [f for f in VOILA_FLAGS if f.startswith(("--MappingKernelManager.", "--KernelManager."))]
+c.Spawner.args = ["--VoilaConfiguration.show_tracebacks=False", "--VoilaConfiguration.strip_sources=True",
+                  *kernel_flags,
+                  # the local spawner runs the servers as the hub's user, root on a bare machine
+                  *(["--allow-root"] if os.geteuid() == 0 else [])]
+c.Spawner.environment = {k: v for k, v in {"GEARLAB_CLASS_LOG": env("GEARLAB_CLASS_LOG"),
+                                            "NUMBA_CACHE_DIR": env("NUMBA_CACHE_DIR")}.items() if v}
+# per student (docs/classroom.md: a kernel holds ~205 MB, a Voila server ~110 MB; one run of the
+# default dashboard ~60 ms of a core). The local spawner passes them on as MEM_LIMIT/CPU_LIMIT;
+# spawners that run containers (KubeSpawner, DockerSpawner, SystemdSpawner) enforce them.
+c.Spawner.mem_limit = "512M"
+c.Spawner.cpu_limit = 1.0
+c.Spawner.start_timeout = 120
+# a link to a page of a server that is not running (never started, or culled) starts it
+c.JupyterHub.implicit_spawn_seconds = 1
+c.Spawner.http_timeout = 90
+
+# --- stop idle servers ----------------------------------------------------------------------------
+idle = int(env("GEARLAB_HUB_IDLE", "1800"))
+c.JupyterHub.services = [{
+    "name": "idle-culler",
+    "command": [str(BIN / "jupyterhub-idle-culler"), f"--timeout={idle}",
+                f"--cull-every={max(1, min(idle // 4, 300))}"],
+}]
+c.JupyterHub.load_roles = [{
+    "name": "idle-culler",
+    "scopes": ["list:users", "read:users:activity", "read:servers", "delete:servers"],
+    "services": ["idle-culler"],
+}]
+# activity is what the culler goes by: report it often enough for the idle time chosen
+c.JupyterHub.last_activity_interval = max(1, min(idle // 4, 300))
+c.Spawner.environment["JUPYTERHUB_ACTIVITY_INTERVAL"] = str(max(1, min(idle // 4, 300)))

@@ -1,0 +1,48 @@
+# Zero to JupyterHub (the jupyterhub Helm chart, KubeSpawner) for a gearlab class: each student a
+# pod with the lessons and dashboards, served through Voila. Checked against the chart's
+# values.schema.yaml (see docs/classroom.md). Replace the image and the LTI values with yours:
+#   helm upgrade --install gearlab jupyterhub/jupyterhub --values deploy/z2jh-values.yaml
+hub:
+  config:
+    JupyterHub:
+      authenticator_class: ltiauthenticator.lti13.auth.LTI13Authenticator
+      implicit_spawn_seconds: 1
+    LTI13Authenticator:
+      issuer: https://moodle.example.edu              # the platform's, from its LTI registration
+      client_id: ["REPLACE-WITH-CLIENT-ID"]
+      authorize_url: https://moodle.example.edu/mod/lti/auth.php
+      jwks_endpoint: https://moodle.example.edu/mod/lti/certs.php
+      username_key: sub                               # opaque: the class log stays pseudonymous
+    Authenticator:
+      allow_all: true
+      admin_users: [instructor]
+singleuser:
+  image:
+    # built from binder/ (its postBuild warms the numba cache into the image)
+    name: registry.example.edu/gearlab
+    tag: "0.2.1"
+  defaultUrl: /voila/render/lessons/00_index.ipynb
+  extraEnv:
+    # every student's kernels write to the class view's log
+    GEARLAB_CLASS_LOG: postgresql://gearlab@class-log.example.edu/class
+  cmd:
+    - jupyterhub-singleuser
+    - --VoilaConfiguration.show_tracebacks=False
+    - --VoilaConfiguration.strip_sources=True
+    - --MappingKernelManager.cull_idle_timeout=1800
+    - --MappingKernelManager.cull_interval=120
+    - --MappingKernelManager.cull_connected=False
+    - --KernelManager.client_class=gearlab.ui.serve.RepollingKernelClient
+  # a kernel holds ~205 MB and the server ~110 MB (docs/classroom.md); a run takes ~60 ms of a core
+  memory:
+    guarantee: 384M
+    limit: 512M
+  cpu:
+    guarantee: 0.25
+    limit: 1
+  storage:
+    type: none                                        # answers live in the browser and the class log
+cull:
+  enabled: true
+  timeout: 1800
+  every: 300
