@@ -196,7 +196,7 @@ def simulate(pair: GearPair, operating: Operating, scenario: Scenario | None = N
              transient: float | None = None, sample_rate: float | None = None,
              initial_state: np.ndarray | None = None,
              mesh: MeshTable | None = None, te: TransmissionErrorTable | None = None,
-             tabulate: bool = True) -> Response:
+             tabulate: bool = True, max_steps: int = MAX_STEPS) -> Response:
     """Integrate the six-coordinate spur-pair model by fixed-step RK4.
 
     Parameters
@@ -239,6 +239,9 @@ def simulate(pair: GearPair, operating: Operating, scenario: Scenario | None = N
         Tabulate the mesh geometry once per mesh period when the step divides it (the
         default, several times faster); ``False`` evaluates it at every stage (the reference
         path: the same results to rounding).
+    max_steps : int
+        How many RK4 steps (transient and duration) the run may take at most; more raises
+        ``ValueError`` saying how long a run fits. The served dashboards pass a lower one.
 
     Returns
     -------
@@ -287,7 +290,9 @@ def simulate(pair: GearPair, operating: Operating, scenario: Scenario | None = N
     if transient is not None and (isinstance(transient, bool) or not isinstance(transient, (int, float))
                                   or not (math.isfinite(transient) and 0 <= transient <= 1e4)):
         raise ValueError(f"simulate transient = {transient!r} s is out of range: must be in [0, 1e4] s")
-    _check_steps(transient or 0.0, duration, dt, t_mesh)
+    if isinstance(max_steps, bool) or not isinstance(max_steps, int) or max_steps < 1:
+        raise ValueError(f"max_steps = {max_steps!r}: it must be a whole number of steps ≥ 1")
+    _check_steps(transient or 0.0, duration, dt, t_mesh, max_steps)
     y0 = static_state(pair, operating, scenario, k_start)
     if initial_state is not None:
         given = np.asarray(initial_state, dtype=float)
@@ -312,7 +317,7 @@ def simulate(pair: GearPair, operating: Operating, scenario: Scenario | None = N
             start = f"{origin}, then a {transient * 1e3:.3g} ms transient: {why}"
     else:
         start = f"{origin}, then a {transient * 1e3:.3g} ms transient (as asked)"
-    _check_steps(transient, duration, dt, t_mesh)
+    _check_steps(transient, duration, dt, t_mesh, max_steps)
     n_tr = math.ceil(math.ceil(transient / t_mesh - 1e-9) * t_mesh / dt - 1e-9)  # whole mesh periods
     stride = 1 if sample_rate is None else max(1, round(1 / (_positive("sample_rate", sample_rate, 1e9, "Hz") * dt)))
     n_rec = math.ceil(duration / dt)
@@ -382,13 +387,13 @@ def simulate(pair: GearPair, operating: Operating, scenario: Scenario | None = N
     return response
 
 
-def _check_steps(transient: float, duration: float, dt: float, t_mesh: float) -> None:
-    """Refuse a run of more than :data:`MAX_STEPS` steps (transient in whole mesh periods)."""
+def _check_steps(transient: float, duration: float, dt: float, t_mesh: float, limit: int) -> None:
+    """Refuse a run of more than ``limit`` steps (transient in whole mesh periods)."""
     steps = (math.ceil(transient / t_mesh - 1e-9) * t_mesh + duration) / dt
-    if steps > MAX_STEPS:
-        raise ValueError(f"simulate would take {steps:.3g} RK4 steps (transient {transient:.3g} s and "
-                         f"duration {duration:g} s at dt {dt:.3g} s); the limit is {MAX_STEPS:,}: "
-                         "raise dt or shorten the run")
+    if steps > limit:
+        raise ValueError(f"this run would take {steps:,.0f} RK4 steps (transient {transient:.3g} s and "
+                         f"duration {duration:g} s at dt {dt:.3g} s); the limit is {limit:,}: "
+                         f"shorten it to {duration * limit / steps:.3g} s, lower the speed or raise dt")
 
 
 def _analysis(pair: GearPair, table: MeshTable) -> tuple:

@@ -13,6 +13,26 @@ from gearlab.model import kernel_parameters
 from gearlab.simulate import _run
 
 
+def in_thread(coro_fn):
+    """Run ``coro_fn()`` on its own event loop in a thread and return its result: in the full
+    suite Playwright's loop counts as running in the main thread, where ``asyncio.run`` refuses."""
+    import asyncio
+    import threading
+    box = {}
+
+    def target():
+        try:
+            box["value"] = asyncio.run(coro_fn())
+        except BaseException as exc:          # re-raised in the test's thread
+            box["error"] = exc
+    t = threading.Thread(target=target)
+    t.start()
+    t.join(300)
+    if "error" in box:
+        raise box["error"]
+    return box["value"]
+
+
 def execute_notebook(nb, timeout: float, path=None):
     """Run ``nb`` top to bottom in a fresh kernel as the servers do: through gearlab's
     :class:`~gearlab.ui.serve.RepollingKernelClient` (a missed wake-up once held a notebook for its

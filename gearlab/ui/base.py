@@ -30,7 +30,7 @@ from ..plot import Panel
 from ..plot.views import POINTS as TRACE_POINTS
 from .session import RESTORED, SessionGuard, settings_query
 
-__all__ = ["App", "TRACE_POINTS", "close_widgets"]
+__all__ = ["App", "TRACE_POINTS", "MAX_SHARE", "MAX_RUN_STEPS", "close_widgets"]
 
 log = logging.getLogger(__name__)
 
@@ -62,10 +62,22 @@ def _kernel_loop():
         return None
 
 
+#: the largest share of a core the dashboards of one kernel (one student's page) take while
+#: changes keep coming: after a run, the next queued one waits as long as the run took × (1/share − 1),
+#: so a page sending changes as fast as it can leaves the server's other cores to the others
+MAX_SHARE = 0.5
+#: the most RK4 steps one dashboard run may take, a student's share of a served machine (about
+#: 40 ms of a core): above the longest run the controls can ask for (1 s of the unity pair at
+#: 35000 rpm, 114 333 steps; a test keeps it so), so it bites only on a run the controls'
+#: limits let through by mistake. The library's own cap is far higher.
+MAX_RUN_STEPS = 150_000
+
+
 class _Runner:
     """One worker thread for every dashboard of the process, running while there is work and
     ending when there is none. Each dashboard has at most one queued request: a newer one
-    replaces it, so a slider storm costs one run, not one per position."""
+    replaces it, so a slider storm costs one run, not one per position; back-to-back runs are
+    spaced so that they take at most :data:`MAX_SHARE` of a core."""
 
     def __init__(self):
         self._lock = threading.Lock()
@@ -81,13 +93,18 @@ class _Runner:
                 self._thread.start()
 
     def _loop(self) -> None:
+        busy = 0.0                                   # how long the last run took, s
         while True:
             with self._lock:
                 if not self._queue:
                     self._thread = None
                     return
+            time.sleep(busy * (1 / MAX_SHARE - 1))    # a change that came during a run waits its turn
+            with self._lock:
                 _, (app, generation, job) = self._queue.popitem(last=False)
+            t0 = time.perf_counter()
             app._run_job(generation, job)
+            busy = time.perf_counter() - t0
             del app, job
 
 

@@ -20,7 +20,7 @@ from ..params import NOISE_MODELS, Operating, Scenario
 from ..simulate import simulate
 from ..stiffness import design_tip_relief, mesh_stiffness
 from ..plot import Panel, views
-from .base import TRACE_POINTS, App, close_widgets, preset_pair
+from .base import MAX_RUN_STEPS, TRACE_POINTS, App, close_widgets, preset_pair
 from .meshview import MeshView
 
 __all__ = ["Dashboard", "Settings", "TRACE_POINTS", "STIFFNESS_CHOICES", "TIP_RELIEF"]
@@ -193,7 +193,8 @@ class Dashboard(App):
 
     def _run(self, settings, custom):
         pair, op, scenario, duration = settings.parameters()
-        return simulate(pair, op, scenario, duration=duration, mesh=settings.mesh(pair, custom))
+        return simulate(pair, op, scenario, duration=duration, mesh=settings.mesh(pair, custom),
+                        max_steps=MAX_RUN_STEPS)
 
     @staticmethod
     def _summary(settings, response) -> str:

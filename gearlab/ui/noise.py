@@ -19,7 +19,7 @@ from ..acoustics import load_transfer_functions, sound_pressure_levels
 from ..params import MODELS, PHASE_DISTRIBUTIONS, WAVINESS, Operating
 from ..simulate import simulate
 from ..plot import Panel, views
-from .base import App, preset_pair
+from .base import MAX_RUN_STEPS, App, preset_pair
 
 __all__ = ["NoiseDashboard", "NoiseSettings", "TRANSFER_CHOICES"]
 
@@ -160,7 +160,7 @@ class NoiseDashboard(App):
     def _run(self, settings, custom):
         pair, op, scenario, duration = settings.parameters()
         tf = settings.transfer_functions(custom)
-        response = simulate(pair, op, scenario, duration=duration)
+        response = simulate(pair, op, scenario, duration=duration, max_steps=MAX_RUN_STEPS)
         return response, sound_pressure_levels(response, tf, harmonics=_HARMONICS, member=settings.member)
 
     @staticmethod

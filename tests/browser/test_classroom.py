@@ -4,34 +4,17 @@ student's URL, and widget messages crafted outside the page (clamped or refused,
 import asyncio
 import json
 import pathlib
-import threading
 import time
 
 import psutil
 
 from client import DashboardClient
 from serving import start_voila, stop
-from helpers import OUTPUT as _OUT
+from helpers import OUTPUT as _OUT, in_thread
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 OUTPUT = _OUT / "browser"
 
-
-def in_thread(coro_fn):
-    """Run a coroutine on its own loop in a thread (Playwright may own this thread's loop)."""
-    box = {}
-
-    def target():
-        try:
-            box["value"] = asyncio.run(coro_fn())
-        except BaseException as exc:          # re-raised in the test's thread
-            box["error"] = exc
-    t = threading.Thread(target=target)
-    t.start()
-    t.join(300)
-    if "error" in box:
-        raise box["error"]
-    return box["value"]
 
 
 def test_the_shipped_configuration_serves_a_class_safely():

@@ -114,7 +114,7 @@ def test_three_students_each_get_their_own_server_and_work_the_explorer(hub, bro
         status = urllib.request.urlopen(url + "user/ben/api/kernels", timeout=10).status
     except urllib.error.HTTPError as exc:
         status = exc.code
-    assert status in (302, 401, 403) or status >= 400
+    assert status in (401, 403), status
 
     # every page closed: the culler stops the servers once idle
     for context, _ in pages.values():

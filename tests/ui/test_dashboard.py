@@ -254,3 +254,55 @@ def test_an_implausible_run_is_said_on_the_page():
     assert "⚠ implausible: the DTE reaches" in d.message.value and "of the module" in d.message.value
     d.set(torque=22.6)
     assert "implausible" not in d.message.value
+
+
+@pytest.mark.parametrize("app", ["explorer", "noise"])
+def test_the_longest_run_the_controls_allow_fits_a_students_share_and_more_is_refused(app, monkeypatch):
+    from gearlab import presets
+    from gearlab.ui import NoiseDashboard, base
+    import gearlab.ui.noise as noisemod
+    cls, module = (Dashboard, dashmod) if app == "explorer" else (NoiseDashboard, noisemod)
+    top = {name: cls.controls_spec[name][1]["max"] for name in ("speed_rpm", "duration")}
+    for preset in presets.PRESETS:
+        d = cls(background=False, preset=preset, **top)
+        assert "⚠" not in d.message.value and d.response.dt * base.MAX_RUN_STEPS > top["duration"], preset
+        d.close()
+    monkeypatch.setattr(module, "MAX_RUN_STEPS", 20_000)         # as if a limit had let too much through
+    d = cls(background=False, duration=0.1)
+    kept = d.result
+    d.set(**top)
+    assert "the limit is 20,000" in d.message.value and "shorten it to" in d.message.value
+    assert d.result is kept                                         # the last good run stays
+    d.close()
+
+
+def test_a_page_sending_changes_nonstop_gets_half_a_core():
+    """A hammering page: its runs are spaced so they take at most MAX_SHARE of the time, while
+    a single change after a pause starts at once."""
+    from gearlab.ui import base
+
+    class Busy:
+        runs, started = 0, []
+
+        def _run_job(self, generation, job):
+            Busy.started.append(time.perf_counter())
+            time.sleep(0.05)                                     # a 50 ms run
+            Busy.runs += 1
+
+    app, runner = Busy(), base._Runner()
+    t0 = time.perf_counter()
+    while time.perf_counter() - t0 < 2.0:                        # a change every 5 ms for 2 s
+        runner.submit(app, 0, None)
+        time.sleep(0.005)
+    while runner._thread is not None:
+        time.sleep(0.01)
+    busy = Busy.runs * 0.05 / (time.perf_counter() - t0)
+    assert 0.3 < busy <= base.MAX_SHARE + 0.05
+    time.sleep(0.3)
+    Busy.started.clear()
+    asked = time.perf_counter()
+    runner.submit(app, 0, None)
+    deadline = time.perf_counter() + 2
+    while not Busy.started and time.perf_counter() < deadline:
+        time.sleep(0.001)
+    assert Busy.started[0] - asked < 0.02

@@ -11,6 +11,7 @@ from jupyter_client.channels import AsyncZMQSocketChannel
 from jupyter_client.session import Session
 
 from gearlab.ui.serve import REPOLL, RepollingKernelClient
+from helpers import in_thread
 
 
 async def _wait_with_lost_wakeup(channel_class, timeout):
@@ -35,13 +36,13 @@ async def _wait_with_lost_wakeup(channel_class, timeout):
 
 def test_a_reply_whose_wakeup_was_lost_is_read_within_a_repoll():
     cls = RepollingKernelClient.shell_channel_class.default_value
-    waited, kind = asyncio.run(_wait_with_lost_wakeup(cls, timeout=30))
+    waited, kind = in_thread(lambda: _wait_with_lost_wakeup(cls, timeout=30))
     assert kind == "execute_reply" and waited < REPOLL + 0.5
 
 
 def test_jupyter_clients_own_channel_waits_out_its_timeout_there():
     """The failure the repolling client is for, so that the test above means something."""
-    waited, kind = asyncio.run(_wait_with_lost_wakeup(AsyncZMQSocketChannel, timeout=3))
+    waited, kind = in_thread(lambda: _wait_with_lost_wakeup(AsyncZMQSocketChannel, timeout=3))
     assert kind == "execute_reply" and waited == pytest.approx(3, abs=0.5)
 
 
