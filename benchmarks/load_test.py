@@ -12,6 +12,10 @@ the statistics panel (the last of the burst that redraws every panel) arrives.
 Prints per N: time to first dashboard (GET until the first run is drawn) median and max, update
 latency median / p95 / max, memory (USS of each kernel, the server's RSS), updates lost (no
 redraw within 20 s) and errors (an error message shown on the page).
+
+``--hammer K`` makes K of the N students send speed changes as fast as the protocol allows (one
+every 10 ms, never waiting for a redraw) and first runs one student alone: it prints the others'
+p95 against the one student's, the figure a hammering page must not double.
 """
 
 from __future__ import annotations
@@ -103,9 +107,29 @@ async def student(i: int, url: str, duration: float, out: dict) -> None:
         client.close()
 
 
-async def classroom(url: str, n: int, duration: float) -> dict:
-    out = {"first": [], "latency": [], "lost": 0, "errors": [], "kernels": []}
-    await asyncio.gather(*(student(i, url, duration, out) for i in range(n)))
+async def hammer(i: int, url: str, duration: float, out: dict) -> None:
+    """A page that sends speed changes every 10 ms for ``duration`` s without waiting."""
+    client = await DashboardClient.open(url)
+    out["kernels"].append(client.kernel_id)
+    try:
+        if not await client.wait_for_dashboard("standard deviation"):
+            out["errors"].append(f"hammer {i}: no dashboard")
+            return
+        speed = client.find("FloatSliderModel", description="speed (rpm)")
+        end, k = time.perf_counter() + duration, 0
+        while time.perf_counter() < end:
+            await client.set(speed, float(1000 + 50 * (k % 60)))
+            k += 1
+            await asyncio.sleep(0.01)
+        out["hammered"] += k
+    finally:
+        client.close()
+
+
+async def classroom(url: str, n: int, duration: float, hammers: int = 0) -> dict:
+    out = {"first": [], "latency": [], "lost": 0, "errors": [], "kernels": [], "hammered": 0}
+    await asyncio.gather(*(hammer(i, url, duration, out) if i < hammers else student(i, url, duration, out)
+                           for i in range(n)))
     return out
 
 
@@ -114,7 +138,7 @@ def pct(values, q):
     return values[min(len(values) - 1, round(q * (len(values) - 1)))] if values else float("nan")
 
 
-def run(n: int, duration: float) -> dict:
+def run(n: int, duration: float, hammers: int = 0) -> dict:
     out_dir = ROOT / "test-output" / "bench"
     out_dir.mkdir(parents=True, exist_ok=True)
     with tempfile.TemporaryDirectory() as tmp:
@@ -129,7 +153,7 @@ def run(n: int, duration: float) -> dict:
         try:
             server = psutil.Process(proc.pid)
             warm = wait_for_pool(server, n)
-            result = asyncio.run(classroom(url, n, duration))
+            result = asyncio.run(classroom(url, n, duration, hammers))
             used = [k for k in kernels(server) if any(kid in " ".join(k.cmdline()) for kid in result["kernels"])]
             result.update(pool=warm, kernel_mb=[k.memory_full_info().uss / 1e6 for k in used],
                           kernel_rss=[k.memory_info().rss / 1e6 for k in used],
@@ -143,13 +167,19 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--students", type=int, nargs="+", default=[5, 10, 20])
     ap.add_argument("--duration", type=float, default=60.0, help="seconds of control changes per class")
+    ap.add_argument("--hammer", type=int, default=0,
+                    help="how many of the students send changes as fast as they can (first: one student alone)")
     args = ap.parse_args()
-    if max(args.students) > 40 or args.duration > 600:
-        raise SystemExit("bounded: at most 40 students and 600 s")
+    if max(args.students) > 40 or args.duration > 600 or not 0 <= args.hammer < min(args.students):
+        raise SystemExit("bounded: at most 40 students and 600 s, and fewer hammering than students")
+    alone = None
+    if args.hammer:
+        alone = pct([x * 1e3 for x in run(1, args.duration)["latency"]], 0.95)
+        print(f"one student alone: update p95 {alone:.0f} ms")
     print(f"classroom load test: apps/explorer.ipynb served as `make serve`, {psutil.cpu_count()} cores, "
           f"{args.duration:g} s of changes per class")
     for n in args.students:
-        r = run(n, args.duration)
+        r = run(n, args.duration, args.hammer)
         lat = [x * 1e3 for x in r["latency"]]
         first = r["first"] or [float("nan")]
         print(f"\n{n} students (pool of {n} preheated in {r['pool']:.0f} s):")
@@ -162,6 +192,9 @@ def main():
               f"({statistics.mean(r['kernel_rss']):.0f} MB resident); {len(r['kernel_mb'])} in use, "
               f"{r['all_kernels']} kernels with the refilled pool; server {r['server_mb']:.0f} MB")
         print(f"  updates lost: {r['lost']}, errors: {len(r['errors'])}")
+        if args.hammer and lat:
+            print(f"  {args.hammer} hammering ({r['hammered']} changes sent): the other {n - args.hammer}'s p95 "
+                  f"{pct(lat, 0.95):.0f} ms = {pct(lat, 0.95) / alone:.2f}x one student alone")
         for e in r["errors"][:5]:
             print(f"    {e}")
 

@@ -161,14 +161,18 @@ class DashboardClient:
             await asyncio.sleep(0.2)
         return False
 
+    async def set(self, model_id: str, value) -> None:
+        """Set widget ``model_id``'s value as a page does, waiting for nothing."""
+        await self._send({"comm_id": model_id, "data": {"method": "update", "state": {"value": value},
+                                                         "buffer_paths": []}}, "comm_msg")
+
     async def change(self, model_id: str, value, done_by: str | None = None, timeout: float = 20.0):
         """Set widget ``model_id``'s value as a page does; return the seconds until widget
         ``done_by`` (by default the model itself) is updated, or None if that does not happen."""
         start = len(self._updates)
         target = done_by or model_id
         t0 = time.perf_counter()
-        await self._send({"comm_id": model_id, "data": {"method": "update", "state": {"value": value},
-                                                         "buffer_paths": []}}, "comm_msg")
+        await self.set(model_id, value)
         ok = await self._until(lambda: any(mid == target for _, mid, _ in self._updates[start:]), timeout)
         if not ok:
             return None

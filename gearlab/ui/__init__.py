@@ -5,6 +5,9 @@ from .dashboard import TRACE_POINTS, Dashboard, Settings
 from .noise import NoiseDashboard, NoiseSettings
 from .meshview import MeshView
 from .question import Question, exercise, predict
+from .serve import harden_served_kernel
+
+harden_served_kernel()          # a page Voila serves gets no tracebacks or versions (see there)
 
 __all__ = ["Dashboard", "Settings", "NoiseDashboard", "NoiseSettings", "TRACE_POINTS", "Question", "exercise",
            "predict", "MeshView"]

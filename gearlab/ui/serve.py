@@ -6,14 +6,16 @@ client it talks to kernels through, and the wait for a student's request in a pr
 from __future__ import annotations
 
 import os
+import sys
 import time
+import traceback
 from queue import Empty
 
 from jupyter_client.asynchronous import AsyncKernelClient
 from jupyter_client.channels import AsyncZMQSocketChannel
 from traitlets import Type
 
-__all__ = ["VOILA_FLAGS", "RepollingKernelClient", "REPOLL", "wait_for_request"]
+__all__ = ["VOILA_FLAGS", "RepollingKernelClient", "REPOLL", "wait_for_request", "harden_served_kernel"]
 
 #: the longest a wait for a kernel's message goes without looking at the socket again, s
 REPOLL = 1.0
@@ -77,3 +79,41 @@ def wait_for_request() -> None:
     if os.environ.get("VOILA_PREHEAT") == "True":
         from voila.utils import wait_for_request as voila_wait
         voila_wait()
+
+
+def harden_served_kernel() -> bool:
+    """In a kernel Voila serves (a student's page; Voila sets ``SERVER_SOFTWARE``), keep what the
+    page is sent to what a student needs: an exception in a widget's callback is shown as one
+    line naming its type, its traceback (server paths, code) goes to the server's log only; and
+    ``kernel_info`` names no Python, IPython or kernel version. Anywhere else nothing changes.
+    ``gearlab.ui`` calls it on import.
+
+    Returns
+    -------
+    bool
+        Whether the kernel was hardened.
+    """
+    if not os.environ.get("SERVER_SOFTWARE", "").startswith("voila"):
+        return False
+    try:
+        from IPython import get_ipython
+    except ImportError:
+        return False
+    shell = get_ipython()
+    kernel = getattr(shell, "kernel", None)
+    if shell is None or kernel is None:
+        return False
+
+    def showtraceback(*_args, **_kwargs) -> None:
+        kind, error, tb = sys.exc_info()
+        # the kernel process's own stderr, which the server logs (sys.stderr goes to the page)
+        traceback.print_exception(kind, error, tb, file=sys.__stderr__)
+        name = kind.__name__ if kind is not None else "error"
+        print(f"⚠ something went wrong here ({name}); the details are in the server's log", file=sys.stderr)
+
+    shell.showtraceback = showtraceback
+    kernel.implementation_version = ""
+    kernel.language_info = {**kernel.language_info, "version": ""}
+    shell.banner1 = ""                 # "Python 3.x … IPython x" (and IPython's tip of the day)
+    shell.enable_tip = False
+    return True
