@@ -61,6 +61,12 @@ noise: $(STAMP)
 # one server for a class: apps/voila.json preheats a pool of kernels, culls abandoned ones,
 # hides tracebacks and sources (see docs/classroom.md for sizing and JupyterHub)
 serve: $(STAMP)
+	@case "$(HOST)" in 127.0.0.1|localhost|::1) ;; *) \
+	  echo "******************************************************************************"; \
+	  echo "* WARNING: serving on $(HOST) with NO LOGIN and NO TLS: anyone who can reach  "; \
+	  echo "* this address can open pages, start kernels and read what is sent in clear.  "; \
+	  echo "* For a class, use make hub (logins) behind HTTPS: docs/classroom.md.         "; \
+	  echo "******************************************************************************";; esac
 	@echo "gearlab $(APP) for a class: http://$(HOST):$(PORT)/ (Ctrl-C stops it)"
 	cd apps && $(LOGGING) ../$(VENV)/bin/voila $(APP).ipynb --port=$(PORT) --Voila.ip=$(HOST) $(if $(POOL),--pool_size=$(POOL))
 

@@ -50,17 +50,20 @@ def kernels(server: psutil.Process) -> list[psutil.Process]:
     return found
 
 
-def wait_for_pool(server: psutil.Process, n: int, timeout: float = 300.0) -> float:
-    """Seconds until n kernels exist and have gone quiet (preheated)."""
+def wait_for_pool(server: psutil.Process, n: int, log: pathlib.Path, timeout: float = 300.0) -> float:
+    """Seconds until Voila says the pool of n kernels is filled (``log``) and they have gone quiet."""
     t0 = time.perf_counter()
     while time.perf_counter() - t0 < timeout:
         ks = kernels(server)
-        if len(ks) >= n:
-            for k in ks:
-                k.cpu_percent(interval=None)          # starts each process's CPU clock
-            time.sleep(2.0)
-            if sum(k.cpu_percent(interval=None) for k in ks) < 10:
-                return time.perf_counter() - t0
+        if len(ks) >= n and f"is filled with {n} kernel" in log.read_text(errors="replace"):
+            try:
+                for k in ks:
+                    k.cpu_percent(interval=None)          # starts each process's CPU clock
+                time.sleep(2.0)
+                if sum(k.cpu_percent(interval=None) for k in ks) < 10:
+                    return time.perf_counter() - t0
+            except psutil.Error:                          # one ended meanwhile: look again
+                pass
         else:
             time.sleep(0.5)
     raise RuntimeError(f"the pool of {n} kernels did not warm up within {timeout:g} s")
@@ -149,10 +152,11 @@ def run(n: int, duration: float, hammers: int = 0) -> dict:
         settings = json.loads((ROOT / "apps" / "voila.json").read_text())
         settings["VoilaConfiguration"]["default_pool_size"] = n
         (config / "voila.json").write_text(json.dumps(settings))
-        proc, url = start_voila(notebook, out_dir / f"voila-load-{n}.log", classroom=True, timeout=120)
+        log = out_dir / f"voila-load-{n}.log"
+        proc, url = start_voila(notebook, log, classroom=True, timeout=120)
         try:
             server = psutil.Process(proc.pid)
-            warm = wait_for_pool(server, n)
+            warm = wait_for_pool(server, n, log)
             result = asyncio.run(classroom(url, n, duration, hammers))
             used = [k for k in kernels(server) if any(kid in " ".join(k.cmdline()) for kid in result["kernels"])]
             result.update(pool=warm, kernel_mb=[k.memory_full_info().uss / 1e6 for k in used],

@@ -62,10 +62,23 @@ def _kernel_loop():
         return None
 
 
+def _share() -> float:
+    value = os.environ.get("GEARLAB_MAX_SHARE", "1")
+    try:
+        share = float(value)
+    except ValueError:
+        share = math.nan
+    if not 0 < share <= 1:
+        raise ValueError(f"GEARLAB_MAX_SHARE = {value!r}: the share of a core is in (0, 1]")
+    return share
+
+
 #: the largest share of a core the dashboards of one kernel (one student's page) take while
-#: changes keep coming: after a run, the next queued one waits as long as the run took × (1/share − 1),
-#: so a page sending changes as fast as it can leaves the server's other cores to the others
-MAX_SHARE = 0.5
+#: changes keep coming: after a run, the next queued one waits as long as the run took × (1/share − 1).
+#: 1 (no wait) on a personal server; a shared one sets ``GEARLAB_MAX_SHARE`` for its kernels
+#: (``apps/voila.json`` and the hub: 0.25), so a page sending changes as fast as it can leaves the
+#: cores to the others. A change after a pause starts at once whatever the share.
+MAX_SHARE = _share()
 #: the most RK4 steps one dashboard run may take, a student's share of a served machine (about
 #: 40 ms of a core): above the longest run the controls can ask for (1 s of the unity pair at
 #: 35000 rpm, 114 333 steps; a test keeps it so), so it bites only on a run the controls'

@@ -276,10 +276,11 @@ def test_the_longest_run_the_controls_allow_fits_a_students_share_and_more_is_re
     d.close()
 
 
-def test_a_page_sending_changes_nonstop_gets_half_a_core():
-    """A hammering page: its runs are spaced so they take at most MAX_SHARE of the time, while
-    a single change after a pause starts at once."""
+def test_a_page_sending_changes_nonstop_gets_its_share_of_a_core(monkeypatch):
+    """A hammering page on a shared server (a quarter of a core): its runs are spaced so they
+    take at most MAX_SHARE of the time, while a single change after a pause starts at once."""
     from gearlab.ui import base
+    monkeypatch.setattr(base, "MAX_SHARE", 0.25)
 
     class Busy:
         runs, started = 0, []
@@ -297,7 +298,7 @@ def test_a_page_sending_changes_nonstop_gets_half_a_core():
     while runner._thread is not None:
         time.sleep(0.01)
     busy = Busy.runs * 0.05 / (time.perf_counter() - t0)
-    assert 0.3 < busy <= base.MAX_SHARE + 0.05
+    assert 0.15 < busy <= 0.25 + 0.04
     time.sleep(0.3)
     Busy.started.clear()
     asked = time.perf_counter()
@@ -306,3 +307,11 @@ def test_a_page_sending_changes_nonstop_gets_half_a_core():
     while not Busy.started and time.perf_counter() < deadline:
         time.sleep(0.001)
     assert Busy.started[0] - asked < 0.02
+
+
+@pytest.mark.parametrize("value", ["0", "-1", "2", "half", "nan"])
+def test_a_bad_share_of_a_core_is_refused_naming_the_variable(monkeypatch, value):
+    from gearlab.ui import base
+    monkeypatch.setenv("GEARLAB_MAX_SHARE", value)
+    with pytest.raises(ValueError, match=r"GEARLAB_MAX_SHARE = .*in \(0, 1\]"):
+        base._share()

@@ -55,3 +55,29 @@ def test_the_makefile_serves_with_the_same_flags_as_the_library():
     assert float(options["MappingKernelManager.cull_idle_timeout"]) > 0            # idle kernels are culled
     assert options["MappingKernelManager.cull_connected"] == "False"                # open pages are kept
     assert options["Voila.ip"] == "127.0.0.1" and options["show_tracebacks"] == "False"
+
+
+def _serve_banner(host: str) -> str:
+    """What `make serve HOST=host` prints before Voila starts (then it is stopped)."""
+    import os
+    import signal
+    import time
+    from serving import free_port
+    proc = subprocess.Popen(["make", "-s", "serve", f"HOST={host}", f"PORT={free_port()}"], cwd=ROOT,
+                            stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, start_new_session=True)
+    lines, deadline = [], time.time() + 120
+    try:
+        while time.time() < deadline:
+            line = proc.stdout.readline()
+            lines.append(line)
+            if not line or "for a class:" in line:
+                break
+    finally:
+        os.killpg(proc.pid, signal.SIGTERM)
+        proc.wait(30)
+    return "".join(lines)
+
+
+def test_make_serve_on_a_network_address_says_loudly_that_it_has_no_login():
+    assert "NO LOGIN and NO TLS" in _serve_banner("127.0.0.2")
+    assert "WARNING" not in _serve_banner("127.0.0.1")
