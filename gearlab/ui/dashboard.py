@@ -7,6 +7,7 @@ The widget layer holds no physics: it turns control values into parameter object
 from __future__ import annotations
 
 import html
+import re
 
 import io
 from dataclasses import dataclass
@@ -205,7 +206,8 @@ class Dashboard(App):
                 f"{settings.stiffness} stiffness: "
                 f"f_m = {response.mesh_frequency:.0f} Hz, dt = {response.dt * 1e6:.2f} µs, "
                 f"{len(response.t)} samples; <b>teeth out of contact {f['separated']:.0%} of the time{back}</b>"
-                f"{factor}; started {html.escape(response.start)}")
+                f"{factor}; <span title='started {html.escape(response.start, quote=True)}'>started "
+                f"{html.escape(re.sub(r' [(][^)]*[)]', '', response.start))}</span>")
 
     # -- drawing -------------------------------------------------------------------------
     def _render(self, r, b):

@@ -315,3 +315,9 @@ def test_a_bad_share_of_a_core_is_refused_naming_the_variable(monkeypatch, value
     monkeypatch.setenv("GEARLAB_MAX_SHARE", value)
     with pytest.raises(ValueError, match=r"GEARLAB_MAX_SHARE = .*in \(0, 1\]"):
         base._share()
+
+
+def test_the_summary_says_how_the_run_started_in_words_and_keeps_the_numerics_for_a_hover(dash):
+    text = dash.message.value
+    assert "started on its periodic steady state</span>" in text
+    assert "title='started on its periodic steady state (shooting" in text and "Floquet multiplier" in text
