@@ -76,9 +76,13 @@ def test_a_second_vote_starts_from_nothing_and_the_first_stays_in_the_export(url
     assert rows[0]["time_utc"].endswith("+00:00")
 
 
+# A student's kernel writing: gearlab.classroom itself, loaded from its file (it needs nothing of
+# the rest of gearlab), so twenty of them start in a second instead of importing the whole stack.
 WRITER = textwrap.dedent("""
-    import sys
-    from gearlab import classroom
+    import importlib.util, sys
+    spec = importlib.util.spec_from_file_location("classroom", sys.argv[4])
+    classroom = sys.modules["classroom"] = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(classroom)
     url, student, n = sys.argv[1], sys.argv[2], int(sys.argv[3])
     log = classroom.connect(url)
     print("ready", flush=True)
@@ -93,7 +97,7 @@ WRITER = textwrap.dedent("""
 
 def _writers(url, students, n):
     """One process per student (as each has a kernel), all started together once connected."""
-    procs = [subprocess.Popen([sys.executable, "-c", WRITER, url, s, str(n)], stdin=subprocess.PIPE,
+    procs = [subprocess.Popen([sys.executable, "-c", WRITER, url, s, str(n), classroom.__file__], stdin=subprocess.PIPE,
                               stdout=subprocess.PIPE, text=True) for s in students]
     assert all(p.stdout.readline().strip() == "ready" for p in procs)
     for p in procs:
@@ -119,7 +123,7 @@ def test_a_kernel_killed_mid_write_loses_and_duplicates_nothing_once_the_page_re
     """The page keeps every attempt with its id and replays them to the next kernel: whatever the
     killed one had written is there once, the rest is written by the replay."""
     classroom.connect(url).close()
-    n = 400
+    n = 1500
     (proc,) = _writers(url, ["victim"], n=n)
     time.sleep(0.3)
     proc.send_signal(signal.SIGKILL)
