@@ -78,6 +78,8 @@ c.Spawner.notebook_dir = str(ROOT)
 c.Spawner.default_url = "/voila/render/lessons/00_index.ipynb"
 kernel_flags = [f for f in VOILA_FLAGS if f.startswith(("--MappingKernelManager.", "--KernelManager."))]
 c.Spawner.args = ["--VoilaConfiguration.show_tracebacks=False", "--VoilaConfiguration.strip_sources=True",
+                  # no shell for a student: jupyter-server would open terminals to its REST API
+                  "--ServerApp.terminals_enabled=False",
                   *kernel_flags,
                   # the local spawner runs the servers as the hub's user, root on a bare machine
                   *(["--allow-root"] if os.geteuid() == 0 else [])]

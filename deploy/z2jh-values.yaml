@@ -29,6 +29,7 @@ singleuser:
     - jupyterhub-singleuser
     - --VoilaConfiguration.show_tracebacks=False
     - --VoilaConfiguration.strip_sources=True
+    - --ServerApp.terminals_enabled=False
     - --MappingKernelManager.cull_idle_timeout=1800
     - --MappingKernelManager.cull_interval=120
     - --MappingKernelManager.cull_connected=False

@@ -110,6 +110,9 @@ def test_three_students_each_get_their_own_server_and_work_the_explorer(hub, bro
                          timeout=60_000)
     assert response.status == 403 or "/user/ben/" not in page.url, (response.status, page.url)
     assert "f_m =" not in page.inner_text("body")
+    # nor opens a shell on their own server (jupyter-server's terminals are off)
+    response = page.goto(url + "user/ana/api/terminals", wait_until="domcontentloaded", timeout=60_000)
+    assert response.status == 404, (response.status, page.content()[:200])     # 200 "[]" when enabled
     try:
         status = urllib.request.urlopen(url + "user/ben/api/kernels", timeout=10).status
     except urllib.error.HTTPError as exc:
