@@ -169,6 +169,73 @@ def rhs(t, y, dy, P, bp, coef, sign, piece, kper, ext, t0, half, teeth, work):
     return n
 
 
+#: small functions of the right-hand side that :func:`_forces` and :func:`_gaps` share, inlined
+#: into both (a call would cost more than their arithmetic)
+_inline = njit(cache=True, error_model="numpy", _nrt=False, inline="always")
+
+
+@_inline
+def _noise(t, ext, t0, half):
+    """The random excitation at instant t (TE noise, m; friction-coefficient noise; contact-position
+    noise, m), linearly interpolated between its half-step samples; zeros for a deterministic run."""
+    if ext.shape[0] <= 1:
+        return 0.0, 0.0, 0.0
+    f = (t - t0) * (1.0 / half)
+    i = int(f)
+    if f < 0.0:
+        i = 0
+    elif i > ext.shape[0] - 2:
+        i = ext.shape[0] - 2
+    w = f - i
+    return ((1.0 - w) * ext[i, EXT_E] + w * ext[i + 1, EXT_E], (1.0 - w) * ext[i, EXT_MU] + w * ext[i + 1, EXT_MU],
+            (1.0 - w) * ext[i, EXT_S] + w * ext[i + 1, EXT_S])
+
+
+@_inline
+def _deflection(delta, P, geo, row, n_slots, j, m, teeth, wavy, errors):
+    """Deflection of pair slot j (in contact) for the mesh deflection delta (m): less the tip relief of
+    its two teeth, plus their waviness and manufacturing errors (tooth indices from mesh period m)."""
+    dj = delta - geo[row, GEO_RELIEF * n_slots + j]
+    if wavy or errors:
+        ip = (m - j) % int(P[Z_P])                   # the pinion and gear teeth of this pair
+        ig = (m - j) % int(P[Z_G])
+        if wavy:                                     # sin(κ(ρ + s) + φ) of each tooth's phase φ
+            dj += (P[H_P] * (geo[row, GEO_SIN_P * n_slots + j] * teeth[TEETH_COS_P, ip]
+                             + geo[row, GEO_COS_P * n_slots + j] * teeth[TEETH_SIN_P, ip])
+                   + P[H_G] * (geo[row, GEO_SIN_G * n_slots + j] * teeth[TEETH_COS_G, ig]
+                               + geo[row, GEO_COS_G * n_slots + j] * teeth[TEETH_SIN_G, ig]))
+        if errors:
+            s = geo[row, GEO_S * n_slots + j]        # pitch position, and profile slope across the path
+            dj += (teeth[TEETH_POS_P, ip] + teeth[TEETH_POS_G, ig]
+                   + (teeth[TEETH_SLOPE_P, ip] - teeth[TEETH_SLOPE_G, ig]) * (s - P[S_MID]) * P[INV_PATH])
+    return dj
+
+
+@_leaf
+def _gaps(t, q, qd, P, geo, row, kper, ext, t0, half, teeth, work):
+    """The gaps of :func:`_forces` alone, into ``work[2]``, for DTE q (m) and its rate qd (m/s):
+    all that locating a contact change needs."""
+    n_slots = (geo.shape[1] - 1) // GEO_BLOCKS
+    delta = q + P[E_MEAN] + P[E_AMP] * geo[row, GEO_BLOCKS * n_slots] + _noise(t, ext, t0, half)[0]
+    ktot = 0.0
+    for j in range(n_slots):
+        ktot += geo[row, GEO_K * n_slots + j]
+    inv_k = 1.0 / ktot if ktot > 0.0 else 0.0
+    cq = P[C_MESH] * qd * inv_k
+    wavy = P[H_P] != 0.0 or P[H_G] != 0.0
+    errors = P[TOOTH_ERRORS] != 0.0
+    kd = 0.0
+    for j in range(n_slots):
+        work[2, j] = 0.0
+        if geo[row, GEO_SIGN * n_slots + j] != 0.0:
+            dj = _deflection(delta, P, geo, row, n_slots, j, int(kper), teeth, wavy, errors)
+            work[2, j] = min(dj, dj + cq)
+            kd += geo[row, GEO_K * n_slots + j] * dj
+    lumped = kd * inv_k
+    work[2, n_slots] = min(lumped, lumped + cq)
+    work[2, n_slots + 1] = min(-(lumped + P[BACKLASH]), -(lumped + P[BACKLASH] + cq))
+
+
 @_leaf
 def _forces(t, y, dy, P, geo, row, kper, ext, t0, half, teeth, work, contact, decide):
     """Right-hand side of the equations of motion at instant t, whose mesh geometry ``geo[row]``
@@ -180,7 +247,7 @@ def _forces(t, y, dy, P, geo, row, kper, ext, t0, half, teeth, work, contact, de
     deflection takes its own two teeth's. On return ``work[0]`` holds each pair slot's
     stiffness, ``work[1]`` its normal load and ``work[2]`` its *gap* g_j = min(d_j, d_j + c q̇ / k),
     positive in contact (``work[2, slots]`` the lumped mesh's, ``work[2, slots + 1]`` the back
-    flanks'). With tooth separation, ``contact[j]`` (``contact[slots]`` for the lumped mesh,
+    flanks'; :func:`_gaps` computes them alone). With tooth separation, ``contact[j]`` (``contact[slots]`` for the lumped mesh,
     ``contact[slots + 1]`` for the back flanks) says whether a pair is in contact: held fixed
     over a (sub)step, so that RK4 keeps its order (the step ends where a gap crosses zero); with
     ``decide`` it is set here from the gaps. Each pair's deflection loses the tip relief of its
@@ -189,21 +256,7 @@ def _forces(t, y, dy, P, geo, row, kper, ext, t0, half, teeth, work, contact, de
     rbp = P[RB_P]
     rbg = P[RB_G]
     n_slots = (geo.shape[1] - 1) // GEO_BLOCKS
-    # random excitation (linear interpolation between half-step samples)
-    e_noise = 0.0
-    mu_noise = 0.0
-    s_noise = 0.0
-    if ext.shape[0] > 1:
-        f = (t - t0) * (1.0 / half)
-        i = int(f)
-        if f < 0.0:
-            i = 0
-        elif i > ext.shape[0] - 2:
-            i = ext.shape[0] - 2
-        w = f - i
-        e_noise = (1.0 - w) * ext[i, EXT_E] + w * ext[i + 1, EXT_E]
-        mu_noise = (1.0 - w) * ext[i, EXT_MU] + w * ext[i + 1, EXT_MU]
-        s_noise = (1.0 - w) * ext[i, EXT_S] + w * ext[i + 1, EXT_S]
+    e_noise, mu_noise, s_noise = _noise(t, ext, t0, half)
     e = P[E_MEAN] + P[E_AMP] * geo[row, GEO_BLOCKS * n_slots] + e_noise
     mu = P[MU0] + mu_noise
     if mu < 0.0:
@@ -231,19 +284,7 @@ def _forces(t, y, dy, P, geo, row, kper, ext, t0, half, teeth, work, contact, de
         work[2, j] = 0.0
         if geo[row, GEO_SIGN * n_slots + j] == 0.0:
             continue
-        dj = delta - geo[row, GEO_RELIEF * n_slots + j]         # this pair's deflection
-        if wavy or errors:
-            ip = (m - j) % int(P[Z_P])                   # the pinion and gear teeth of this pair
-            ig = (m - j) % int(P[Z_G])
-            if wavy:                                     # sin(κ(ρ + s) + φ) of each tooth's phase φ
-                dj += (P[H_P] * (geo[row, GEO_SIN_P * n_slots + j] * teeth[TEETH_COS_P, ip]
-                                 + geo[row, GEO_COS_P * n_slots + j] * teeth[TEETH_SIN_P, ip])
-                       + P[H_G] * (geo[row, GEO_SIN_G * n_slots + j] * teeth[TEETH_COS_G, ig]
-                                   + geo[row, GEO_COS_G * n_slots + j] * teeth[TEETH_SIN_G, ig]))
-            if errors:
-                s = geo[row, GEO_S * n_slots + j]                                   # pitch position, and profile slope across the path
-                dj += (teeth[TEETH_POS_P, ip] + teeth[TEETH_POS_G, ig]
-                       + (teeth[TEETH_SLOPE_P, ip] - teeth[TEETH_SLOPE_G, ig]) * (s - P[S_MID]) * P[INV_PATH])
+        dj = _deflection(delta, P, geo, row, n_slots, j, m, teeth, wavy, errors)   # this pair's deflection
         nj = work[0, j] * (dj + cq)
         kd += work[0, j] * dj
         work[2, j] = min(dj, dj + cq)
@@ -437,26 +478,35 @@ def _flips(work, contact, sign, piece, n_slots, per_pair, backlash, flip):
 
 
 @_leaf
-def _gap_at(ya, fa, yb, fb, h, s, ta, yi, dyi, P, bp, coef, sign, piece, kper, ext, t0, half, teeth, work,
-            contact, geo, row, j):
-    """Gap j at fraction s of a (sub)step, on its cubic Hermite interpolant (``geo[row]`` is scratch)."""
-    _hermite(ya, fa, yb, fb, h, s, yi)
-    _geometry(ta + s * h, piece, kper, P, bp, coef, sign, geo, row)
-    _forces(ta + s * h, yi, dyi, P, geo, row, kper, ext, t0, half, teeth, work, contact, False)
-    return work[2, j]
+def _dte_ends(ya, fa, yb, fb, P, ends):
+    """Into ``ends``: the DTE q, its rate and their time derivatives at the start (ya, fa = f(ya))
+    and end (yb, fb) of a (sub)step, the data of q's and q̇'s cubic Hermite interpolants over it."""
+    for k, (y, f) in enumerate(((ya, fa), (yb, fb))):
+        ends[4 * k] = y[1] - y[4] + P[RB_P] * y[2] - P[RB_G] * y[5]
+        ends[4 * k + 1] = f[1] - f[4] + P[RB_P] * f[2] - P[RB_G] * f[5]
+        ends[4 * k + 2] = y[7] - y[10] + P[RB_P] * y[8] - P[RB_G] * y[11]
+        ends[4 * k + 3] = f[7] - f[10] + P[RB_P] * f[8] - P[RB_G] * f[11]
 
 
 @_leaf
-def _hermite(ya, fa, yb, fb, h, s, out):
-    """The cubic Hermite interpolant of a step of length h at fraction s."""
+def _hermite(a, da, b, db, h, s):
+    """The cubic Hermite interpolant at fraction s of a step of length h, from the values a, b
+    and derivatives da, db at its ends."""
     s2 = s * s
     s3 = s2 * s
-    h00 = 2.0 * s3 - 3.0 * s2 + 1.0
-    h10 = s3 - 2.0 * s2 + s
-    h01 = -2.0 * s3 + 3.0 * s2
-    h11 = s3 - s2
-    for i in range(12):
-        out[i] = h00 * ya[i] + h10 * h * fa[i] + h01 * yb[i] + h11 * h * fb[i]
+    return ((2.0 * s3 - 3.0 * s2 + 1.0) * a + (s3 - 2.0 * s2 + s) * h * da
+            + (-2.0 * s3 + 3.0 * s2) * b + (s3 - s2) * h * db)
+
+
+@_leaf
+def _gap_at(ends, h, s, ta, P, bp, coef, sign, piece, kper, ext, t0, half, teeth, work, geo, row, j):
+    """Gap j at fraction s of a (sub)step, on the cubic Hermite interpolant of the state (of which
+    the gaps need only the DTE and its rate, see :func:`_dte_ends`; ``geo[row]`` is scratch)."""
+    q = _hermite(ends[0], ends[1], ends[4], ends[5], h, s)
+    qd = _hermite(ends[2], ends[3], ends[6], ends[7], h, s)
+    _geometry(ta + s * h, piece, kper, P, bp, coef, sign, geo, row)
+    _gaps(ta + s * h, q, qd, P, geo, row, kper, ext, t0, half, teeth, work)
+    return work[2, j]
 
 
 @njit(cache=True, error_model="numpy", nogil=True)
@@ -499,7 +549,7 @@ def integrate(y0, t0, dt, n_steps, stride, P, bp, coef, sign, ext, teeth, out_y,
     ya = np.empty(12)
     fa = np.empty(12)
     fb = np.empty(12)
-    yi = np.empty(12)
+    ends = np.empty(8)
     n_slots = coef.shape[1]
     work = np.empty((3, n_slots + 2))
     contact = np.ones(n_slots + 2)
@@ -595,17 +645,19 @@ def integrate(y0, t0, dt, n_steps, stride, P, bp, coef, sign, ext, teeth, out_y,
                     jf += 1
                 side = 1.0 if contact[jf] != 0.0 else -1.0
                 hi, g_hi = 1.0, side * work[2, jf]           # the end's gaps are still in work
-                lo, g_lo = 0.0, side * _gap_at(ya, fa, y, fb, h, 0.0, ta, yi, tmp, P, bp, coef, sign, pc, kp,
-                                               ext, t0, dt / 2, teeth, work, contact, geo, cut, jf)
+                _dte_ends(ya, fa, y, fb, P, ends)
+                lo, g_lo = 0.0, side * _gap_at(ends, h, 0.0, ta, P, bp, coef, sign, pc, kp, ext, t0, dt / 2, teeth,
+                                               work, geo, cut, jf)
                 if g_lo <= 0.0:                              # it agreed only marginally at the start
                     g_lo = 1e-300
+                tol = 1e-12 * (g_lo - g_hi)                  # of the gap's change over the sub-step
                 kept = 0
                 for _ in range(60):
                     mid = hi - g_hi * (hi - lo) / (g_hi - g_lo) if g_hi != g_lo else 0.5 * (lo + hi)
                     if not lo < mid < hi:
                         mid = 0.5 * (lo + hi)
-                    g_m = side * _gap_at(ya, fa, y, fb, h, mid, ta, yi, tmp, P, bp, coef, sign, pc, kp, ext, t0,
-                                         dt / 2, teeth, work, contact, geo, cut, jf)
+                    g_m = side * _gap_at(ends, h, mid, ta, P, bp, coef, sign, pc, kp, ext, t0, dt / 2, teeth, work,
+                                         geo, cut, jf)
                     if g_m > 0.0:
                         lo, g_lo = mid, g_m
                         kept = kept + 1 if kept >= 0 else 1
@@ -616,7 +668,10 @@ def integrate(y0, t0, dt, n_steps, stride, P, bp, coef, sign, ext, teeth, out_y,
                         kept = kept - 1 if kept <= 0 else -1
                         if kept <= -2:
                             g_lo *= 0.5
-                    if hi - lo < 1e-13 or g_m == 0.0:
+                    if abs(g_m) <= tol:                      # the crossing, to rounding of the gap
+                        hi = mid
+                        break
+                    if hi - lo < 1e-13:
                         break
                 # redo the sub-step up to the crossing, with the contact as it was
                 h_cross = hi * h
@@ -639,6 +694,19 @@ def integrate(y0, t0, dt, n_steps, stride, P, bp, coef, sign, ext, teeth, out_y,
                 events += 1
             impulse += step_impulse
     return stored
+
+
+@njit(cache=True, error_model="numpy")
+def ornstein_uhlenbeck(w, a, scale, out):
+    """In place, the white unit normals w into the stationary unit-variance AR(1) samples
+    x_0 = w_0, x_k = a x_(k−1) + sqrt(1 − a²) w_k (the exact discretisation of an
+    Ornstein–Uhlenbeck process, a = exp(−h/τ) for a sample interval h and a time constant τ),
+    and ``scale`` times them into ``out`` (a column of the excitation table)."""
+    b = math.sqrt(1.0 - a * a)
+    out[0] = scale * w[0]
+    for k in range(1, w.shape[0]):
+        w[k] = a * w[k - 1] + b * w[k]
+        out[k] = scale * w[k]
 
 
 @njit(cache=True, error_model="numpy")

@@ -17,8 +17,8 @@ import math
 from dataclasses import dataclass, replace
 
 import numpy as np
-from scipy.signal import lfilter
 
+from ._kernels import ornstein_uhlenbeck
 from .model import MeshTable
 from .params import GearPair, Operating, Scenario
 
@@ -84,25 +84,28 @@ def iso1328_tolerances(module: float, diameter: float, grade: int) -> Iso1328Tol
         profile_slope=(2 * math.sqrt(m) + 0.14 * math.sqrt(d) + 0.5) * scale)
 
 
-def _ou(rng: np.random.Generator, n: int, h: float, bandwidth: float) -> np.ndarray:
-    """Unit-variance stationary Ornstein–Uhlenbeck samples every h seconds.
+def _ou(rng: np.random.Generator, n: int, h: float, bandwidth: float, scale: float = 1.0,
+        out: np.ndarray | None = None) -> np.ndarray:
+    """Unit-variance stationary Ornstein–Uhlenbeck samples every h seconds (``scale`` times them
+    also into ``out``).
 
     Exact discretisation x_{k+1} = a x_k + sqrt(1 − a²) w_k, a = exp(−2π B h): the
     statistics are those of the continuous process whatever h is.
     """
-    a = math.exp(-2 * math.pi * bandwidth * h)
-    b = math.sqrt(1 - a * a)
-    w = rng.standard_normal(n)
-    w[0] /= b                                   # start in the stationary distribution
-    return lfilter([b], [1.0, -a], w)
+    w = rng.standard_normal(n)                  # w[0] starts it in the stationary distribution
+    ornstein_uhlenbeck(w, math.exp(-2 * math.pi * bandwidth * h), scale, np.empty(n) if out is None else out)
+    return w
 
 
-def _unit_noise(rng: np.random.Generator, n_steps: int, dt: float, scenario: Scenario) -> np.ndarray:
-    """Unit-variance noise on the half-step grid for the step or band-limited model."""
+def _unit_noise(rng: np.random.Generator, n_steps: int, dt: float, scenario: Scenario, scale: float,
+                out: np.ndarray) -> np.ndarray:
+    """Unit-variance noise on the half-step grid for the step or band-limited model, and
+    ``scale`` times it into ``out``."""
     if scenario.noise_model == "step":
-        xi = rng.standard_normal(n_steps + 1)
-        return np.repeat(xi, 2)[: 2 * n_steps + 1]      # held through each step
-    return _ou(rng, 2 * n_steps + 1, dt / 2, scenario.noise_bandwidth)
+        xi = np.repeat(rng.standard_normal(n_steps + 1), 2)[: 2 * n_steps + 1]      # held through each step
+        np.multiply(xi, scale, out=out)
+        return xi
+    return _ou(rng, 2 * n_steps + 1, dt / 2, scenario.noise_bandwidth, scale, out)
 
 
 @dataclass(frozen=True)
@@ -247,13 +250,13 @@ def random_excitation(pair: GearPair, operating: Operating, scenario: Scenario, 
     # per-tooth errors are deterministic in time once drawn; friction noise is then band-limited
     friction_scenario = (replace(scenario, noise_model="band-limited")
                          if scenario.noise_model == "per-tooth" else scenario)
-    xi_e = _unit_noise(rng_e, n_steps, dt, friction_scenario)
-    if scenario.random_error and scenario.noise_model != "per-tooth":
-        ext[:, 0] = scenario.te_noise_std * xi_e
+    rho = scenario.friction_correlation if scenario.random_friction else 0.0
+    te_std = scenario.te_noise_std if scenario.random_error and scenario.noise_model != "per-tooth" else 0.0
+    xi_e = _unit_noise(rng_e, n_steps, dt, friction_scenario, te_std, ext[:, 0]) if te_std or rho else None
     if scenario.random_friction:
-        rho = scenario.friction_correlation
         own = math.sqrt(1 - rho * rho)
-        ext[:, 1] = scenario.mu_std * (rho * xi_e + own * _unit_noise(rng_mu, n_steps, dt, friction_scenario))
-        ext[:, 2] = scenario.contact_noise_std * (rho * xi_e + own * _unit_noise(rng_s, n_steps, dt,
-                                                                                 friction_scenario))
+        for column, rng, std in ((1, rng_mu, scenario.mu_std), (2, rng_s, scenario.contact_noise_std)):
+            _unit_noise(rng, n_steps, dt, friction_scenario, own * std, ext[:, column])
+            if rho:
+                ext[:, column] += rho * std * xi_e
     return ext

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import functools
 import math
+import threading
 import warnings
 from collections.abc import Mapping
 from dataclasses import dataclass, field
@@ -305,7 +306,7 @@ def simulate(pair: GearPair, operating: Operating, scenario: Scenario | None = N
     origin = "the given state" if initial_state is not None else "static equilibrium"
     if transient is None:
         try:
-            y0, start = _periodic_state(y0, dt, P, mesh_args, teeth, pair, te, tabulate,
+            y0, start = _kept_periodic_state(y0, dt, P, mesh_args, teeth, pair, te, tabulate,
                                         follow=initial_state is not None)
             # the random part of a random run starts from rest: let it settle to its stationary variance
             transient = RANDOM_SETTLE / decay if scenario.is_random and decay > 0 else 0.0
@@ -391,7 +392,7 @@ def _check_steps(transient: float, duration: float, dt: float, t_mesh: float, li
     """Refuse a run of more than ``limit`` steps (transient in whole mesh periods)."""
     steps = (math.ceil(transient / t_mesh - 1e-9) * t_mesh + duration) / dt
     if steps > limit:
-        raise ValueError(f"this run would take {steps:,.0f} RK4 steps (transient {transient:.3g} s and "
+        raise ValueError(f"simulate: this run would take {steps:,.0f} RK4 steps (transient {transient:.3g} s and "
                          f"duration {duration:g} s at dt {dt:.3g} s); the limit is {limit:,}: "
                          f"shorten it to {duration * limit / steps:.3g} s, lower the speed or raise dt")
 
@@ -529,6 +530,32 @@ def _periodic_state(guess, dt, P, mesh_args, teeth, pair, te, tabulate, follow):
         raise _NotPeriodic("the response grows without bound from the periodic start") from None
     except np.linalg.LinAlgError:
         raise _NotPeriodic("the period map is singular there") from None
+
+
+_KEPT_STATES: dict = {}
+_KEPT_LOCK = threading.Lock()
+
+
+def _kept_periodic_state(guess, dt, P, mesh_args, teeth, pair, te, tabulate, follow):
+    """:func:`_periodic_state`, kept for the last few deterministic parts (the realisations of an
+    ensemble, and a dashboard toggling a random option, share theirs: the shooting sees no noise)."""
+    if te is not None:
+        return _periodic_state(guess, dt, P, mesh_args, teeth, pair, te, tabulate, follow)
+    key = (pair, dt, tabulate, follow, *(np.asarray(a).tobytes() for a in (guess, P, *mesh_args[1:], teeth)))
+    with _KEPT_LOCK:
+        kept = _KEPT_STATES.get(key)
+    if kept is None:
+        try:
+            kept = _periodic_state(guess, dt, P, mesh_args, teeth, pair, te, tabulate, follow)
+        except _NotPeriodic as why:
+            kept = str(why)
+        with _KEPT_LOCK:
+            _KEPT_STATES[key] = kept
+            while len(_KEPT_STATES) > 16:
+                del _KEPT_STATES[next(iter(_KEPT_STATES))]
+    if isinstance(kept, str):
+        raise _NotPeriodic(kept)
+    return kept[0].copy(), kept[1]
 
 
 class _Stopped(FloatingPointError):
