@@ -464,17 +464,19 @@ MAX_EVENTS = 32
 
 
 @_leaf
-def _flips(work, contact, sign, piece, n_slots, per_pair, backlash, flip):
-    """Mark in ``flip`` the contacts whose gap (``work[2]``) disagrees with ``contact``; how many."""
-    count = 0
-    for j in range(n_slots + 2):
-        flip[j] = 0.0
-        active = ((j < n_slots and per_pair and sign[piece, j] != 0.0) or (j == n_slots and not per_pair)
-                  or (j == n_slots + 1 and backlash))
-        if active and (work[2, j] > 0.0) != (contact[j] != 0.0):
-            flip[j] = 1.0
-            count += 1
-    return count
+def _first_flip(work, contact, sign, piece, n_slots, per_pair, backlash):
+    """The first contact whose gap (``work[2]``) disagrees with ``contact``, or −1. The contacts
+    that can change: each pair in contact on this piece (one spring per pair), else the lumped
+    mesh's; then the back flanks' where there is backlash."""
+    if per_pair:
+        for j in range(n_slots):
+            if sign[piece, j] != 0.0 and (work[2, j] > 0.0) != (contact[j] != 0.0):
+                return j
+    elif (work[2, n_slots] > 0.0) != (contact[n_slots] != 0.0):
+        return n_slots
+    if backlash and (work[2, n_slots + 1] > 0.0) != (contact[n_slots + 1] != 0.0):
+        return n_slots + 1
+    return -1
 
 
 @_leaf
@@ -511,14 +513,17 @@ def _gap_at(ends, h, s, ta, P, bp, coef, sign, piece, kper, ext, t0, half, teeth
 
 @njit(cache=True, error_model="numpy", nogil=True)
 def integrate(y0, t0, dt, n_steps, stride, P, bp, coef, sign, ext, teeth, out_y, out_acc, out_f,
-              out_pairs, out_avg, tail, n_per):
+              out_pairs, out_avg, moments, tail, n_per):
     """Fixed-step RK4 from t0, storing every ``stride``-th step: the state, the accelerations,
     the mesh force and the normal load of each pair slot at that instant, and in ``out_avg``
     the mesh force *averaged over the sample interval that starts there* (its impulse over
     ``stride`` steps divided by their length, by the RK4 quadrature), whose mean over whole
     mesh periods is the transmitted load however the samples fall on the stiffness jumps.
     With ``tail`` the run goes one sample interval past ``n_steps`` to complete the last
-    sample's average; without it the last average holds the instantaneous force.
+    sample's average; without it the last average holds the instantaneous force. Into
+    ``moments`` (4, 6), whatever the stride, go the running moments of the six accelerations
+    over *every* step, 0 to ``n_steps``: their sums and sums of squares about the first
+    step's (rows 0 and 1), that first value (row 2) and the number of steps (in row 3's first column).
 
     A step that contains a mesh-table breakpoint (a pair entering or leaving
     contact, or a pair crossing the pitch point) is split into sub-steps that end
@@ -536,7 +541,8 @@ def integrate(y0, t0, dt, n_steps, stride, P, bp, coef, sign, ext, teeth, out_y,
 
     Returns the number of stored samples, or −(index + 1) of the first sample whose
     state was not finite or whose DTE q passed ``P[Q_LIMIT]`` in compression (the run stops
-    there: it grows without bound, and nothing past it would be physical).
+    there: it grows without bound, and nothing past it would be physical; the moments then
+    hold the steps up to it).
     """
     separation = P[SEPARATION] != 0.0
     per_pair = P[TOOTH_PAIR] != 0.0
@@ -553,7 +559,6 @@ def integrate(y0, t0, dt, n_steps, stride, P, bp, coef, sign, ext, teeth, out_y,
     n_slots = coef.shape[1]
     work = np.empty((3, n_slots + 2))
     contact = np.ones(n_slots + 2)
-    flip = np.zeros(n_slots + 2)
     backlash = P[BACKLASH] > 0.0
     if n_per > 0:
         first, goes_on, offset, length, piece, kper, geo = periodic_plan(n_per, P, bp, coef, sign)
@@ -595,6 +600,14 @@ def integrate(y0, t0, dt, n_steps, stride, P, bp, coef, sign, ext, teeth, out_y,
                 fn = _forces(ta, y, k1, P, geo, 3 * r, kp, ext, t0, dt / 2, teeth, work, contact, True)
             have_k1 = False
             if r == first[i]:
+                if n <= n_steps:
+                    for c in range(6):
+                        if n == 0:
+                            moments[2, c] = k1[6 + c]
+                        d = k1[6 + c] - moments[2, c]
+                        moments[0, c] += d
+                        moments[1, c] += d * d
+                    moments[3, 0] = n + 1
                 if n > 0 and n % stride == 0:
                     out_avg[stored - 1] = impulse / (stride * dt)  # the sample interval that has just ended
                     impulse = 0.0
@@ -631,7 +644,8 @@ def integrate(y0, t0, dt, n_steps, stride, P, bp, coef, sign, ext, teeth, out_y,
                 if not (locate or at_end):
                     break
                 fn_end = _forces(ta + h, y, fb, P, geo, mid + 1, kp, ext, t0, dt / 2, teeth, work, contact, not locate)
-                if not (locate and _flips(work, contact, sign, pc, n_slots, per_pair, backlash, flip) > 0):
+                jf = _first_flip(work, contact, sign, pc, n_slots, per_pair, backlash) if locate else -1
+                if jf < 0:
                     if at_end:
                         for c in range(12):
                             k1[c] = fb[c]
@@ -640,9 +654,6 @@ def integrate(y0, t0, dt, n_steps, stride, P, bp, coef, sign, ext, teeth, out_y,
                     break
                 # a gap changed sign in this sub-step: find where, along its interpolant, by the
                 # Illinois false position on the first such gap (signed: > 0 while it agrees)
-                jf = 0
-                while flip[jf] == 0.0:
-                    jf += 1
                 side = 1.0 if contact[jf] != 0.0 else -1.0
                 hi, g_hi = 1.0, side * work[2, jf]           # the end's gaps are still in work
                 _dte_ends(ya, fa, y, fb, P, ends)

@@ -95,13 +95,16 @@ class StdTable:
 
 
 def std_table(response: Response) -> StdTable:
-    """Standard deviations of the six accelerations of ``response``.
+    """Standard deviations of the six accelerations of ``response``: over every integration
+    step (``Response.acceleration_std``) where the response has them, else over its samples.
 
     Parameters
     ----------
     response : Response
         The run (accelerations in m/s², rad/s² for rotations).
     """
+    if response.acceleration_std is not None:
+        return StdTable({c: float(v) for c, v in zip(COORDINATES, response.acceleration_std)})
     return StdTable({c: float(np.std(response.acceleration[c])) for c in COORDINATES})
 
 

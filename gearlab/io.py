@@ -120,6 +120,8 @@ def save_response(response: "Response", path: str | os.PathLike) -> None:
               "pair_loads": response.pair_loads,
               "mesh_breakpoints": response.mesh.breakpoints, "mesh_coefficients": response.mesh.coefficients,
               "mesh_signs": response.mesh.signs, "config": np.array(json.dumps(config_of(response)))}
+    if response.acceleration_std is not None:
+        arrays["acceleration_std"] = response.acceleration_std
     _atomic_write(path, lambda fh: np.savez_compressed(fh, **arrays))
 
 
@@ -140,6 +142,8 @@ def _check_arrays(name: str, data: dict, config: dict) -> None:
         bad("its times are not an increasing series of finite numbers")
     shapes = {"displacement": (len(t), 6), "velocity": (len(t), 6), "acceleration": (len(t), 6),
               "dte": (len(t),), "te": (len(t),), "mu": (len(t),), "mesh_force": (len(t),)}
+    if "acceleration_std" in data:                     # (older files have none)
+        shapes["acceleration_std"] = (6,)
     for key, shape in shapes.items():
         a = np.asarray(data.get(key))
         if a.shape != shape or not np.issubdtype(a.dtype, np.floating) or not np.all(np.isfinite(a)):
@@ -182,4 +186,5 @@ def load_response(path: str | os.PathLike) -> "Response":
         mesh=MeshTable(data["mesh_breakpoints"], data["mesh_coefficients"], data["mesh_signs"]),
         transient=config["transient"], stability_limit=config["stability_limit"],
         limiting_mode=config["limiting_mode"], version=config["gearlab_version"],
-        unstable=bool(config.get("unstable", False)), start=str(config.get("start", "")))
+        unstable=bool(config.get("unstable", False)), start=str(config.get("start", "")),
+        acceleration_std=data.get("acceleration_std"))

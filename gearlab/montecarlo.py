@@ -80,6 +80,9 @@ class MonteCarloResult(Plottable):
         return _estimate(100 * (self.samples[changed, :, i] / self.samples[reference, :, i] - 1))
 
 
+#: samples a realisation stores (its statistics are taken over every step by the kernel)
+KEPT_SAMPLES = 1000
+
 #: the most realisations per job: enough that the cost of shipping a job (to a process or a
 #: Dask worker) is small beside it, few enough that progress moves and the load stays balanced
 CHUNK = 10
@@ -91,7 +94,9 @@ def _chunk(args):
     from .simulate import simulate
 
     pair, operating, scenarios, seeds, duration = args
-    tables = [[std_table(simulate(pair, operating, replace(sc, seed=seed), duration=duration)) for sc in scenarios]
+    # the std tables come from the kernel's running moments over every step: a few samples suffice
+    tables = [[std_table(simulate(pair, operating, replace(sc, seed=seed), duration=duration,
+                                  sample_rate=KEPT_SAMPLES / duration)) for sc in scenarios]
               for seed in seeds]
     return [[[table[c] for c in COORDINATES] for table in row] for row in tables]
 

@@ -120,6 +120,11 @@ class Response(Plottable):
         How the run began: on its periodic steady state (found by shooting, with the largest
         Floquet multiplier of that orbit), or from rest or a given state after a transient,
         and why.
+    acceleration_std : ndarray, shape (6,), optional
+        Standard deviation of each acceleration over *every* integration step of the record,
+        m/s² (rad/s² for rotations), in :data:`gearlab.model.COORDINATES` order, whatever
+        ``sample_rate`` kept (the kernel's running moments); None for a run stopped as growing
+        without bound, and for a response read from a file that lacks it.
     """
 
     t: np.ndarray
@@ -143,6 +148,7 @@ class Response(Plottable):
     version: str
     unstable: bool = False
     start: str = ""
+    acceleration_std: np.ndarray | None = field(default=None, repr=False)
 
     @property
     def mesh_frequency(self) -> float:
@@ -356,9 +362,9 @@ def simulate(pair: GearPair, operating: Operating, scenario: Scenario | None = N
                 stop = again
         if stopped is None:
             arrays, stopped = stop.arrays, max(stop.index, 2)      # what came before the stop
-        arrays = tuple(a[:stopped] for a in arrays)
+        arrays = (*(a[:stopped] for a in arrays[:-1]), None)   # (past the last sample it grew)
         n_out = stopped
-    y, acc, force, pair_loads, average = arrays
+    y, acc, force, pair_loads, average, acc_std = arrays
     recorded = ext[round(2 * t0 / dt):]
     t = t0 + dt * stride * np.arange(n_out)
     at_samples = (recorded[: 2 * stride * (n_out - 1) + 1: 2 * stride] if len(recorded)
@@ -377,7 +383,7 @@ def simulate(pair: GearPair, operating: Operating, scenario: Scenario | None = N
         average_mesh_force=average, pair_loads=pair_loads,
         pair=pair, operating=operating, scenario=scenario, mesh=table,
         transient=t0, stability_limit=dt_max, limiting_mode=mode, version=__version__,
-        unstable=stopped is not None, start=start)
+        unstable=stopped is not None, start=start, acceleration_std=acc_std)
     if stopped is not None:
         warnings.warn(_growth_message(response, P[K.Q_LIMIT]), InstabilityWarning, stacklevel=2)
     elif (peak := float(np.max(np.abs(response.dte)))) > IMPLAUSIBLE_DTE * pair.module:
@@ -577,8 +583,9 @@ def steps_per_period(t_mesh: float, dt: float) -> int:
 
 
 def _run(y0, t0, dt, n_steps, stride, P, bp, coef, sign, ext, teeth, tail=True, tabulate=True):
-    """Call the kernel; a run that grows without bound raises :class:`_Stopped` (a
-    ``FloatingPointError``) with the samples before it (``tail``: see
+    """Call the kernel: the samples (state, accelerations, mesh force, pair loads, interval-average
+    force) and the std of each acceleration over every step. A run that grows without bound raises
+    :class:`_Stopped` (a ``FloatingPointError``) with them up to there (``tail``: see
     :func:`gearlab._kernels.integrate`). With ``tabulate`` and a step that divides the mesh
     period, from a start on a whole step, the kernel tabulates the mesh geometry once per period."""
     n_per = steps_per_period(P[K.T_MESH], dt) if tabulate else 0
@@ -588,10 +595,13 @@ def _run(y0, t0, dt, n_steps, stride, P, bp, coef, sign, ext, teeth, tail=True, 
     out_y, out_acc, out_f = np.empty((n_out, 12)), np.empty((n_out, 6)), np.empty(n_out)
     out_pairs = np.empty((n_out, coef.shape[1]))
     out_avg = np.empty(n_out)
+    moments = np.zeros((4, 6))
     got = K.integrate(np.ascontiguousarray(y0, float), float(t0), float(dt), int(n_steps),
                       int(stride), P, bp, coef, sign, ext, teeth, out_y, out_acc, out_f, out_pairs, out_avg,
-                      bool(tail), int(n_per))
-    arrays = (out_y, out_acc, out_f, out_pairs, out_avg)
+                      moments, bool(tail), int(n_per))
+    count = max(moments[3, 0], 1.0)
+    std = np.sqrt(np.maximum(moments[1] / count - (moments[0] / count) ** 2, 0.0))
+    arrays = (out_y, out_acc, out_f, out_pairs, out_avg, std)
     if got < 0:
         raise _Stopped(f"the response became non-finite or grew past {P[K.Q_LIMIT]:.3g} m at "
                        f"t = {t0 + (-got - 1) * stride * dt:.6g} s; the parameters drive the model out of its "

@@ -103,6 +103,34 @@ def test_monte_carlo_is_the_same_on_one_or_two_processes(study):
     assert np.ptp(one.samples[1, :, 1]) > 0 and np.ptp(one.samples[0, :, 1]) == 0
 
 
+def test_the_acceleration_std_is_over_every_step_whatever_the_samples_kept(study, tmp_path):
+    """The kernel's running moments give the std of the full-rate signal: the same as the
+    samples' own at every step, and the same again when only a few samples are stored."""
+    pair, op = study
+    sc = Scenario(random_error=True, random_friction=True, seed=4)
+    full = simulate(pair, op, sc, duration=0.05)
+    assert np.allclose(full.acceleration_std, np.std(full.acceleration.array, axis=0), rtol=1e-12, atol=0)
+    sparse = simulate(pair, op, sc, duration=0.05, sample_rate=700.0)
+    assert len(sparse.t) < len(full.t) / 50
+    assert np.allclose(sparse.acceleration_std, full.acceleration_std, rtol=1e-12, atol=0)
+    assert std_table(sparse)["pinion_y"] == sparse.acceleration_std[COORDINATES.index("pinion_y")]
+    # (the samples' own std is another, noisier number)
+    assert not np.isclose(np.std(sparse.acceleration["pinion_y"]), full.acceleration_std[1], rtol=1e-3)
+    sparse.save(tmp_path / "r.npz")
+    from gearlab import load_response
+    assert np.array_equal(load_response(tmp_path / "r.npz").acceleration_std, sparse.acceleration_std)
+
+
+def test_the_ensemble_keeps_only_statistics_and_they_are_the_full_runs(study):
+    pair, op = study
+    sc = Scenario(random_error=True, random_friction=True, seed=9)
+    mc = monte_carlo(pair, op, sc, n=3, duration=0.05, workers=1)
+    for i, seed in enumerate(mc.seeds):
+        table = std_table(simulate(pair, op, Scenario(random_error=True, random_friction=True, seed=seed),
+                                   duration=0.05))
+        assert np.allclose(mc.samples[0, i], [table[c] for c in COORDINATES], rtol=1e-12, atol=0)
+
+
 def test_monte_carlo_rejects(study):
     pair, op = study
     with pytest.raises(ValueError, match="monte_carlo n"):
