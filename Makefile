@@ -20,11 +20,12 @@ CLASS_PORT ?= 8867
 HUB_PASSWORD ?=
 CHP := .hub/node_modules/.bin/configurable-http-proxy
 # the same flags as gearlab.ui.serve.VOILA_FLAGS (loopback, no tracebacks, idle kernels of closed pages
-# culled, a kernel client that never sleeps through a kernel's reply)
+# culled, a kernel client that never sleeps through a kernel's reply, each page's messages metered)
 VOILA_FLAGS := --no-browser --Voila.ip=127.0.0.1 --show_tracebacks=False --strip_sources=True \
                --MappingKernelManager.cull_idle_timeout=1800 --MappingKernelManager.cull_interval=120 \
                --MappingKernelManager.cull_connected=False \
-               --KernelManager.client_class=gearlab.ui.serve.RepollingKernelClient
+               --KernelManager.client_class=gearlab.ui.serve.RepollingKernelClient \
+               --Voila.kernel_websocket_connection_class=gearlab.ui.meter.MeteredConnection
 
 LAB    := $(VENV)/.lab
 # the servers run in apps/ and lessons/, so a relative SQLite path is made absolute (a URL is kept)

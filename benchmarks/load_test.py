@@ -14,8 +14,9 @@ latency median / p95 / max, memory (USS of each kernel, the server's RSS), updat
 redraw within 20 s) and errors (an error message shown on the page).
 
 ``--hammer K`` makes K of the N students send speed changes as fast as the protocol allows (one
-every 10 ms, never waiting for a redraw) and first runs one student alone: it prints the others'
-p95 against the one student's, the figure a hammering page must not double.
+every 10 ms, never waiting for a redraw; each in a process of its own, as on a machine of its own)
+and first runs one student alone: it prints the others' p95 against the one student's, the figure a
+hammering page must not double.
 """
 
 from __future__ import annotations
@@ -23,6 +24,7 @@ from __future__ import annotations
 import argparse
 import asyncio
 import json
+import multiprocessing
 import pathlib
 import random
 import statistics
@@ -129,10 +131,28 @@ async def hammer(i: int, url: str, duration: float, out: dict) -> None:
         client.close()
 
 
+def _hammer_process(i: int, url: str, duration: float, results) -> None:
+    """A hammering page in a process of its own, as it would be on a machine of its own: its
+    reading and decoding do not share the measuring students' event loop."""
+    out = {"errors": [], "kernels": [], "hammered": 0}
+    asyncio.run(hammer(i, url, duration, out))
+    results.put(out)
+
+
 async def classroom(url: str, n: int, duration: float, hammers: int = 0) -> dict:
     out = {"first": [], "latency": [], "lost": 0, "errors": [], "kernels": [], "hammered": 0}
-    await asyncio.gather(*(hammer(i, url, duration, out) if i < hammers else student(i, url, duration, out)
-                           for i in range(n)))
+    results = multiprocessing.Queue()
+    pages = [multiprocessing.Process(target=_hammer_process, args=(i, url, duration, results)) for i in range(hammers)]
+    for page in pages:
+        page.start()
+    await asyncio.gather(*(student(i, url, duration, out) for i in range(hammers, n)))
+    for _ in pages:
+        got = await asyncio.get_running_loop().run_in_executor(None, results.get)
+        out["errors"] += got["errors"]
+        out["kernels"] += got["kernels"]
+        out["hammered"] += got["hammered"]
+    for page in pages:
+        page.join()
     return out
 
 

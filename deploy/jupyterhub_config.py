@@ -80,6 +80,8 @@ kernel_flags = [f for f in VOILA_FLAGS if f.startswith(("--MappingKernelManager.
 c.Spawner.args = ["--VoilaConfiguration.show_tracebacks=False", "--VoilaConfiguration.strip_sources=True",
                   # no shell for a student: jupyter-server would open terminals to its REST API
                   "--ServerApp.terminals_enabled=False",
+                  # each page's messages to its kernel metered (gearlab.ui.meter)
+                  "--ServerApp.kernel_websocket_connection_class=gearlab.ui.meter.MeteredConnection",
                   *kernel_flags,
                   # the local spawner runs the servers as the hub's user, root on a bare machine
                   *(["--allow-root"] if os.geteuid() == 0 else [])]

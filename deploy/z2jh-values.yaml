@@ -30,6 +30,7 @@ singleuser:
     - --VoilaConfiguration.show_tracebacks=False
     - --VoilaConfiguration.strip_sources=True
     - --ServerApp.terminals_enabled=False
+    - --ServerApp.kernel_websocket_connection_class=gearlab.ui.meter.MeteredConnection
     - --MappingKernelManager.cull_idle_timeout=1800
     - --MappingKernelManager.cull_interval=120
     - --MappingKernelManager.cull_connected=False

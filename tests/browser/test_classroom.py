@@ -86,6 +86,59 @@ def test_crafted_widget_messages_are_clamped_or_refused_and_the_kernel_carries_o
     assert out["ok"] is not None and "3000 rpm" in out["message"] and "⚠" not in out["message"]
 
 
+def test_a_page_that_floods_its_kernel_is_metered_and_the_others_are_not_slowed():
+    """The server passes a page's messages on at the metered rate (here 50 a second after a burst
+    of 20, 100 waiting at most): a page that sends 300 speed changes at once has them passed on in
+    order at that rate, and those that come while 100 wait dropped (the log says so); another student's
+    change meanwhile is answered as fast as alone, the flooding page works again after, and when it
+    goes with changes still waiting they go with it."""
+    OUTPUT.mkdir(parents=True, exist_ok=True)
+    log = OUTPUT / "voila-meter.log"
+    proc, url = start_voila(ROOT / "apps" / "explorer.ipynb", log,
+                            flags=("--MeteredConnection.rate=50", "--MeteredConnection.burst=20",
+                                   "--MeteredConnection.queue=100"))
+
+    async def flood():
+        async with await DashboardClient.open(url) as flooder, await DashboardClient.open(url) as other:
+            assert await flooder.wait_for_dashboard("standard deviation")
+            assert await other.wait_for_dashboard("standard deviation")
+            stats = other.find("HTMLModel", value="standard deviation")
+            other_speed = other.find("FloatSliderModel", description="speed (rpm)")
+            alone = await other.change(other_speed, 2500.0, done_by=stats)
+            speed = flooder.find("FloatSliderModel", description="speed (rpm)")
+            t0 = time.perf_counter()
+            for k in range(300):
+                await flooder.set(speed, 1000.0 + 10 * k)
+            during = await other.change(other_speed, 3500.0, done_by=stats)
+            # the kernel's echo of the flooder's value: when it has the 120th change, and where it ends
+            reached, seen, settled = None, flooder.value(speed), time.perf_counter()
+            while time.perf_counter() - settled < 1.5 and time.perf_counter() - t0 < 20:
+                await asyncio.sleep(0.02)
+                if reached is None and flooder.value(speed) >= 1000.0 + 10 * 119:
+                    reached = time.perf_counter() - t0
+                if flooder.value(speed) != seen:
+                    seen, settled = flooder.value(speed), time.perf_counter()
+            kept = flooder.value(speed)
+            after = await flooder.change(speed, 4000.0, done_by=flooder.find("HTMLModel", value="standard deviation"))
+            for k in range(300):                           # and it goes with a full queue
+                await flooder.set(speed, 1000.0 + 10 * k)
+        await asyncio.sleep(3.0)
+        return alone, during, reached, (kept - 1000.0) / 10, after
+    try:
+        alone, during, reached, kept, after = in_thread(flood)
+        server_mb = psutil.Process(proc.pid).memory_info().rss / 1e6
+    finally:
+        stop(proc)
+    assert server_mb < 600                              # what it left waiting went with it
+    # the first 120 changes reached the kernel in order, no faster than 50 a second after the burst
+    # of 20; later ones were dropped while 100 waited, so the kernel never got the last
+    assert reached is not None and reached >= 0.8 * (120 - 20) / 50
+    assert 119 <= kept < 299
+    assert during is not None and during < max(2 * alone, alone + 1.0)
+    assert after is not None                            # and the flooding page works again
+    assert "dropping" in log.read_text()
+
+
 def test_the_kernel_of_a_closed_page_is_shut_down_once_idle_and_an_open_one_is_kept():
     """`make app` and `make lessons` cull as `make serve` does (VOILA_FLAGS), here with seconds
     instead of 30 minutes: a page that has gone gives its kernel back; one still open keeps it."""
