@@ -87,8 +87,8 @@ c.Spawner.args = ["--VoilaConfiguration.show_tracebacks=False", "--VoilaConfigur
                   *(["--allow-root"] if os.geteuid() == 0 else [])]
 c.Spawner.environment = {k: v for k, v in {"GEARLAB_CLASS_LOG": env("GEARLAB_CLASS_LOG"),
                                             "NUMBA_CACHE_DIR": env("NUMBA_CACHE_DIR"),
-                                            # a page sending changes nonstop takes a quarter of a core
-                                            "GEARLAB_MAX_SHARE": "0.25"}.items() if v}
+                                            # a page sending changes nonstop takes a tenth of a core
+                                            "GEARLAB_MAX_SHARE": "0.1"}.items() if v}
 # per student (docs/classroom.md: a kernel holds ~205 MB, a Voila server ~110 MB; one run of the
 # default dashboard ~60 ms of a core). The local spawner passes them on as MEM_LIMIT/CPU_LIMIT;
 # spawners that run containers (KubeSpawner, DockerSpawner, SystemdSpawner) enforce them.
