@@ -82,6 +82,8 @@ c.Spawner.args = ["--VoilaConfiguration.show_tracebacks=False", "--VoilaConfigur
                   "--ServerApp.terminals_enabled=False",
                   # each page's messages to its kernel metered (gearlab.ui.meter)
                   "--ServerApp.kernel_websocket_connection_class=gearlab.ui.meter.MeteredConnection",
+                  # the files every student's server shares (the local spawner: the repository) read-only
+                  "--ServerApp.contents_manager_class=gearlab.ui.contents.ReadOnlyContents",
                   *kernel_flags,
                   # the local spawner runs the servers as the hub's user, root on a bare machine
                   *(["--allow-root"] if os.geteuid() == 0 else [])]

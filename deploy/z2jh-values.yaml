@@ -31,6 +31,7 @@ singleuser:
     - --VoilaConfiguration.strip_sources=True
     - --ServerApp.terminals_enabled=False
     - --ServerApp.kernel_websocket_connection_class=gearlab.ui.meter.MeteredConnection
+    - --ServerApp.contents_manager_class=gearlab.ui.contents.ReadOnlyContents
     - --MappingKernelManager.cull_idle_timeout=1800
     - --MappingKernelManager.cull_interval=120
     - --MappingKernelManager.cull_connected=False

@@ -110,6 +110,7 @@ class Panel:
             if [m.model_id for m in self.figure.marks] != [m.model_id for m in marks]:
                 self.figure.marks = marks
             self.figure.title = view.title
+            self.figure.legend_location = view.legend
         with self.x_axis.hold_sync():
             self.x_axis.label = view.xlabel
             self.x_axis.tick_format = _tick_format(x0, x1)

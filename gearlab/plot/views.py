@@ -97,6 +97,9 @@ class View:
         Axis ranges (None: fit the data).
     xticks : tuple of float, optional
         Where the x ticks go (None: the drawing library's choice).
+    legend : str
+        The corner the legend takes: ``"top-right"`` or ``"top-left"`` (a spectrum's, whose mesh
+        harmonics are labelled along the top, and whose low frequencies leave the top left free).
     """
 
     title: str
@@ -107,6 +110,7 @@ class View:
     xlim: tuple | None = None
     ylim: tuple | None = None
     xticks: tuple | None = field(default=None)
+    legend: str = "top-right"
 
 
 def _unit(coordinate: str, kind: str = "acceleration") -> str:
@@ -179,7 +183,7 @@ def spectrum(spec: "Spectrum", f_max: float | None = None, points: int = POINTS,
     name = spec.quantity.replace("_theta", " θ").replace("_", " ")
     return View(f"{name} {spec.kind} spectrum (Welch)", "f (Hz)", f"PSD (({spec.unit})²/Hz)",
                 tuple(series), log_y=True, xlim=(0.0, f_max), ylim=(bottom, top * 30),
-                xticks=tuple(np.arange(0, f_max + 1e-9, fm)))
+                xticks=tuple(np.arange(0, f_max + 1e-9, fm)), legend="top-left")
 
 
 def phase(response: "Response", quantity: str = "dte", points: int = POINTS) -> View:

@@ -15,7 +15,8 @@ from jupyter_client.asynchronous import AsyncKernelClient
 from jupyter_client.channels import AsyncZMQSocketChannel
 from traitlets import Type
 
-__all__ = ["VOILA_FLAGS", "RepollingKernelClient", "REPOLL", "wait_for_request", "harden_served_kernel"]
+__all__ = ["VOILA_FLAGS", "RepollingKernelClient", "REPOLL", "wait_for_request", "harden_served_kernel",
+           "limit_served_memory"]
 
 #: the longest a wait for a kernel's message goes without looking at the socket again, s
 REPOLL = 1.0
@@ -119,3 +120,37 @@ def harden_served_kernel() -> bool:
     shell.banner1 = ""                 # "Python 3.x … IPython x" (and IPython's tip of the day)
     shell.enable_tip = False
     return True
+
+
+def limit_served_memory() -> int | None:
+    """In a kernel Voila serves, cap the memory it may allocate at ``GEARLAB_KERNEL_MEMORY``
+    (bytes, or with a suffix K, M or G; ``apps/voila.json`` sets 1500M for a class): past it an
+    allocation raises ``MemoryError`` in that kernel (shown on its page as any error) instead of the
+    machine running out under every student. The limit is the process's data size (``RLIMIT_DATA``:
+    heap and private mappings; a served explorer kernel uses about 480 MB of it). Anywhere else, or
+    without the variable, nothing changes. ``gearlab.ui`` calls it on import.
+
+    Returns
+    -------
+    int or None
+        The limit set, bytes.
+
+    Raises
+    ------
+    ValueError
+        If ``GEARLAB_KERNEL_MEMORY`` is not a size of at least 256M.
+    """
+    text = os.environ.get("GEARLAB_KERNEL_MEMORY", "").strip()
+    if not text or not os.environ.get("SERVER_SOFTWARE", "").startswith("voila"):
+        return None
+    import resource
+
+    scale = {"K": 1 << 10, "M": 1 << 20, "G": 1 << 30}.get(text[-1].upper(), 1)
+    try:
+        limit = int(float(text[:-1] if scale > 1 else text) * scale)
+    except ValueError:
+        limit = -1
+    if limit < 256 << 20:
+        raise ValueError(f"GEARLAB_KERNEL_MEMORY = {text!r}: it must be a size of at least 256M (bytes, or with K, M or G)")
+    resource.setrlimit(resource.RLIMIT_DATA, (limit, resource.getrlimit(resource.RLIMIT_DATA)[1]))
+    return limit

@@ -39,3 +39,25 @@ def test_a_served_kernel_sends_no_traceback_or_versions(monkeypatch, served):
     else:
         assert "secret /srv/path" in text                         # a notebook user sees their error
         assert "VERSION ''" not in second
+
+
+def test_a_served_kernel_gets_the_memory_cap_the_server_sets():
+    """GEARLAB_KERNEL_MEMORY (apps/voila.json: 1500M) caps a served kernel's data size: an
+    allocation past it is a MemoryError in that kernel, one under it works; a bad size is refused
+    naming the variable; outside Voila nothing is capped."""
+    import subprocess
+    import sys
+    code = ("import gearlab.ui, numpy\n"
+            "a = numpy.ones(20_000_000)\n"                          # 160 MB: fine
+            "try:\n    numpy.empty(400_000_000)\nexcept MemoryError:\n    print('REFUSED')\n"   # 3.2 GB
+            "else:\n    print('ALLOWED')\n")
+
+    def run(**env):
+        import os
+        return subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120,
+                              env={**{k: v for k, v in os.environ.items() if k != "SERVER_SOFTWARE"}, **env})
+    served = run(SERVER_SOFTWARE="voila/test", GEARLAB_KERNEL_MEMORY="1500M")
+    assert served.stdout.strip() == "REFUSED", served.stderr[-500:]
+    assert run(GEARLAB_KERNEL_MEMORY="1500M").stdout.strip() == "ALLOWED"
+    bad = run(SERVER_SOFTWARE="voila/test", GEARLAB_KERNEL_MEMORY="lots")
+    assert bad.returncode != 0 and "GEARLAB_KERNEL_MEMORY = 'lots'" in bad.stderr
