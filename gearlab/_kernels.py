@@ -214,7 +214,8 @@ def _deflection(delta, P, geo, row, n_slots, j, m, teeth, wavy, errors):
 @_leaf
 def _gaps(t, q, qd, P, geo, row, kper, ext, t0, half, teeth, work):
     """The gaps of :func:`_forces` alone, into ``work[2]``, for DTE q (m) and its rate qd (m/s):
-    all that locating a contact change needs."""
+    all that locating a contact change needs. (``_forces`` works them out in its own loop over the
+    pairs, with their loads: calling this from it was measured 7 % slower per step.)"""
     n_slots = (geo.shape[1] - 1) // GEO_BLOCKS
     delta = q + P[E_MEAN] + P[E_AMP] * geo[row, GEO_BLOCKS * n_slots] + _noise(t, ext, t0, half)[0]
     ktot = 0.0
