@@ -12,7 +12,6 @@ from dataclasses import dataclass, replace
 from typing import TYPE_CHECKING
 
 import numpy as np
-from scipy.signal import find_peaks, welch
 
 from ._plotting import Plottable
 from .model import COORDINATES
@@ -280,6 +279,8 @@ class Spectrum(Plottable):
             is labelled with any order of either shaft that fits inside the window (so the
             slower shaft's higher orders are named too: 6 × 33.3 Hz, not "200 Hz").
         """
+        from scipy.signal import find_peaks
+
         window = (orders + 0.5) * max(self.shaft_frequencies) if window is None else window
         level = 10 * np.log10(np.maximum(self.density, np.finfo(float).tiny))
         found = []
@@ -331,6 +332,8 @@ def psd(response: Response, quantity: str = "pinion_theta", kind: str = "acceler
         if not (isinstance(resolution, (int, float)) and math.isfinite(resolution) and resolution > 0):
             raise ValueError(f"psd resolution = {resolution!r} Hz is out of range: must be positive")
         nper = min(int(round(fs / resolution)), n)
+    from scipy.signal import welch
+
     f, p = welch(x - np.mean(x), fs=fs, nperseg=max(nper, 8), detrend=False)
     return Spectrum(f, p, unit, quantity, kind, response.mesh_frequency,
                     tuple(response.pair.shaft_frequency(response.operating)))

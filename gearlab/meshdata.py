@@ -28,7 +28,6 @@ from typing import TextIO
 
 import numpy as np
 from numpy.typing import ArrayLike
-from scipy.interpolate import CubicSpline
 
 from .model import MeshTable, _contact_breakpoints, mesh_table
 from .params import GearPair, Operating
@@ -156,6 +155,7 @@ def _zonewise_spline(pair: GearPair, x, k):
         inside = (xx >= bp[zone] - 1e-12) & (xx < bp[zone + 1] - 1e-12)
         xi, ki = xx[inside], kk[inside]
         if len(xi) >= 4:
+            from scipy.interpolate import CubicSpline
             return CubicSpline(xi, ki)(phase)
         if len(xi) >= 2:
             return np.polyval(np.polyfit(xi, ki, 1), phase)
@@ -190,6 +190,7 @@ def stiffness_from_arrays(pair: GearPair, position: ArrayLike, stiffness: ArrayL
     if bad.size:
         raise ValueError(f"{what}: stiffness_N_per_m must be positive; row {bad[0] + 1} is {k[bad[0]]:g}")
     if per_pair:
+        from scipy.interpolate import CubicSpline
         return mesh_table(pair, CubicSpline(x, k), degree=10)
     return mesh_table(pair, total=_zonewise_spline(pair, x, k), degree=16)
 

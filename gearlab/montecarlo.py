@@ -13,7 +13,6 @@ from dataclasses import dataclass, replace
 from typing import Callable, Sequence
 
 import numpy as np
-from scipy import stats
 
 from ._plotting import Plottable
 from .model import COORDINATES
@@ -45,6 +44,8 @@ def _estimate(samples: np.ndarray) -> Estimate:
     m = float(np.mean(samples))
     if len(samples) < 2:
         return Estimate(m, float("nan"), float("nan"))
+    from scipy import stats
+
     half = stats.t.ppf(0.975, len(samples) - 1) * np.std(samples, ddof=1) / np.sqrt(len(samples))
     return Estimate(m, m - half, m + half)
 

@@ -12,6 +12,7 @@ from distributed import Client, LocalCluster
 
 from gearlab import Scenario, monte_carlo, presets
 from gearlab.cli import main
+from gearlab.parallel import run_jobs
 from gearlab.sweep import speed_sweep
 
 PAIR = presets.study_pair()
@@ -99,6 +100,13 @@ def test_cli_ensemble_on_the_embedded_cluster(capsys):
     out = json.loads(capsys.readouterr().out)
     est = out["acceleration_std"]["pinion_y"]
     assert out["n"] == 4 and est["low"] < est["mean"] < est["high"]
+
+
+def test_the_embedded_clusters_workers_keep_glibcs_adaptive_mmap_threshold():
+    """Dask's default MALLOC_TRIM_THRESHOLD_ makes every array of a realisation a fresh mapping
+    (20-25 % slower): the embedded cluster's workers start without it, with Dask's other settings."""
+    got = dict(run_jobs(os.getenv, ["MALLOC_TRIM_THRESHOLD_", "OMP_NUM_THREADS"], workers=1, scheduler="local"))
+    assert got == {0: None, 1: "1"}
 
 
 def test_a_checkpoint_from_another_sweep_is_refused_and_a_cut_line_swallows_nothing(tmp_path, reference):

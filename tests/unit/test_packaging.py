@@ -4,6 +4,7 @@ no widget, Voila, Dask or plotting stack in the environment."""
 import pathlib
 import shutil
 import subprocess
+import sys
 import venv
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
@@ -81,3 +82,24 @@ def _serve_banner(host: str) -> str:
 def test_make_serve_on_a_network_address_says_loudly_that_it_has_no_login():
     assert "NO LOGIN and NO TLS" in _serve_banner("127.0.0.2")
     assert "WARNING" not in _serve_banner("127.0.0.1")
+
+
+def test_a_worker_imports_only_what_a_realisation_needs():
+    """A process or Dask worker starts by importing gearlab: a realisation (simulate and its std
+    table) must not pull in scipy's signal, interpolation or statistics packages, the plots or the
+    widgets (together about a second of every worker's start)."""
+    script = """
+import sys
+import gearlab
+from gearlab import Scenario, presets
+from gearlab.montecarlo import _chunk
+_chunk((presets.study_pair(), presets.study_operating(), (Scenario(random_error=True, random_friction=True),),
+        [1, 2], 0.01))
+heavy = ("scipy.signal", "scipy.interpolate", "scipy.stats", "matplotlib", "ipywidgets", "bqplot", "gearlab.ui",
+         "gearlab.plot")
+print(sorted(m for m in sys.modules if m.startswith(heavy)))
+"""
+    out = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True,
+                         timeout=300, cwd=ROOT)
+    assert out.returncode == 0, out.stderr[-2000:]
+    assert out.stdout.strip() == "[]"
