@@ -2,14 +2,17 @@
 
 Run: ``.venv/bin/python benchmarks/bench_random.py``. Prints the wall time of a 0.5 s run
 of the seed pair for each noise model, and for seed 002's tooth-pair model with waviness,
-against the deterministic single-mesh run (target: at most 1.5x), and a Monte Carlo of 200 realisations of 0.5 s on one and on two processes
-(target speed-up >= 1.7x on 2 cores).
+against the deterministic single-mesh run (target: at most 1.5x), a Monte Carlo of 200 realisations
+of 0.5 s on one and on two processes (target speed-up >= 1.7x on 2 cores), and one of 1000
+realisations of 1 s on 2 cores (target <= 15 s) on local processes, on a Dask cluster started
+before (as a lab's would be) and on the embedded one, whose start is counted.
 """
 
 from __future__ import annotations
 
 import time
 
+import dask
 import numpy as np
 
 import gearlab
@@ -63,13 +66,24 @@ def main():
           f"{before * 1e3:6.1f} ms; ratio {before / now:.2f}x")
 
     print("\nMonte Carlo: 1000 realisations of 1 s (random error + friction) on 2 cores (target <= 15 s)")
+    from distributed import Client, LocalCluster
+
+    t0 = time.perf_counter()
+    with dask.config.set({"distributed.nanny.pre-spawn-environ.MALLOC_TRIM_THRESHOLD_": None}):
+        cluster = LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None)
+    client = Client(cluster)
+    client.run(gearlab.warmup)
+    print(f"  (a Dask cluster of 2 workers started, gearlab loaded in them: {time.perf_counter() - t0:.2f} s)")
     results = {}
-    for label, kw in (("local processes", {}), ("Dask LocalCluster", {"scheduler": "local"})):
+    for label, kw in (("local processes", {}), ("Dask, started before", {"scheduler": client}),
+                      ("Dask, embedded (its start counted)", {"scheduler": "local"})):
         t0 = time.perf_counter()
         results[label] = gearlab.monte_carlo(PAIR, OP, sc, n=1000, duration=1.0, workers=2, **kw)
-        print(f"  {label:18s}: {time.perf_counter() - t0:6.2f} s")
-    local, dask = results.values()
-    print(f"  the same numbers on both: {np.array_equal(local.samples, dask.samples)}; "
+        print(f"  {label:36s}: {time.perf_counter() - t0:6.2f} s")
+    client.close()
+    cluster.close()
+    local, *others = results.values()
+    print(f"  the same numbers on all: {all(np.array_equal(local.samples, o.samples) for o in others)}; "
           f"pinion y acceleration std {local.std('pinion_y')} m/s²")
 
 

@@ -438,7 +438,7 @@ def periodic_plan(n_per, P, bp, coef, sign):
     """The sub-step plan (see :func:`_plan_step`) of every step of one mesh period cut into
     ``n_per`` equal steps, period-relative: steps n and n + n_per share it. Returns (first
     sub-step of each step, with the total last; whether each step's end continues its last
-    piece; offsets, lengths, pieces, mesh periods, geometry of the sub-steps with three rows of
+    piece; offsets, lengths, pieces, mesh periods, geometry of the sub-steps with two rows of
     scratch at its end)."""
     dt = P[T_MESH] / n_per
     rows = n_per * _max_substeps(dt, P, bp)
@@ -446,7 +446,7 @@ def periodic_plan(n_per, P, bp, coef, sign):
     length = np.empty(rows)
     piece = np.empty(rows, dtype=np.int64)
     kper = np.empty(rows)
-    geo = np.empty((3 * rows + 3, GEO_BLOCKS * coef.shape[1] + 1))
+    geo = np.empty((3 * rows + 2, GEO_BLOCKS * coef.shape[1] + 1))
     first = np.empty(n_per + 1, dtype=np.int64)
     goes_on = np.zeros(n_per, dtype=np.bool_)
     row = 0
@@ -456,7 +456,7 @@ def periodic_plan(n_per, P, bp, coef, sign):
         row += count
     first[n_per] = row
     goes_on[n_per - 1] = False                           # the next period starts on piece 0
-    return first, goes_on, offset[:row], length[:row], piece[:row], kper[:row], geo[:3 * row + 3]
+    return first, goes_on, offset[:row], length[:row], piece[:row], kper[:row], geo[:3 * row + 2]
 
 
 #: the most contact changes located within one step (past it, a chattering contact is
@@ -512,6 +512,54 @@ def _gap_at(ends, h, s, ta, P, bp, coef, sign, piece, kper, ext, t0, half, teeth
     return work[2, j]
 
 
+@_leaf
+def _crossing(g0, g1, side, j, ends, h, ta, P, bp, coef, sign, piece, kper, ext, t0, half, teeth, work, geo, row):
+    """The fraction s of a (sub)step at which gap j (times ``side``: g0 > 0 at s = 0, g1 <= 0 at
+    s = 1) crosses zero along the step's interpolant (:func:`_gap_at`), by Chandrupatla's method
+    (inverse quadratic interpolation where the last three gaps allow it, else bisection, from a
+    false-position start, on the side of the random excitation's sample inside the step where
+    the gap crosses): to |g| <= 1e-11 of g0 - g1 (the gap's rounding is some 1e-12 of it), or
+    else the side past zero of a bracket of 1e-13. Returns s and whether ``geo[row]`` holds the
+    geometry there (the last gap's). (Measured on the Monte Carlo case: 4.1 gaps per contact
+    change; the Illinois false position to 1e-12 took 9.9.)"""
+    tol = 1e-11 * (g0 - g1)
+    x1, f1, x2, f2 = 0.0, g0, 1.0, g1                # the newest point and the other end of the bracket
+    x3, f3 = 1.0, g1                                 # the one they replaced
+    if ext.shape[0] > 1:
+        # the noise is linear between its half-step samples: the gap is smooth on either side of a
+        # sample inside the step, so the search starts on the side of it where the gap crosses
+        s = (t0 + (math.floor((ta - t0) / half + 1e-9) + 1.0) * half - ta) / h
+        if 1e-9 < s < 1.0 - 1e-9:
+            f = side * _gap_at(ends, h, s, ta, P, bp, coef, sign, piece, kper, ext, t0, half, teeth, work, geo, row, j)
+            if abs(f) <= tol:
+                return s, True
+            if f > 0.0:
+                x1, f1 = s, f
+            else:
+                x2, f2 = s, f
+    t = f1 / (f1 - f2)
+    for _ in range(60):
+        t = min(max(t, 0.5e-13 / abs(x2 - x1)), 1.0 - 0.5e-13 / abs(x2 - x1))
+        x = x1 + t * (x2 - x1)
+        f = side * _gap_at(ends, h, x, ta, P, bp, coef, sign, piece, kper, ext, t0, half, teeth, work, geo, row, j)
+        if (f > 0.0) == (f1 > 0.0):
+            x3, f3 = x1, f1
+        else:
+            x3, f3, x2, f2 = x2, f2, x1, f1
+        x1, f1 = x, f
+        if abs(f1) <= tol:                           # the crossing, to rounding of the gap
+            return x1, True
+        if abs(x2 - x1) < 1e-13:
+            break
+        xi = (x1 - x2) / (x3 - x2)
+        phi = (f1 - f2) / (f3 - f2)
+        if phi * phi < xi and (1.0 - phi) * (1.0 - phi) < 1.0 - xi:
+            t = f1 / (f2 - f1) * f3 / (f2 - f3) + (x3 - x1) / (x2 - x1) * f1 / (f3 - f1) * f2 / (f3 - f2)
+        else:
+            t = 0.5
+    return (x1, True) if f1 <= 0.0 else (x2, False)
+
+
 @njit(cache=True, error_model="numpy", nogil=True)
 def integrate(y0, t0, dt, n_steps, stride, P, bp, coef, sign, ext, teeth, out_y, out_acc, out_f,
               out_pairs, out_avg, moments, tail, n_per):
@@ -531,7 +579,7 @@ def integrate(y0, t0, dt, n_steps, stride, P, bp, coef, sign, ext, teeth, out_y,
     exactly on it, so the integrand is smooth inside every (sub)step. With tooth
     separation, each pair's (or the lumped mesh's) contact is held fixed over a sub-step,
     and a sub-step in which a gap changes sign is cut at the crossing — the root of the
-    gap along the step's cubic Hermite interpolant, by Illinois false position — redone up
+    gap along the step's cubic Hermite interpolant, by Chandrupatla's method — redone up
     to it, and the contact switched there: the integration keeps its order through loss and
     recovery of contact.
 
@@ -572,9 +620,9 @@ def integrate(y0, t0, dt, n_steps, stride, P, bp, coef, sign, ext, teeth, out_y,
         length = np.empty(rows)
         piece = np.empty(rows, dtype=np.int64)
         kper = np.empty(rows)
-        geo = np.empty((3 * rows + 3, GEO_BLOCKS * n_slots + 1))
+        geo = np.empty((3 * rows + 2, GEO_BLOCKS * n_slots + 1))
         n0 = 0
-    cut = geo.shape[0] - 3                               # scratch rows: the geometry of a sub-step cut at a contact change
+    cut = geo.shape[0] - 2                               # scratch rows: the geometry of a sub-step cut at a contact change
     stored = 0
     last = (n_steps // stride) * stride                  # the step of the last stored sample
     end = last + stride if tail else n_steps
@@ -596,7 +644,8 @@ def integrate(y0, t0, dt, n_steps, stride, P, bp, coef, sign, ext, teeth, out_y,
             h = length[r]
             kp = kper[r] + k_base
             pc = piece[r]
-            mid = 3 * r + 1                              # the geometry at the sub-step's middle and end
+            mid = 3 * r + 1                              # the geometry at the sub-step's start, middle, end
+            end_row = mid + 1                            # (the start's is row mid − 1)
             if not have_k1:
                 fn = _forces(ta, y, k1, P, geo, 3 * r, kp, ext, t0, dt / 2, teeth, work, contact, True)
             have_k1 = False
@@ -640,11 +689,11 @@ def integrate(y0, t0, dt, n_steps, stride, P, bp, coef, sign, ext, teeth, out_y,
                     for c in range(12):
                         ya[c] = y[c]
                         fa[c] = k1[c]
-                step_impulse = _rk4(ta, h, y, P, geo, mid, mid + 1, kp, ext, t0, dt / 2, teeth, work, contact,
+                step_impulse = _rk4(ta, h, y, P, geo, mid, end_row, kp, ext, t0, dt / 2, teeth, work, contact,
                                     k1, k2, k3, k4, tmp, fn)
                 if not (locate or at_end):
                     break
-                fn_end = _forces(ta + h, y, fb, P, geo, mid + 1, kp, ext, t0, dt / 2, teeth, work, contact, not locate)
+                fn_end = _forces(ta + h, y, fb, P, geo, end_row, kp, ext, t0, dt / 2, teeth, work, contact, not locate)
                 jf = _first_flip(work, contact, sign, pc, n_slots, per_pair, backlash) if locate else -1
                 if jf < 0:
                     if at_end:
@@ -653,54 +702,29 @@ def integrate(y0, t0, dt, n_steps, stride, P, bp, coef, sign, ext, teeth, out_y,
                         fn = fn_end
                         have_k1 = True
                     break
-                # a gap changed sign in this sub-step: find where, along its interpolant, by the
-                # Illinois false position on the first such gap (signed: > 0 while it agrees)
+                # a gap changed sign in this sub-step: find where, along its interpolant (the first
+                # such gap, signed: > 0 while it agrees with the contact)
                 side = 1.0 if contact[jf] != 0.0 else -1.0
-                hi, g_hi = 1.0, side * work[2, jf]           # the end's gaps are still in work
+                g_end = side * work[2, jf]                   # the end's gaps are still in work
                 _dte_ends(ya, fa, y, fb, P, ends)
-                lo, g_lo = 0.0, side * _gap_at(ends, h, 0.0, ta, P, bp, coef, sign, pc, kp, ext, t0, dt / 2, teeth,
-                                               work, geo, cut, jf)
-                if g_lo <= 0.0:                              # it agreed only marginally at the start
-                    g_lo = 1e-300
-                tol = 1e-12 * (g_lo - g_hi)                  # of the gap's change over the sub-step
-                kept = 0
-                for _ in range(60):
-                    mid = hi - g_hi * (hi - lo) / (g_hi - g_lo) if g_hi != g_lo else 0.5 * (lo + hi)
-                    if not lo < mid < hi:
-                        mid = 0.5 * (lo + hi)
-                    g_m = side * _gap_at(ends, h, mid, ta, P, bp, coef, sign, pc, kp, ext, t0, dt / 2, teeth, work,
-                                         geo, cut, jf)
-                    if g_m > 0.0:
-                        lo, g_lo = mid, g_m
-                        kept = kept + 1 if kept >= 0 else 1
-                        if kept >= 2:
-                            g_hi *= 0.5
-                    else:
-                        hi, g_hi = mid, g_m
-                        kept = kept - 1 if kept <= 0 else -1
-                        if kept <= -2:
-                            g_lo *= 0.5
-                    if abs(g_m) <= tol:                      # the crossing, to rounding of the gap
-                        hi = mid
-                        break
-                    if hi - lo < 1e-13:
-                        break
+                _gaps(ta, ends[0], ends[2], P, geo, mid - 1, kp, ext, t0, dt / 2, teeth, work)
+                s_cross, there = _crossing(max(side * work[2, jf], 1e-300), g_end, side, jf, ends, h, ta, P, bp,
+                                           coef, sign, pc, kp, ext, t0, dt / 2, teeth, work, geo, cut)
+                h_cross = s_cross * h
+                if not there:                                # the geometry at the crossing, in row cut
+                    _geometry(ta + h_cross, pc, kp, P, bp, coef, sign, geo, cut)
                 # redo the sub-step up to the crossing, with the contact as it was
-                h_cross = hi * h
                 for c in range(12):
                     y[c] = ya[c]
                     k1[c] = fa[c]
                 _geometry(ta + 0.5 * h_cross, pc, kp, P, bp, coef, sign, geo, cut + 1)
-                _geometry(ta + h_cross, pc, kp, P, bp, coef, sign, geo, cut + 2)
-                impulse += _rk4(ta, h_cross, y, P, geo, cut + 1, cut + 2, kp, ext, t0, dt / 2, teeth, work, contact,
+                impulse += _rk4(ta, h_cross, y, P, geo, cut + 1, cut, kp, ext, t0, dt / 2, teeth, work, contact,
                                 k1, k2, k3, k4, tmp, fn)
                 contact[jf] = 1.0 - contact[jf]              # and switch it there
-                # the rest of the sub-step, from the crossing
+                # the rest of the sub-step, from the crossing (row cut) to its end (row end_row)
                 h = ta + h - (ta + h_cross)
                 ta = ta + h_cross
-                _geometry(ta, pc, kp, P, bp, coef, sign, geo, cut)
                 _geometry(ta + 0.5 * h, pc, kp, P, bp, coef, sign, geo, cut + 1)
-                _geometry(ta + h, pc, kp, P, bp, coef, sign, geo, cut + 2)
                 mid = cut + 1
                 fn = _forces(ta, y, k1, P, geo, cut, kp, ext, t0, dt / 2, teeth, work, contact, False)
                 events += 1

@@ -110,9 +110,7 @@ def _dask(fn, jobs: dict, scheduler, workers: int, retries: int) -> Iterator:
         # at once, which also fixes glibc's mmap threshold: every array of a realisation is then
         # mapped and faulted in afresh (measured 20-25 % slower than a plain process); gearlab's
         # jobs keep little memory, so the embedded cluster's workers run without it
-        environ = {k: v for k, v in dask.config.get("distributed.nanny.pre-spawn-environ", {}).items()
-                   if k != "MALLOC_TRIM_THRESHOLD_"}
-        with dask.config.set({"distributed.nanny.pre-spawn-environ": environ}):
+        with dask.config.set({"distributed.nanny.pre-spawn-environ.MALLOC_TRIM_THRESHOLD_": None}):
             cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
                                    dashboard_address=None)
         client = Client(cluster)

@@ -102,9 +102,11 @@ def test_cli_ensemble_on_the_embedded_cluster(capsys):
     assert out["n"] == 4 and est["low"] < est["mean"] < est["high"]
 
 
-def test_the_embedded_clusters_workers_keep_glibcs_adaptive_mmap_threshold():
+def test_the_embedded_clusters_workers_keep_glibcs_adaptive_mmap_threshold(monkeypatch):
     """Dask's default MALLOC_TRIM_THRESHOLD_ makes every array of a realisation a fresh mapping
-    (20-25 % slower): the embedded cluster's workers start without it, with Dask's other settings."""
+    (20-25 % slower): the embedded cluster's workers start without it, with Dask's other settings.
+    (A Dask cluster started before in this process, as this module's, left it in os.environ.)"""
+    monkeypatch.delenv("MALLOC_TRIM_THRESHOLD_", raising=False)
     got = dict(run_jobs(os.getenv, ["MALLOC_TRIM_THRESHOLD_", "OMP_NUM_THREADS"], workers=1, scheduler="local"))
     assert got == {0: None, 1: "1"}
 

@@ -37,16 +37,25 @@ OPTIONS = {
 
 @pytest.mark.parametrize("case", sorted(OPTIONS))
 def test_the_tabulated_path_is_the_reference_path_to_rounding(case):
+    """To rounding: within 1e-8 of each quantity's largest value over 800 steps, or, where the
+    model itself amplifies rounding, within 100 times what a one-ulp change of the torque makes
+    of the reference run (random error and friction part the teeth 7 % of the time there, and
+    two runs a rounding apart separate tenfold every ~100 steps: 1e-14 to 1e-9 over 800)."""
     pair, rpm, scenario = OPTIONS[case]
     op = Operating(rpm, 500.0)
     fast = simulate(pair, op, scenario, duration=0.01, transient=0.005)
     reference = simulate(pair, op, scenario, duration=0.01, transient=0.005, tabulate=False)
+    nudged = simulate(pair, Operating(rpm, np.nextafter(500.0, np.inf)), scenario, duration=0.01, transient=0.005,
+                      tabulate=False)
     for name in ("displacement", "velocity", "acceleration"):
         a, b = getattr(fast, name).array, getattr(reference, name).array
-        assert np.abs(a - b).max() <= 1e-8 * np.abs(b).max(), name     # rounding, over 500 steps
+        rounding = np.abs(getattr(nudged, name).array - b).max()
+        assert np.abs(a - b).max() <= max(1e-8 * np.abs(b).max(), 100 * rounding), name
     scale = np.abs(reference.mesh_force).max()
-    assert np.abs(fast.mesh_force - reference.mesh_force).max() <= 1e-8 * scale
-    assert np.abs(fast.pair_loads - reference.pair_loads).max() <= 1e-8 * scale
+    for name in ("mesh_force", "pair_loads"):
+        a, b = getattr(fast, name), getattr(reference, name)
+        rounding = np.abs(getattr(nudged, name) - b).max()
+        assert np.abs(a - b).max() <= max(1e-8 * scale, 100 * rounding), name
 
 
 def test_a_step_that_does_not_divide_the_mesh_period_takes_the_reference_path():
@@ -102,15 +111,17 @@ def test_an_excitation_that_does_not_repeat_every_mesh_period_falls_back_and_say
 
 @pytest.mark.parametrize("rpm,says", [(3000.0, "no periodic orbit"), (4500.0, "unstable")])
 def test_a_response_without_a_stable_periodic_orbit_falls_back_to_a_transient(rpm, says):
-    """A 20 µm TE makes the seed pair's teeth separate and its response not repeat (a long run's
-    last mesh periods differ by half their swing or more): the shooting must not claim an orbit."""
+    """A 20 µm TE makes the seed pair's teeth separate and its response not repeat (over the last
+    ten mesh periods of a long run, each differs from the one before by up to two thirds of the
+    swing, by a fifth or more in the median): the shooting must not claim an orbit."""
     op, sc = Operating(rpm, 500.0), Scenario(te_amplitude=20e-6)
     r = simulate(STUDY, op, sc, duration=0.01)
     assert "transient" in r.start and says in r.start
     long = simulate(STUDY, op, sc, duration=0.05, transient=1.0)
     n = round(long.sample_rate / long.mesh_frequency)
-    last, before = _last_period(long, n), _last_period(long, n, back=1)
-    assert np.abs(last - before)[:, 1].max() > 0.1 * np.ptp(long.displacement["pinion_y"])
+    periods = [_last_period(long, n, back=k) for k in range(11)]
+    changes = [np.abs(a - b)[:, 1].max() for a, b in zip(periods, periods[1:])]
+    assert np.median(changes) > 0.1 * np.ptp(long.displacement["pinion_y"])
 
 
 def test_a_random_run_settles_its_noise_after_the_periodic_start_and_keeps_its_statistics():
