@@ -11,6 +11,7 @@ before (as a lab's would be) and on the embedded one, whose start is counted.
 from __future__ import annotations
 
 import time
+import warnings
 
 import dask
 import numpy as np
@@ -73,6 +74,7 @@ def main():
         cluster = LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None)
     client = Client(cluster)
     client.run(gearlab.warmup)
+    warnings.filterwarnings("ignore", "Port .* is already in use")         # the embedded one's, below
     print(f"  (a Dask cluster of 2 workers started, gearlab loaded in them: {time.perf_counter() - t0:.2f} s)")
     results = {}
     for label, kw in (("local processes", {}), ("Dask, started before", {"scheduler": client}),
