@@ -101,11 +101,13 @@ async def student(i: int, url: str, duration: float, out: dict) -> None:
             while value == current[model]:                 # a change that changes something
                 value = choices[model]()
             current[model] = value
+            asked = time.perf_counter()
             latency = await client.change(model, value, done_by=stats)
             if latency is None:
                 out["lost"] += 1
             else:
                 out["latency"].append(latency)
+                out["when"].append(asked - out["start"])
             if "⚠" in client.states[message]["state"].get("value", ""):
                 out["errors"].append(f"student {i}: {client.states[message]['state']['value'][:120]}")
     finally:
@@ -140,7 +142,8 @@ def _hammer_process(i: int, url: str, duration: float, results) -> None:
 
 
 async def classroom(url: str, n: int, duration: float, hammers: int = 0) -> dict:
-    out = {"first": [], "latency": [], "lost": 0, "errors": [], "kernels": [], "hammered": 0}
+    out = {"first": [], "latency": [], "when": [], "lost": 0, "errors": [], "kernels": [], "hammered": 0,
+           "start": time.perf_counter()}
     results = multiprocessing.Queue()
     pages = [multiprocessing.Process(target=_hammer_process, args=(i, url, duration, results)) for i in range(hammers)]
     for page in pages:
@@ -215,6 +218,10 @@ def main():
         print(f"  memory of a student's kernel: {statistics.mean(r['kernel_mb']):.0f} MB unique "
               f"({statistics.mean(r['kernel_rss']):.0f} MB resident); {len(r['kernel_mb'])} in use, "
               f"{r['all_kernels']} kernels with the refilled pool; server {r['server_mb']:.0f} MB")
+        if lat:
+            spans = [(t0, t0 + 15) for t0 in range(0, int(max(r["when"])) + 1, 15)]
+            print("  p95 by when the change was made: " + ", ".join(
+                f"{a}-{b} s {pct([x for x, w in zip(lat, r['when']) if a <= w < b], 0.95):.0f} ms" for a, b in spans))
         print(f"  updates lost: {r['lost']}, errors: {len(r['errors'])}")
         if args.hammer and lat:
             print(f"  {args.hammer} hammering ({r['hammered']} changes sent): the other {n - args.hammer}'s p95 "

@@ -74,10 +74,12 @@ def _share() -> float:
 
 
 #: the largest share of a core the dashboards of one kernel (one student's page) take while
-#: changes keep coming: after a run, the next queued one waits as long as the run took × (1/share − 1).
-#: 1 (no wait) on a personal server; a shared one sets ``GEARLAB_MAX_SHARE`` for its kernels
-#: (``apps/voila.json`` and the hub: 0.25), so a page sending changes as fast as it can leaves the
-#: cores to the others. A change after a pause starts at once whatever the share.
+#: changes keep coming: the next queued run starts no sooner than b / share after the last one
+#: started, b the last run's computing plus the drawing and sending of the last one shown (which
+#: costs as much again). 1 on a personal server (a run then waits only for the last drawing); a
+#: shared one sets ``GEARLAB_MAX_SHARE`` for its kernels (``apps/voila.json`` and the hub: 0.1), so
+#: a page sending changes as fast as it can leaves the cores to the others. A change after a pause
+#: starts at once whatever the share.
 MAX_SHARE = _share()
 #: the most RK4 steps one dashboard run may take, a student's share of a served machine (about
 #: 40 ms of a core): above the longest run the controls can ask for (1 s of the unity pair at
@@ -106,18 +108,21 @@ class _Runner:
                 self._thread.start()
 
     def _loop(self) -> None:
-        busy = 0.0                                   # how long the last run took, s
+        ran = busy = 0.0                             # the last run's computing, and with its drawing, s
         while True:
             with self._lock:
                 if not self._queue:
                     self._thread = None
                     return
-            time.sleep(busy * (1 / MAX_SHARE - 1))    # a change that came during a run waits its turn
+            # a change that came during a run waits its turn: from one run's start to the next's,
+            # busy / MAX_SHARE (the drawing goes on meanwhile, on the kernel's event loop)
+            time.sleep(max(0.0, busy / MAX_SHARE - ran))
             with self._lock:
                 _, (app, generation, job) = self._queue.popitem(last=False)
             t0 = time.perf_counter()
             app._run_job(generation, job)
-            busy = time.perf_counter() - t0
+            ran = time.perf_counter() - t0
+            busy = ran + app._shown_in
             del app, job
 
 
@@ -210,6 +215,7 @@ class App(traitlets.HasTraits):
         self._generation = 0                                 # of the newest request
         self._delivered = 0                                  # of the request on the panels
         self._pending = None                                 # (generation, outcome) computed, not shown
+        self._shown_in = 0.0                                 # how long the last one took to show, s
         self._closed = False
         self._request()
 
@@ -322,7 +328,9 @@ class App(traitlets.HasTraits):
                 return
             generation, outcome = pending
             if generation == self._generation:          # nothing newer was asked for meanwhile
+                t0 = time.perf_counter()
                 self._show(outcome)
+                self._shown_in = time.perf_counter() - t0
                 self._delivered = generation
             self._cv.notify_all()
 

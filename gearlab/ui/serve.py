@@ -5,6 +5,7 @@ client it talks to kernels through, and the wait for a student's request in a pr
 
 from __future__ import annotations
 
+import contextlib
 import os
 import sys
 import time
@@ -15,8 +16,8 @@ from jupyter_client.asynchronous import AsyncKernelClient
 from jupyter_client.channels import AsyncZMQSocketChannel
 from traitlets import Type
 
-__all__ = ["VOILA_FLAGS", "RepollingKernelClient", "REPOLL", "wait_for_request", "harden_served_kernel",
-           "limit_served_memory"]
+__all__ = ["VOILA_FLAGS", "RepollingKernelClient", "REPOLL", "preheat", "wait_for_request",
+           "harden_served_kernel", "limit_served_memory"]
 
 #: the longest a wait for a kernel's message goes without looking at the socket again, s
 REPOLL = 1.0
@@ -82,6 +83,76 @@ def wait_for_request() -> None:
     if os.environ.get("VOILA_PREHEAT") == "True":
         from voila.utils import wait_for_request as voila_wait
         voila_wait()
+
+
+@contextlib.contextmanager
+def _preheat_turn():
+    """In a kernel of Voila's pool (``VOILA_PREHEAT``), wait for one of the machine's preheat turns:
+    a quarter of its cores, at least one (lock files of this user in the temp folder, which the
+    system releases if a kernel dies). Elsewhere, or without ``fcntl``, go at once."""
+    try:
+        import fcntl
+    except ImportError:
+        fcntl = None
+    if os.environ.get("VOILA_PREHEAT") != "True" or fcntl is None:
+        yield
+        return
+    import tempfile
+    turns = [open(os.path.join(tempfile.gettempdir(), f"gearlab-preheat-{os.getuid()}-{i}.lock"), "a")
+             for i in range(max(1, (os.cpu_count() or 1) // 4))]
+    try:
+        while True:
+            for turn in turns:
+                try:
+                    fcntl.flock(turn, fcntl.LOCK_EX | fcntl.LOCK_NB)
+                except BlockingIOError:
+                    continue
+                yield
+                return
+            time.sleep(0.2)
+    finally:
+        for turn in turns:
+            turn.close()
+
+
+def preheat() -> None:
+    """Load what a served page needs (the widgets of :mod:`gearlab.ui`, scipy's signal package,
+    the compiled solver), some 3 s of a core, and return when it is loaded.
+
+    A preheated kernel (``make serve``) calls it before :func:`wait_for_request`. When Voila
+    refills its pool after a class has come, twenty kernels loading at once would take the
+    cores from every page in the room: they take turns instead (:func:`_preheat_turn`), so that
+    one loading kernel is one process among the students' (Linux shares the cores out per
+    session, and each kernel is one), and each loads in a thread at the lowest priority (which
+    counts where the system shares them out per thread).
+    """
+    import importlib
+    import threading
+
+    from . import EXPORTS
+
+    failed = []
+
+    def load() -> None:
+        try:
+            os.setpriority(os.PRIO_PROCESS, threading.get_native_id(), 19)   # Linux: this thread only
+        except (AttributeError, OSError):
+            pass
+        try:
+            importlib.import_module("scipy.signal")
+            for module in sorted(set(EXPORTS.values())):
+                importlib.import_module(f"gearlab.ui.{module}")
+            import gearlab
+            gearlab.warmup()
+        except BaseException as exc:              # raised again in the caller
+            failed.append(exc)
+
+    with _preheat_turn():
+        loader = threading.Thread(target=load, name="gearlab-preheat")
+        loader.start()
+        loader.join()
+    if failed:
+        raise failed[0]
 
 
 def harden_served_kernel() -> bool:

@@ -2,6 +2,8 @@
 reaches the page as one line, never a traceback with server paths, and kernel_info names no
 versions; the same kernel outside Voila is left alone."""
 
+import os
+
 import nbformat
 import pytest
 
@@ -61,3 +63,56 @@ def test_a_served_kernel_gets_the_memory_cap_the_server_sets():
     assert run(GEARLAB_KERNEL_MEMORY="1500M").stdout.strip() == "ALLOWED"
     bad = run(SERVER_SOFTWARE="voila/test", GEARLAB_KERNEL_MEMORY="lots")
     assert bad.returncode != 0 and "GEARLAB_KERNEL_MEMORY = 'lots'" in bad.stderr
+
+
+def test_preheat_loads_the_page_at_the_lowest_priority_and_leaves_the_kernel_at_its_own():
+    """A kernel of the pool loads the widgets, scipy's signal package and the solver in a thread at
+    nice 19 (so that a refilling pool yields to students' kernels); the kernel itself keeps its
+    priority, and importing gearlab.ui alone loads none of it."""
+    import subprocess
+    import sys
+    script = """
+import os, sys
+import gearlab
+from gearlab.ui import serve
+heavy = ("gearlab.ui.dashboard", "gearlab.ui.noise", "gearlab.ui.question", "scipy.signal", "bqplot")
+before = [m for m in heavy if m in sys.modules]
+seen = []
+gearlab.warmup = lambda: seen.append(os.getpriority(os.PRIO_PROCESS, 0))
+serve.preheat()
+print(before, seen, os.getpriority(os.PRIO_PROCESS, 0), [m for m in heavy if m not in sys.modules])
+"""
+    out = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, timeout=300)
+    assert out.returncode == 0, out.stderr[-2000:]
+    assert out.stdout.split() == ["[]", "[19]", "0", "[]"]
+
+
+def test_the_kernels_of_a_refilling_pool_preheat_one_at_a_time(tmp_path):
+    """Kernels of Voila's pool (VOILA_PREHEAT) take turns to load, a quarter of the cores at a time
+    (here two cores: one), so that a pool refilling during a class does not take the cores from the
+    students; a kernel outside a pool goes at once."""
+    import subprocess
+    import sys
+    script = """
+import os, sys, time
+os.cpu_count = lambda: 2
+import gearlab
+from gearlab.ui import serve
+gearlab.warmup = lambda: (print("start", time.time(), flush=True), time.sleep(1.5), print("end", time.time(), flush=True))
+serve.preheat()
+"""
+    def run(n, preheating):
+        env = {**os.environ, "TMPDIR": str(tmp_path), "VOILA_PREHEAT": "True" if preheating else "False"}
+        procs = [subprocess.Popen([sys.executable, "-c", script], stdout=subprocess.PIPE, text=True, env=env)
+                 for _ in range(n)]
+        spans = []
+        for p in procs:
+            out, _ = p.communicate(timeout=300)
+            assert p.returncode == 0
+            times = dict(line.split() for line in out.splitlines())
+            spans.append((float(times["start"]), float(times["end"])))
+        return sorted(spans)
+    turns = run(3, True)
+    assert all(a[1] <= b[0] for a, b in zip(turns, turns[1:]))          # one after another
+    free = run(3, False)
+    assert any(a[1] > b[0] for a, b in zip(free, free[1:]))             # together

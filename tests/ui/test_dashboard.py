@@ -277,13 +277,15 @@ def test_the_longest_run_the_controls_allow_fits_a_students_share_and_more_is_re
 
 
 def test_a_page_sending_changes_nonstop_gets_its_share_of_a_core(monkeypatch):
-    """A hammering page on a shared server (a quarter of a core): its runs are spaced so they
-    take at most MAX_SHARE of the time, while a single change after a pause starts at once."""
+    """A hammering page on a shared server (a quarter of a core): its runs are spaced so they,
+    with the drawing of each, take at most MAX_SHARE of the time, while a single change after a
+    pause starts at once."""
     from gearlab.ui import base
     monkeypatch.setattr(base, "MAX_SHARE", 0.25)
 
     class Busy:
         runs, started = 0, []
+        _shown_in = 0.03                                         # its drawing took 30 ms
 
         def _run_job(self, generation, job):
             Busy.started.append(time.perf_counter())
@@ -297,7 +299,7 @@ def test_a_page_sending_changes_nonstop_gets_its_share_of_a_core(monkeypatch):
         time.sleep(0.005)
     while runner._thread is not None:
         time.sleep(0.01)
-    busy = Busy.runs * 0.05 / (time.perf_counter() - t0)
+    busy = Busy.runs * (0.05 + 0.03) / (time.perf_counter() - t0)
     assert 0.15 < busy <= 0.25 + 0.04
     time.sleep(0.3)
     Busy.started.clear()
