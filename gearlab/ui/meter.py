@@ -5,14 +5,16 @@ jupyter-server's connection, which a kernel never imports); the served settings 
 
 from __future__ import annotations
 
+import asyncio
 import time
 from collections import deque
 
 from jupyter_server.services.kernels.connection.channels import ZMQChannelsWebsocketConnection
+from jupyter_server.services.kernels.kernelmanager import ServerKernelManager
 from tornado.ioloop import IOLoop
 from traitlets import Float, Int
 
-__all__ = ["MeteredConnection"]
+__all__ = ["MeteredConnection", "YieldingKernelManager"]
 
 
 class MeteredConnection(ZMQChannelsWebsocketConnection):
@@ -77,3 +79,38 @@ class MeteredConnection(ZMQChannelsWebsocketConnection):
         would only make its kernel compute for no one)."""
         self._waiting.clear()
         super().disconnect()
+
+
+class YieldingKernelManager(ServerKernelManager):
+    """jupyter-server's kernel manager, whose kernels yield the cores to the server and start one
+    at a time.
+
+    Linux shares the cores out per session (autogroups), and every kernel is a session of its
+    own. Voila refills its pool all at once a minute after a class has come: twenty kernels
+    starting together (some 2.5 s of a core each) left the one server process that carries
+    every student's messages a twenty-first of the machine, and it answered nothing for up to
+    17 s (measured on 2 cores). So each kernel's session is given the lowest priority when it
+    starts (``/proc/<pid>/autogroup``, which a process may always raise for its own user), and
+    starts are ``pace`` seconds apart: kernels share the cores among themselves, the server takes
+    what it needs first, and a refill is a few starts at a time. Where there are no autogroups
+    only the pacing applies.
+    """
+
+    pace = Float(1.0, config=True, help="seconds between two kernel starts of this server")
+    _next = 0.0                                      # when the next start may go (the loop's clock)
+
+    async def start_kernel(self, *args, **kwargs):
+        now = IOLoop.current().time()
+        at = max(now, YieldingKernelManager._next)
+        YieldingKernelManager._next = at + self.pace
+        await asyncio.sleep(at - now)
+        return await super().start_kernel(*args, **kwargs)
+
+    async def _async_launch_kernel(self, kernel_cmd, **kw):
+        await super()._async_launch_kernel(kernel_cmd, **kw)
+        pid = getattr(self.provisioner, "pid", None)
+        try:
+            with open(f"/proc/{pid}/autogroup", "w") as group:
+                group.write("19")
+        except OSError as exc:                      # no autogroups here, or the kernel already gone
+            self.log.debug("gearlab: kernel %s keeps its priority (%s)", pid, exc)

@@ -58,6 +58,38 @@ def test_a_preheated_kernel_still_starts_from_the_students_url(tmp_path):
         stop(proc)
 
 
+def test_the_pools_kernels_start_one_a_second_and_yield_the_cores_to_the_server(tmp_path):
+    """gearlab.ui.meter.YieldingKernelManager (apps/voila.json): kernel starts are a second apart,
+    and each kernel's session (Linux autogroup) has the lowest priority while the server keeps its
+    own, so that a pool refilling during a class cannot starve the process that carries every
+    student's messages (it answered nothing for 17 s before)."""
+    apps = tmp_path / "apps"
+    apps.mkdir()
+    (apps / "explorer.ipynb").write_text((ROOT / "apps" / "explorer.ipynb").read_text())
+    cfg = json.loads((ROOT / "apps" / "voila.json").read_text())
+    assert cfg["MappingKernelManager"]["kernel_manager_class"] == "gearlab.ui.meter.YieldingKernelManager"
+    cfg["VoilaConfiguration"]["default_pool_size"] = 3
+    (apps / "voila.json").write_text(json.dumps(cfg))
+    OUTPUT.mkdir(parents=True, exist_ok=True)
+    proc, _ = start_voila(apps / "explorer.ipynb", OUTPUT / "voila-yielding.log", classroom=True)
+    try:
+        server = psutil.Process(proc.pid)
+        deadline = time.time() + 120
+        while len(kernels := [c for c in server.children(recursive=True)
+                              if "ipykernel" in " ".join(c.cmdline())]) < 3:
+            assert time.time() < deadline, "the pool did not start"
+            time.sleep(0.2)
+        starts = sorted(k.create_time() for k in kernels)
+        assert all(b - a >= 0.9 for a, b in zip(starts, starts[1:])), starts
+        if pathlib.Path("/proc/self/autogroup").exists():          # Linux with autogroups
+            nice = {k.pid: pathlib.Path(f"/proc/{k.pid}/autogroup").read_text().split()[-1] for k in kernels}
+            assert set(nice.values()) == {"19"}, nice
+            assert pathlib.Path(f"/proc/{proc.pid}/autogroup").read_text().split()[-1] == \
+                pathlib.Path("/proc/self/autogroup").read_text().split()[-1]
+    finally:
+        stop(proc)
+
+
 def test_crafted_widget_messages_are_clamped_or_refused_and_the_kernel_carries_on(voila):
     url, log = voila
 
