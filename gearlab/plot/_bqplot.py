@@ -23,6 +23,16 @@ def _tick_format(lo: float, hi: float) -> str:
     return ".4~g" if 1e-2 <= m < 1e5 else ".3~s"
 
 
+def _decades(lo: float, hi: float, most: int = 7) -> np.ndarray | None:
+    """Ticks at whole decades (every second, third … so that at most ``most`` show) for a log axis
+    spanning more than three decades; None below that (the library's 1-2-5 ticks read well)."""
+    if not (0 < lo < hi and math.isfinite(hi)) or math.log10(hi / lo) <= 3:
+        return None
+    first, last = math.floor(math.log10(lo)), math.ceil(math.log10(hi))
+    step = max(1, math.ceil((last - first + 1) / most))
+    return 10.0 ** np.arange(first, last + 1, step)
+
+
 def _data_range(view: View, axis: str) -> tuple[float, float]:
     values = [np.asarray(getattr(s, axis), float) for s in view.series
               if s.kind in ("line", "points") and len(s.x)]
@@ -103,6 +113,7 @@ class Panel:
             with mark.hold_sync():
                 for name, value in self._traits(series, scales, lo, hi).items():
                     setattr(mark, name, value)
+                mark.display_legend = mark.display_legend and view.legend != "none"
             marks.append(mark)
             if label:
                 index[label] = mark
@@ -110,7 +121,8 @@ class Panel:
             if [m.model_id for m in self.figure.marks] != [m.model_id for m in marks]:
                 self.figure.marks = marks
             self.figure.title = view.title
-            self.figure.legend_location = view.legend
+            if view.legend != "none":
+                self.figure.legend_location = view.legend
         with self.x_axis.hold_sync():
             self.x_axis.label = view.xlabel
             self.x_axis.tick_format = _tick_format(x0, x1)
@@ -118,6 +130,7 @@ class Panel:
         with self.y_axis.hold_sync():
             self.y_axis.label = view.ylabel
             self.y_axis.tick_format = _tick_format(lo, hi)
+            self.y_axis.tick_values = _decades(lo, hi) if view.log_y else None
         for scale, (a, b) in ((self.x_scale, (view.xlim or (None, None))), (ys, (view.ylim or (None, None)))):
             with scale.hold_sync():
                 scale.min, scale.max = a, b

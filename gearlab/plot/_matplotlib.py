@@ -42,7 +42,7 @@ def draw(view: View, ax, baseline: View | None = None):
     ax.set_xlabel(view.xlabel)
     ax.set_ylabel(view.ylabel)
     ax.grid(alpha=0.25)
-    if any(s.label for s in view.series if s.kind in ("line", "points")):
+    if view.legend != "none" and any(s.label for s in view.series if s.kind in ("line", "points")):
         ax.legend(fontsize=7, loc={"top-right": "upper right", "top-left": "upper left"}[view.legend])
     return ax
 

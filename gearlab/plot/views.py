@@ -99,7 +99,8 @@ class View:
         Where the x ticks go (None: the drawing library's choice).
     legend : str
         The corner the legend takes: ``"top-right"`` or ``"top-left"`` (a spectrum's, whose mesh
-        harmonics are labelled along the top, and whose low frequencies leave the top left free).
+        harmonics are labelled along the top, and whose low frequencies leave the top left free),
+        or ``"none"`` where the title says it all (a phase portrait, whose orbit fills the corners).
     """
 
     title: str
@@ -206,7 +207,8 @@ def phase(response: "Response", quantity: str = "dte", points: int = POINTS) -> 
     return View(f"{name} phase portrait (•: once per mesh period)",
                 f"{name} ({unit})", f"{name} velocity ({unit}/s)",
                 (Series(x[-points:], v[-points:], label="trajectory", color="#9467bd", width=0.8),
-                 Series(px[-points:], pv[-points:], label="Poincaré", color="black", kind="points", width=12)))
+                 Series(px[-points:], pv[-points:], label="Poincaré", color="black", kind="points", width=12)),
+                legend="none")
 
 
 def stiffness(mesh: "MeshStiffness | MeshTable", pair: "GearPair | None" = None, n: int = 720) -> View:

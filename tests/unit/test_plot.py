@@ -86,10 +86,24 @@ def test_interactive_panels_hold_current_and_baseline_marks(results):
     trace, spectrum, phase = grid.panels
     assert trace.x_axis.label == "t (s)" and trace.y_axis.label == "y acceleration (m/s²)"
     assert spectrum.y_axis.label == "PSD ((m/s²)²/Hz)" and spectrum._log
+    ticks = np.log10(spectrum.y_axis.tick_values)            # whole decades, few enough to read
+    assert np.allclose(ticks, np.round(ticks)) and 2 <= len(ticks) <= 7
     assert trace.mark("pinion").colors == [views.COLORS["pinion"]]
     assert trace.mark("pinion", baseline=True).colors == [views.GREY]
     assert len(phase.mark("Poincaré").x) > 2
+    # the phase portrait's orbit fills every corner, and its title explains the dots: no legend box
+    assert not any(m.display_legend for m in phase.figure.marks)
+    assert trace.mark("pinion").display_legend and spectrum.mark("PSD").display_legend
     grid.close()
+
+
+def test_a_static_phase_portrait_has_no_legend_over_its_orbit(results):
+    import matplotlib.pyplot as plt
+    from gearlab.plot._matplotlib import draw
+    fig, ax = plt.subplots()
+    draw(views.phase(results["Response"]), ax)
+    assert ax.get_legend() is None and ax.lines
+    plt.close(fig)
 
 
 def test_a_panel_reuses_its_marks_and_drops_what_a_new_view_lacks():
