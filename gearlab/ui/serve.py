@@ -1,5 +1,6 @@
 """What the served notebooks need: the flags every gearlab Voila server runs with, the kernel
-client it talks to kernels through, and the wait for a student's request in a preheated kernel.
+client it talks to kernels through, and in a preheated kernel the loading (in turns, at the
+lowest priority) and the wait for a student's request.
 (Starting servers and driving browsers is the tests' and benchmarks' business:
 ``tests/serving.py``.)"""
 
