@@ -111,9 +111,8 @@ class Panel:
             mark = pool[used[series.kind]]
             used[series.kind] += 1
             with mark.hold_sync():
-                for name, value in self._traits(series, scales, lo, hi).items():
+                for name, value in self._traits(series, scales, lo, hi, view.legend != "none").items():
                     setattr(mark, name, value)
-                mark.display_legend = mark.display_legend and view.legend != "none"
             marks.append(mark)
             if label:
                 index[label] = mark
@@ -137,7 +136,7 @@ class Panel:
         self._current, self._base, self.view = current, base, view
 
     @staticmethod
-    def _traits(s, scales, lo, hi) -> dict:
+    def _traits(s, scales, lo, hi, legend: bool) -> dict:
         x = np.asarray(s.x, float)
         common = {"scales": scales, "colors": [s.color], "visible": True}
         if s.kind == "text":
@@ -145,7 +144,7 @@ class Panel:
                     "align": "middle"}
         if s.kind == "points":
             return {**common, "x": x, "y": np.asarray(s.y, float), "default_size": int(s.width),
-                    "marker": s.marker, "labels": [s.label], "display_legend": bool(s.label)}
+                    "marker": s.marker, "labels": [s.label], "display_legend": legend and bool(s.label)}
         if s.kind == "vline":
             if not math.isfinite(lo) or not math.isfinite(hi):
                 lo, hi = 0.0, 1.0
@@ -155,7 +154,7 @@ class Panel:
                     "line_style": "dashed" if s.dashed else "solid", "display_legend": False}
         return {**common, "x": x, "y": np.asarray(s.y, float), "stroke_width": s.width,
                 "line_style": "dashed" if s.dashed else "solid", "labels": [s.label],
-                "display_legend": bool(s.label)}
+                "display_legend": legend and bool(s.label)}
 
     def close(self) -> None:
         """Close every widget of the panel (its marks, scales, axes and figure)."""
