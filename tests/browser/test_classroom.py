@@ -58,6 +58,13 @@ def test_a_preheated_kernel_still_starts_from_the_students_url(tmp_path):
         stop(proc)
 
 
+def autogroup_nice(pid) -> int:
+    """The nice value of a process's autogroup. Linux prints nothing for the root autogroup (that of
+    a process whose session began before autogroups, as in some CI containers), whose nice is 0."""
+    fields = pathlib.Path(f"/proc/{pid}/autogroup").read_text().split()
+    return int(fields[-1]) if fields else 0
+
+
 def test_the_pools_kernels_start_one_a_second_and_yield_the_cores_to_the_server(tmp_path):
     """gearlab.ui.meter.YieldingKernelManager (apps/voila.json): kernel starts are a second apart,
     and each kernel's session (Linux autogroup) has the lowest priority while the server keeps its
@@ -82,10 +89,9 @@ def test_the_pools_kernels_start_one_a_second_and_yield_the_cores_to_the_server(
         starts = sorted(k.create_time() for k in kernels)
         assert all(b - a >= 0.9 for a, b in zip(starts, starts[1:])), starts
         if pathlib.Path("/proc/self/autogroup").exists():          # Linux with autogroups
-            nice = {k.pid: pathlib.Path(f"/proc/{k.pid}/autogroup").read_text().split()[-1] for k in kernels}
-            assert set(nice.values()) == {"19"}, nice
-            assert pathlib.Path(f"/proc/{proc.pid}/autogroup").read_text().split()[-1] == \
-                pathlib.Path("/proc/self/autogroup").read_text().split()[-1]
+            nice = {k.pid: autogroup_nice(k.pid) for k in kernels}
+            assert set(nice.values()) == {19}, nice
+            assert autogroup_nice(proc.pid) == autogroup_nice("self")
     finally:
         stop(proc)
 
