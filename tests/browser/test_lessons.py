@@ -137,23 +137,32 @@ def test_the_mesh_animation_moves_in_step_with_its_stiffness(lessons_server, bro
 
 
 def test_every_lesson_renders_without_an_error(lessons_server, browser):
-    """Each page as a student opens it, kept as a screenshot to look at."""
+    """Each page as a student opens it, kept as a screenshot to look at. Two pages load at once
+    (a kernel each, one per core): the times kept are each page's with one other loading."""
+    import collections
     import pathlib
-    times = {}
-    for path in sorted(pathlib.Path(__file__).resolve().parents[2].joinpath("lessons").glob("*.ipynb")):
-        page = browser.new_page(viewport={"width": 1280, "height": 1000})
-        t0 = time.perf_counter()
-        page.goto(lessons_server + f"voila/render/{path.name}", wait_until="domcontentloaded",
-                  timeout=180_000)
-        # the last cell is on the page once every cell before it has run
-        last = {"00_index.ipynb": "text=predictions in", "99_wrap_up.ipynb": "text=Where to go next"}
-        page.wait_for_selector(last.get(path.name, "hr"), timeout=120_000)
-        if path.name not in last:
+    # the last cell is on the page once every cell before it has run
+    last = {"00_index.ipynb": "text=predictions in", "99_wrap_up.ipynb": "text=Where to go next"}
+    times, loading = {}, collections.deque()
+
+    def check(name, page, t0):
+        page.wait_for_selector(last.get(name, "hr"), timeout=120_000)
+        if name not in last:
             page.wait_for_function("() => document.querySelectorAll('a[href=\"00_index.ipynb\"]').length >= 2",
                                    timeout=120_000)
-        times[path.name] = round(time.perf_counter() - t0, 1)
+        times[name] = round(time.perf_counter() - t0, 1)
         body = page.inner_text("body")
-        assert "Traceback" not in body and "There was an error" not in body, path.name
-        page.screenshot(path=str(OUT / f"lesson_{path.stem}.png"), full_page=True)
+        assert "Traceback" not in body and "There was an error" not in body, name
+        page.screenshot(path=str(OUT / f"lesson_{pathlib.Path(name).stem}.png"), full_page=True)
         page.close()
+
+    for path in sorted(pathlib.Path(__file__).resolve().parents[2].joinpath("lessons").glob("*.ipynb")):
+        if len(loading) == 2:
+            check(*loading.popleft())
+        page = browser.new_page(viewport={"width": 1280, "height": 1000})
+        t0 = time.perf_counter()
+        page.goto(lessons_server + f"voila/render/{path.name}", wait_until="commit", timeout=180_000)
+        loading.append((path.name, page, t0))
+    while loading:
+        check(*loading.popleft())
     (OUT / "lesson_page_times.json").write_text(json.dumps(times, indent=1))

@@ -96,8 +96,12 @@ def test_the_kernels_of_a_refilling_pool_preheat_one_at_a_time(tmp_path):
     script = """
 import os, sys, time
 os.cpu_count = lambda: 2
+import types
 import gearlab
+import gearlab.ui
 from gearlab.ui import serve
+sys.modules["scipy.signal"] = types.ModuleType("scipy.signal")      # the loading itself is the sleep below
+gearlab.ui.EXPORTS.clear()
 gearlab.warmup = lambda: (print("start", time.time(), flush=True), time.sleep(1.5), print("end", time.time(), flush=True))
 serve.preheat()
 """
