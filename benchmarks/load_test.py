@@ -10,11 +10,14 @@ student toggles random error or moves the speed or torque slider, and times the 
 the statistics panel (the last of the burst that redraws every panel) arrives.
 
 Prints per N: time to first dashboard (GET until the first run is drawn) median and max, update
-latency median / p95 / max, memory (USS of each kernel, the server's RSS), updates lost (no
-redraw within 20 s) and errors (an error message shown on the page).
+latency median / p95 / max (over the whole class, by quarter minute, and in session: from the
+last first dashboard until Voila refills its pool, a minute after the rush), memory (USS of each
+kernel, the server's RSS), updates lost (no redraw within 20 s) and errors (an error message
+shown on the page).
 
 ``--hammer K`` makes K of the N students send speed changes as fast as the protocol allows (one
-every 10 ms, never waiting for a redraw; each in a process of its own, as on a machine of its own)
+every 10 ms, never waiting for a redraw; each in a process of its own, as on a machine of its own,
+reading what its kernel sends without decoding it)
 and first runs one student alone: it prints the others' p95 against the one student's, the figure a
 hammering page must not double.
 """
@@ -25,6 +28,7 @@ import argparse
 import asyncio
 import json
 import multiprocessing
+import os
 import pathlib
 import random
 import statistics
@@ -123,6 +127,7 @@ async def hammer(i: int, url: str, duration: float, out: dict) -> None:
             out["errors"].append(f"hammer {i}: no dashboard")
             return
         speed = client.find("FloatSliderModel", description="speed (rpm)")
+        client.stop_decoding()
         end, k = time.perf_counter() + duration, 0
         while time.perf_counter() < end:
             await client.set(speed, float(1000 + 50 * (k % 60)))
@@ -137,6 +142,11 @@ def _hammer_process(i: int, url: str, duration: float, results) -> None:
     """A hammering page in a process of its own, as it would be on a machine of its own: its
     reading and decoding do not share the measuring students' event loop."""
     out = {"errors": [], "kernels": [], "hammered": 0}
+    os.setsid()                                            # a session of its own, at the lowest priority
+    try:                                                   # (as the kernels): its work is not the server's
+        pathlib.Path("/proc/self/autogroup").write_text("19")
+    except OSError:
+        os.nice(19)
     asyncio.run(hammer(i, url, duration, out))
     results.put(out)
 
@@ -175,6 +185,7 @@ def run(n: int, duration: float, hammers: int = 0) -> dict:
         settings = json.loads((ROOT / "apps" / "voila.json").read_text())
         settings["VoilaConfiguration"]["default_pool_size"] = n
         (config / "voila.json").write_text(json.dumps(settings))
+        refill = settings["VoilaKernelManager"]["fill_delay"]
         log = out_dir / f"voila-load-{n}.log"
         proc, url = start_voila(notebook, log, classroom=True, timeout=120)
         try:
@@ -182,7 +193,7 @@ def run(n: int, duration: float, hammers: int = 0) -> dict:
             warm = wait_for_pool(server, n, log)
             result = asyncio.run(classroom(url, n, duration, hammers))
             used = [k for k in kernels(server) if any(kid in " ".join(k.cmdline()) for kid in result["kernels"])]
-            result.update(pool=warm, kernel_mb=[k.memory_full_info().uss / 1e6 for k in used],
+            result.update(pool=warm, refill=refill, kernel_mb=[k.memory_full_info().uss / 1e6 for k in used],
                           kernel_rss=[k.memory_info().rss / 1e6 for k in used],
                           all_kernels=len(kernels(server)), server_mb=server.memory_info().rss / 1e6)
         finally:
@@ -222,10 +233,16 @@ def main():
             spans = [(t0, t0 + 15) for t0 in range(0, int(max(r["when"])) + 1, 15)]
             print("  p95 by when the change was made: " + ", ".join(
                 f"{a}-{b} s {pct([x for x, w in zip(lat, r['when']) if a <= w < b], 0.95):.0f} ms" for a, b in spans))
+            # the class in session: every first dashboard shown, the pool not yet refilling
+            since, until = max(r["first"]), r["refill"]
+            session = [x for x, w in zip(lat, r["when"]) if since <= w < until]
+            print(f"  in session ({since:.0f}-{until:.0f} s: after the last first dashboard, before the pool "
+                  f"refills): p95 {pct(session, 0.95):.0f} ms over {len(session)} changes")
         print(f"  updates lost: {r['lost']}, errors: {len(r['errors'])}")
         if args.hammer and lat:
             print(f"  {args.hammer} hammering ({r['hammered']} changes sent): the other {n - args.hammer}'s p95 "
-                  f"{pct(lat, 0.95):.0f} ms = {pct(lat, 0.95) / alone:.2f}x one student alone")
+                  f"{pct(lat, 0.95):.0f} ms = {pct(lat, 0.95) / alone:.2f}x one student alone; in session "
+                  f"{pct(session, 0.95):.0f} ms = {pct(session, 0.95) / alone:.2f}x")
         for e in r["errors"][:5]:
             print(f"    {e}")
 

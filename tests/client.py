@@ -113,6 +113,16 @@ class DashboardClient:
                     self._updates.append((time.perf_counter(), content["comm_id"], data.get("state", {})))
             self._new.set()
 
+    def stop_decoding(self) -> None:
+        """From now on read what the kernel sends and drop it undecoded (states are no longer
+        followed): a page that only sends, whose decoding would be its own machine's work."""
+        self._reader.cancel()
+
+        async def drop():
+            while await self._ws.read_message() is not None:
+                pass
+        self._reader = asyncio.ensure_future(drop())
+
     def _send(self, content: dict, msg_type: str, metadata: dict | None = None) -> asyncio.Future:
         msg = {"header": {"msg_id": uuid.uuid4().hex, "username": "student", "session": self.session,
                           "msg_type": msg_type, "version": "5.3"},

@@ -10,11 +10,12 @@ import time
 from collections import deque
 
 from jupyter_server.services.kernels.connection.channels import ZMQChannelsWebsocketConnection
-from jupyter_server.services.kernels.kernelmanager import ServerKernelManager
+from jupyter_server._tz import utcnow
+from jupyter_server.services.kernels.kernelmanager import AsyncMappingKernelManager, ServerKernelManager
 from tornado.ioloop import IOLoop
 from traitlets import Float, Int
 
-__all__ = ["MeteredConnection", "YieldingKernelManager"]
+__all__ = ["MeteredConnection", "YieldingKernelManager", "LeanMappingKernelManager"]
 
 
 class MeteredConnection(ZMQChannelsWebsocketConnection):
@@ -114,3 +115,42 @@ class YieldingKernelManager(ServerKernelManager):
                 group.write("19")
         except OSError as exc:                      # no autogroups here, or the kernel already gone
             self.log.debug("gearlab: kernel %s keeps its priority (%s)", pid, exc)
+
+
+class LeanMappingKernelManager(AsyncMappingKernelManager):
+    """jupyter-server's manager of a server's kernels, reading a kernel's activity (what the idle
+    culler goes by) from the headers of its IOPub messages alone.
+
+    The server reads every message each kernel publishes to record when it was last active and
+    whether it is busy; jupyter-server's own reading checks each message's signature and parses
+    its dates, and parses a status message twice. With twenty students it was the largest share
+    of the one server process's time after relaying the messages themselves (30 % with two
+    pages sending changes nonstop, measured with py-spy). Here the header, the parent's header
+    and a status message's content are unpacked and nothing else; what is recorded, and when, is
+    jupyter-server's (``untracked_message_types``, a busy kernel active throughout, a status
+    after start read as idle).
+    """
+
+    def start_watching_activity(self, kernel_id: str) -> None:
+        """Record the activity of kernel ``kernel_id`` from its IOPub messages."""
+        kernel = self._kernels[kernel_id]
+        kernel.reason = ""
+        kernel.last_activity = utcnow()
+        kernel._activity_stream = kernel.connect_iopub()
+        session = kernel.session
+
+        def record_activity(msg_list: list) -> None:
+            _, parts = session.feed_identities(msg_list)      # signature, header, parent, metadata, content
+            msg_type = session.unpack(parts[1]).get("msg_type")
+            parent_type = session.unpack(parts[2]).get("msg_type")
+            if self.track_message_type(msg_type) or self.track_message_type(parent_type) \
+                    or kernel.execution_state == "busy":
+                self.last_kernel_activity = kernel.last_activity = utcnow()
+            if msg_type == "status":
+                state = session.unpack(parts[4])["execution_state"]
+                if self.track_message_type(parent_type):
+                    kernel.execution_state = state
+                elif kernel.execution_state == "starting" and state != "starting":
+                    kernel.execution_state = "idle"
+
+        kernel._activity_stream.on_recv(record_activity)

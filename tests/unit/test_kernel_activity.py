@@ -1,0 +1,59 @@
+"""gearlab.ui.meter.LeanMappingKernelManager records a kernel's activity as jupyter-server's own
+manager does (what the idle culler goes by), from real kernels' messages."""
+
+import asyncio
+import time
+
+from jupyter_server.services.kernels.kernelmanager import AsyncMappingKernelManager
+
+from gearlab.ui.meter import LeanMappingKernelManager
+from helpers import in_thread
+
+
+async def _watch(manager_class) -> dict:
+    """Start a kernel under ``manager_class``; what it records while idle, when asked for its
+    info (an untracked message), and while running code."""
+    manager = manager_class()
+    kid = await manager.start_kernel()
+    kernel = manager.get_kernel(kid)
+    client = kernel.client()
+    client.start_channels()
+    try:
+        await client.wait_for_ready(timeout=60)
+        deadline = time.monotonic() + 30
+        while kernel.execution_state == "starting" and time.monotonic() < deadline:
+            await asyncio.sleep(0.05)
+        seen = {"after start": kernel.execution_state}
+        await asyncio.sleep(0.3)
+        idle_since = kernel.last_activity
+        await client.kernel_info(reply=True, timeout=30)
+        await asyncio.sleep(0.3)
+        seen["kernel info counts as activity"] = kernel.last_activity > idle_since
+        before = kernel.last_activity
+        msg_id = client.execute("import time; time.sleep(0.6)")
+        states = set()
+        deadline = time.monotonic() + 30
+        while time.monotonic() < deadline:
+            states.add(kernel.execution_state)
+            reply = await client.get_shell_msg(timeout=30) if "busy" in states else None
+            if reply is not None and reply["parent_header"].get("msg_id") == msg_id:
+                break
+            await asyncio.sleep(0.05)
+        await asyncio.sleep(0.3)
+        seen["busy while running"] = "busy" in states
+        seen["after running"] = kernel.execution_state
+        seen["running counts as activity"] = kernel.last_activity > before
+        seen["the manager's last activity"] = manager.last_kernel_activity >= kernel.last_activity
+        return seen
+    finally:
+        client.stop_channels()
+        await manager.shutdown_kernel(kid, now=True)
+
+
+def test_the_lean_manager_records_what_jupyter_servers_own_records():
+    lean = in_thread(lambda: _watch(LeanMappingKernelManager))
+    own = in_thread(lambda: _watch(AsyncMappingKernelManager))
+    assert lean == own
+    assert lean == {"after start": "idle", "kernel info counts as activity": False, "busy while running": True,
+                    "after running": "idle", "running counts as activity": True,
+                    "the manager's last activity": True}
