@@ -158,23 +158,26 @@ def spectrum(spec: "Spectrum", f_max: float | None = None, points: int = POINTS,
     spec : Spectrum
         From :func:`gearlab.psd`.
     f_max : float, optional
-        Highest frequency shown, Hz (default 3.5 f_m).
+        Highest frequency shown, Hz (default 3.5 f_m); at most the spectrum's own highest, its
+        Nyquist frequency (a fast pinion's 2 f_m can lie beyond it: no harmonic is marked where
+        there is no spectrum).
     points : int
         The most points of the curve.
     sidebands : bool
         Mark the sidebands found by :meth:`Spectrum.peaks`.
     """
     fm = spec.mesh_frequency
-    f_max = 3.5 * fm if f_max is None else float(f_max)
+    f_max = min(3.5 * fm if f_max is None else float(f_max), float(spec.frequency[-1]))
     keep = spec.frequency <= f_max
     f, p = envelope(spec.frequency[keep], np.maximum(spec.density[keep], np.finfo(float).tiny), points // 2)
     top = float(p.max())
     bottom = max(float(p.min()), top * 1e-10)          # ten decades, not the numerical floor
     harmonics = np.arange(1, int(f_max // fm) + 1) * fm
-    series = [Series(f, p, label="PSD", color="#2ca02c"),
-              Series(harmonics, np.zeros_like(harmonics), color="#555555", kind="vline", dashed=True, width=0.8),
-              Series(harmonics, np.full_like(harmonics, top * 10), color="#333333", kind="text",
-                     text=tuple("f_m" if h == 1 else f"{h}f_m" for h in range(1, len(harmonics) + 1)))]
+    series = [Series(f, p, label="PSD", color="#2ca02c")]
+    if harmonics.size:
+        series += [Series(harmonics, np.zeros_like(harmonics), color="#555555", kind="vline", dashed=True, width=0.8),
+                   Series(harmonics, np.full_like(harmonics, top * 10), color="#333333", kind="text",
+                          text=tuple("f_m" if h == 1 else f"{h}f_m" for h in range(1, len(harmonics) + 1)))]
     if sidebands:
         peaks = [pk for pk in spec.peaks() if "×f_" in pk.label]
         if peaks:

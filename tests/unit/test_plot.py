@@ -62,6 +62,25 @@ def test_the_static_spectrum_marks_the_mesh_harmonics_and_sidebands(results):
     assert "sidebands (shaft orders)" in [t.get_text() for t in ax.get_legend().get_texts()]
 
 
+def test_a_spectrum_ends_at_its_nyquist_frequency_and_marks_only_the_harmonics_below_it():
+    """At 35 000 rpm (the explorer's top speed) the output's Nyquist frequency lies between f_m
+    and 2 f_m: 2 f_m and 3 f_m are not marked over an empty axis."""
+    r = gearlab.simulate(presets.study_pair(), gearlab.Operating(35_000.0, 2340.7), duration=0.02)
+    spec = gearlab.psd(r, "pinion_y")
+    nyquist = spec.frequency[-1]
+    assert spec.mesh_frequency < nyquist < 2 * spec.mesh_frequency
+    view = views.spectrum(spec)
+    assert view.xlim[1] == pytest.approx(nyquist)
+    marked = [x for s in view.series if s.kind == "vline" for x in s.x]
+    assert marked == pytest.approx([spec.mesh_frequency])
+
+
+def test_a_spectrum_shows_three_and_a_half_mesh_harmonics_where_it_reaches_them(results):
+    spec = results["Spectrum"]
+    assert spec.frequency[-1] > 3.5 * spec.mesh_frequency
+    assert views.spectrum(spec).xlim[1] == pytest.approx(3.5 * spec.mesh_frequency)
+
+
 def test_a_baseline_is_drawn_in_grey_underneath(results):
     r = results["Response"]
     quiet = gearlab.simulate(r.pair, r.operating, duration=0.1)
