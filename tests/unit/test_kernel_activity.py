@@ -30,15 +30,15 @@ async def _watch(manager_class) -> dict:
         await asyncio.sleep(0.3)
         seen["kernel info counts as activity"] = kernel.last_activity > idle_since
         before = kernel.last_activity
-        msg_id = client.execute("import time; time.sleep(0.6)")
         states = set()
-        deadline = time.monotonic() + 30
-        while time.monotonic() < deadline:
-            states.add(kernel.execution_state)
-            reply = await client.get_shell_msg(timeout=30) if "busy" in states else None
-            if reply is not None and reply["parent_header"].get("msg_id") == msg_id:
-                break
-            await asyncio.sleep(0.05)
+
+        async def watch():
+            while True:
+                states.add(kernel.execution_state)
+                await asyncio.sleep(0.05)
+        watching = asyncio.ensure_future(watch())
+        await client.execute("import time; time.sleep(0.6)", reply=True, timeout=30)
+        watching.cancel()
         await asyncio.sleep(0.3)
         seen["busy while running"] = "busy" in states
         seen["after running"] = kernel.execution_state
