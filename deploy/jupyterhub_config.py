@@ -82,6 +82,8 @@ c.Spawner.args = ["--VoilaConfiguration.show_tracebacks=False", "--VoilaConfigur
                   "--ServerApp.terminals_enabled=False",
                   # each page's messages to its kernel metered (gearlab.ui.meter)
                   "--ServerApp.kernel_websocket_connection_class=gearlab.ui.meter.MeteredConnection",
+                  # a kernel's activity read from its messages' headers alone (gearlab.ui.meter)
+                  "--ServerApp.kernel_manager_class=gearlab.ui.meter.LeanMappingKernelManager",
                   # the files every student's server shares (the local spawner: the repository) read-only
                   "--ServerApp.contents_manager_class=gearlab.ui.contents.ReadOnlyContents",
                   *kernel_flags,
@@ -90,7 +92,9 @@ c.Spawner.args = ["--VoilaConfiguration.show_tracebacks=False", "--VoilaConfigur
 c.Spawner.environment = {k: v for k, v in {"GEARLAB_CLASS_LOG": env("GEARLAB_CLASS_LOG"),
                                             "NUMBA_CACHE_DIR": env("NUMBA_CACHE_DIR"),
                                             # a page sending changes nonstop takes a tenth of a core
-                                            "GEARLAB_MAX_SHARE": "0.1"}.items() if v}
+                                            "GEARLAB_MAX_SHARE": "0.1",
+                                            # a page is alone on its kernel: no echo of its own changes
+                                            "JUPYTER_WIDGETS_ECHO": "0"}.items() if v}
 # per student (docs/classroom.md: a kernel holds ~205 MB, a Voila server ~110 MB; one run of the
 # default dashboard ~60 ms of a core). The local spawner passes them on as MEM_LIMIT/CPU_LIMIT;
 # spawners that run containers (KubeSpawner, DockerSpawner, SystemdSpawner) enforce them.

@@ -25,12 +25,16 @@ singleuser:
   extraEnv:
     # every student's kernels write to the class view's log
     GEARLAB_CLASS_LOG: postgresql://gearlab@class-log.example.edu/class
+    # a page sending changes nonstop takes a tenth of a core; a page is alone on its kernel
+    GEARLAB_MAX_SHARE: "0.1"
+    JUPYTER_WIDGETS_ECHO: "0"
   cmd:
     - jupyterhub-singleuser
     - --VoilaConfiguration.show_tracebacks=False
     - --VoilaConfiguration.strip_sources=True
     - --ServerApp.terminals_enabled=False
     - --ServerApp.kernel_websocket_connection_class=gearlab.ui.meter.MeteredConnection
+    - --ServerApp.kernel_manager_class=gearlab.ui.meter.LeanMappingKernelManager
     - --ServerApp.contents_manager_class=gearlab.ui.contents.ReadOnlyContents
     - --MappingKernelManager.cull_idle_timeout=1800
     - --MappingKernelManager.cull_interval=120

@@ -49,6 +49,24 @@ def execute_notebook(nb, timeout: float, path=None):
 OUTPUT = pathlib.Path(__file__).resolve().parents[1] / "test-output"
 
 
+def hub_config(names=("Spawner.args", "Spawner.environment")) -> dict:
+    """What deploy/jupyterhub_config.py sets, as the hub reads it (in a process of its own, with
+    the password ``make hub`` would pass): ``{name: value}`` for each dotted name asked for."""
+    import json
+    import os
+    import subprocess
+    import sys
+    root = OUTPUT.parent
+    code = ("import runpy, json, traitlets.config as t\n"
+            "c = t.Config()\n"
+            f"runpy.run_path({str(root / 'deploy' / 'jupyterhub_config.py')!r}, init_globals={{'c': c, 'get_config': lambda: c}})\n"
+            f"print(json.dumps({{n: c[n.split('.')[0]][n.split('.')[1]] for n in {list(names)!r}}}, default=list))")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120, cwd=root,
+                         env={**os.environ, "GEARLAB_HUB_PASSWORD": "x"})
+    assert out.returncode == 0, out.stderr[-800:]
+    return json.loads(out.stdout.strip().splitlines()[-1])
+
+
 def with_supports(pair, stiffness, damping=0.0, mesh_damping_ratio=None):
     """The pair with the given support stiffness/damping on both members."""
     def member(g):

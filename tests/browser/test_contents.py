@@ -12,6 +12,7 @@ import urllib.request
 
 import nbformat
 
+from helpers import hub_config
 from serving import free_port, stop
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
@@ -30,7 +31,7 @@ def _request(url, token, method="GET", body=None):
 def test_the_hub_servers_contents_are_read_only(tmp_path):
     lesson = nbformat.writes(nbformat.v4.new_notebook())
     (tmp_path / "lesson.ipynb").write_text(lesson)
-    args = next(a for a in _hub_args() if a.startswith("--ServerApp.contents_manager_class="))
+    args = next(a for a in hub_config()["Spawner.args"] if a.startswith("--ServerApp.contents_manager_class="))
     port, token = free_port(), "t0k3n"
     server = pathlib.Path(sys.executable).with_name("jupyter-server")
     proc = subprocess.Popen([str(server), f"--port={port}", "--ServerApp.ip=127.0.0.1", "--no-browser",
@@ -65,14 +66,3 @@ def test_the_hub_servers_contents_are_read_only(tmp_path):
     assert (tmp_path / "lesson.ipynb").read_text() == lesson
     assert read[0] == 200
 
-
-def _hub_args() -> list:
-    """The single-user servers' arguments in deploy/jupyterhub_config.py, as the hub reads them."""
-    code = ("import runpy, json, traitlets.config as t\n"
-            "c = t.Config()\n"
-            f"runpy.run_path({str(ROOT / 'deploy' / 'jupyterhub_config.py')!r}, init_globals={{'c': c, 'get_config': lambda: c}})\n"
-            "print(json.dumps(list(c.Spawner.args)))")
-    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120, cwd=ROOT,
-                         env={**os.environ, "GEARLAB_HUB_PASSWORD": "x"})
-    assert out.returncode == 0, out.stderr[-800:]
-    return json.loads(out.stdout.strip().splitlines()[-1])
