@@ -12,14 +12,17 @@ the statistics panel (the last of the burst that redraws every panel) arrives.
 Prints per N: time to first dashboard (GET until the first run is drawn) median and max, update
 latency median / p95 / max (over the whole class, by quarter minute, and in session: from the
 last first dashboard until Voila refills its pool, a minute after the rush), memory (USS of each
-kernel, the server's RSS), updates lost (no redraw within 20 s) and errors (an error message
-shown on the page).
+kernel, the server's RSS), updates lost (no redraw within 20 s), errors (an error message
+shown on the page), and the CPU the server, a student's kernel and a hammering page's kernel
+took over the class (cores).
 
-``--hammer K`` makes K of the N students send speed changes as fast as the protocol allows (one
-every 10 ms, never waiting for a redraw; each in a process of its own, as on a machine of its own,
-reading what its kernel sends without decoding it)
-and first runs one student alone: it prints the others' p95 against the one student's, the figure a
-hammering page must not double.
+``--hammer K`` makes K of the N students drag the speed slider nonstop, as fast as the widget
+protocol allows: each change sent as soon as the kernel is idle after the last, as a browser's
+widget sends them (ipywidgets keeps one message pending per widget), never waiting for a redraw;
+``--flood`` makes them send a change every 10 ms regardless, as only a script would. Each runs in a
+process of its own, as on a machine of its own, reading only the kernel's idle statuses of what it
+sends. The script then first runs one student alone and prints the others' p95 against the one
+student's, the figure a hammering page must not double.
 """
 
 from __future__ import annotations
@@ -54,6 +57,12 @@ def kernels(server: psutil.Process) -> list[psutil.Process]:
         except psutil.Error:                       # a kernel exiting (a zombie) or gone
             pass
     return found
+
+
+def cpu_seconds(process: psutil.Process) -> float:
+    """The CPU time a process has used (user and system), s."""
+    times = process.cpu_times()
+    return times.user + times.system
 
 
 def wait_for_pool(server: psutil.Process, n: int, log: pathlib.Path, timeout: float = 300.0) -> float:
@@ -118,8 +127,10 @@ async def student(i: int, url: str, duration: float, out: dict) -> None:
         client.close()
 
 
-async def hammer(i: int, url: str, duration: float, out: dict) -> None:
-    """A page that sends speed changes every 10 ms for ``duration`` s without waiting."""
+async def hammer(i: int, url: str, duration: float, out: dict, flood: bool = False) -> None:
+    """A page that drags the speed slider nonstop for ``duration`` s, as fast as the widget
+    protocol allows (each change sent once the kernel is idle after the last, as a browser's
+    widget does); ``flood``: a change every 10 ms without waiting for anything."""
     client = await DashboardClient.open(url)
     out["kernels"].append(client.kernel_id)
     try:
@@ -130,15 +141,19 @@ async def hammer(i: int, url: str, duration: float, out: dict) -> None:
         client.stop_decoding()
         end, k = time.perf_counter() + duration, 0
         while time.perf_counter() < end:
-            await client.set(speed, float(1000 + 50 * (k % 60)))
+            value = float(1000 + 50 * (k % 60))
             k += 1
-            await asyncio.sleep(0.01)
+            if flood:
+                await client.set(speed, value)
+                await asyncio.sleep(0.01)
+            elif not await client.drag(speed, value, timeout=max(0.1, end - time.perf_counter())):
+                break                                      # (the class ended while it waited)
         out["hammered"] += k
     finally:
         client.close()
 
 
-def _hammer_process(i: int, url: str, duration: float, results) -> None:
+def _hammer_process(i: int, url: str, duration: float, results, flood: bool = False) -> None:
     """A hammering page in a process of its own, as it would be on a machine of its own: its
     reading and decoding do not share the measuring students' event loop."""
     out = {"errors": [], "kernels": [], "hammered": 0}
@@ -147,15 +162,17 @@ def _hammer_process(i: int, url: str, duration: float, results) -> None:
         pathlib.Path("/proc/self/autogroup").write_text("19")
     except OSError:
         os.nice(19)
-    asyncio.run(hammer(i, url, duration, out))
+    asyncio.run(hammer(i, url, duration, out, flood))
     results.put(out)
 
 
-async def classroom(url: str, n: int, duration: float, hammers: int = 0) -> dict:
+async def classroom(url: str, n: int, duration: float, hammers: int = 0, flood: bool = False) -> dict:
     out = {"first": [], "latency": [], "when": [], "lost": 0, "errors": [], "kernels": [], "hammered": 0,
+           "hammer_kernels": [],
            "start": time.perf_counter()}
     results = multiprocessing.Queue()
-    pages = [multiprocessing.Process(target=_hammer_process, args=(i, url, duration, results)) for i in range(hammers)]
+    pages = [multiprocessing.Process(target=_hammer_process, args=(i, url, duration, results, flood))
+             for i in range(hammers)]
     for page in pages:
         page.start()
     await asyncio.gather(*(student(i, url, duration, out) for i in range(hammers, n)))
@@ -163,6 +180,7 @@ async def classroom(url: str, n: int, duration: float, hammers: int = 0) -> dict
         got = await asyncio.get_running_loop().run_in_executor(None, results.get)
         out["errors"] += got["errors"]
         out["kernels"] += got["kernels"]
+        out["hammer_kernels"] += got["kernels"]
         out["hammered"] += got["hammered"]
     for page in pages:
         page.join()
@@ -174,7 +192,7 @@ def pct(values, q):
     return values[min(len(values) - 1, round(q * (len(values) - 1)))] if values else float("nan")
 
 
-def run(n: int, duration: float, hammers: int = 0) -> dict:
+def run(n: int, duration: float, hammers: int = 0, flood: bool = False) -> dict:
     out_dir = ROOT / "test-output" / "bench"
     out_dir.mkdir(parents=True, exist_ok=True)
     with tempfile.TemporaryDirectory() as tmp:
@@ -191,8 +209,16 @@ def run(n: int, duration: float, hammers: int = 0) -> dict:
         try:
             server = psutil.Process(proc.pid)
             warm = wait_for_pool(server, n, log)
-            result = asyncio.run(classroom(url, n, duration, hammers))
+            pool = {k.pid: cpu_seconds(k) for k in kernels(server)}
+            began, server_cpu = time.perf_counter(), cpu_seconds(server)
+            result = asyncio.run(classroom(url, n, duration, hammers, flood))
+            took = time.perf_counter() - began
             used = [k for k in kernels(server) if any(kid in " ".join(k.cmdline()) for kid in result["kernels"])]
+            cores = {kid: (cpu_seconds(k) - pool.get(k.pid, 0.0)) / took for k in used
+                     for kid in result["kernels"] if kid in " ".join(k.cmdline())}
+            result.update(server_cores=(cpu_seconds(server) - server_cpu) / took,
+                          hammer_cores=[c for kid, c in cores.items() if kid in result["hammer_kernels"]],
+                          student_cores=[c for kid, c in cores.items() if kid not in result["hammer_kernels"]])
             result.update(pool=warm, refill=refill, kernel_mb=[k.memory_full_info().uss / 1e6 for k in used],
                           kernel_rss=[k.memory_info().rss / 1e6 for k in used],
                           all_kernels=len(kernels(server)), server_mb=server.memory_info().rss / 1e6)
@@ -206,7 +232,10 @@ def main():
     ap.add_argument("--students", type=int, nargs="+", default=[5, 10, 20])
     ap.add_argument("--duration", type=float, default=60.0, help="seconds of control changes per class")
     ap.add_argument("--hammer", type=int, default=0,
-                    help="how many of the students send changes as fast as they can (first: one student alone)")
+                    help="how many of the students drag a slider as fast as the widget protocol allows "
+                         "(first: one student alone)")
+    ap.add_argument("--flood", action="store_true",
+                    help="the hammering students send a change every 10 ms without waiting for the kernel")
     args = ap.parse_args()
     if max(args.students) > 40 or args.duration > 600 or not 0 <= args.hammer < min(args.students):
         raise SystemExit("bounded: at most 40 students and 600 s, and fewer hammering than students")
@@ -217,7 +246,7 @@ def main():
     print(f"classroom load test: apps/explorer.ipynb served as `make serve`, {psutil.cpu_count()} cores, "
           f"{args.duration:g} s of changes per class")
     for n in args.students:
-        r = run(n, args.duration, args.hammer)
+        r = run(n, args.duration, args.hammer, args.flood)
         lat = [x * 1e3 for x in r["latency"]]
         first = r["first"] or [float("nan")]
         print(f"\n{n} students (pool of {n} preheated in {r['pool']:.0f} s):")
@@ -239,8 +268,11 @@ def main():
             print(f"  in session ({since:.0f}-{until:.0f} s: after the last first dashboard, before the pool "
                   f"refills): p95 {pct(session, 0.95):.0f} ms over {len(session)} changes")
         print(f"  updates lost: {r['lost']}, errors: {len(r['errors'])}")
+        print(f"  CPU over the class ({args.duration:g} s of changes and the first dashboards): the server "
+              f"{r['server_cores']:.2f} of a core, a student's kernel {statistics.mean(r['student_cores']):.3f}"
+              + (f", a hammering page's kernel {statistics.mean(r['hammer_cores']):.3f}" if r["hammer_cores"] else ""))
         if args.hammer and lat:
-            print(f"  {args.hammer} hammering ({r['hammered']} changes sent): the other {n - args.hammer}'s p95 "
+            print(f"  {args.hammer} {'flooding' if args.flood else 'hammering'} ({r['hammered']} changes sent): the other {n - args.hammer}'s p95 "
                   f"{pct(lat, 0.95):.0f} ms = {pct(lat, 0.95) / alone:.2f}x one student alone; in session "
                   f"{pct(session, 0.95):.0f} ms = {pct(session, 0.95) / alone:.2f}x")
         for e in r["errors"][:5]:

@@ -80,8 +80,10 @@ kernel_flags = [f for f in VOILA_FLAGS if f.startswith(("--MappingKernelManager.
 c.Spawner.args = ["--VoilaConfiguration.show_tracebacks=False", "--VoilaConfiguration.strip_sources=True",
                   # no shell for a student: jupyter-server would open terminals to its REST API
                   "--ServerApp.terminals_enabled=False",
-                  # each page's messages to its kernel metered (gearlab.ui.meter)
+                  # each page's messages to its kernel metered (gearlab.ui.meter), to 5 a second
+                  # after a burst: more than a page's runs at its share of a core can use
                   "--ServerApp.kernel_websocket_connection_class=gearlab.ui.meter.MeteredConnection",
+                  "--MeteredConnection.rate=5",
                   # a kernel's activity read from its messages' headers alone (gearlab.ui.meter)
                   "--ServerApp.kernel_manager_class=gearlab.ui.meter.LeanMappingKernelManager",
                   # the files every student's server shares (the local spawner: the repository) read-only

@@ -34,6 +34,7 @@ singleuser:
     - --VoilaConfiguration.strip_sources=True
     - --ServerApp.terminals_enabled=False
     - --ServerApp.kernel_websocket_connection_class=gearlab.ui.meter.MeteredConnection
+    - --MeteredConnection.rate=5
     - --ServerApp.kernel_manager_class=gearlab.ui.meter.LeanMappingKernelManager
     - --ServerApp.contents_manager_class=gearlab.ui.contents.ReadOnlyContents
     - --MappingKernelManager.cull_idle_timeout=1800

@@ -34,16 +34,28 @@ _PROTOCOL = "v1.kernel.websocket.jupyter.org"     # what JupyterLab and Voila's 
 _PARTS = ("header", "parent_header", "metadata", "content")
 
 
-def _decode(frame: bytes) -> dict:
-    """A v1-protocol frame (u64 count, u64 offsets; channel, header, parent, metadata, content,
-    buffers) as a message dict, without its buffers."""
+def _parts(frame: bytes) -> list[bytes]:
+    """The parts of a v1-protocol frame (u64 count, u64 offsets; channel, header, parent,
+    metadata, content, buffers), undecoded, without its buffers."""
     n = struct.unpack("<Q", frame[:8])[0]
     offsets = struct.unpack("<" + "Q" * n, frame[8: 8 * (n + 1)]) + (len(frame),)
-    parts = [frame[offsets[i]:offsets[i + 1]] for i in range(min(n, 5))]
+    return [frame[offsets[i]:offsets[i + 1]] for i in range(min(n, 5))]
+
+
+def _decode(frame: bytes) -> dict:
+    """A v1-protocol frame as a message dict, without its buffers."""
+    parts = _parts(frame)
     msg = {name: json.loads(part) for name, part in zip(_PARTS, parts[1:])}
     msg["channel"] = parts[0].decode()
     msg["msg_type"] = msg["header"]["msg_type"]
     return msg
+
+
+def _idle_after(parts: list[bytes]) -> str | None:
+    """The id of the message after which the kernel says it is idle, if these parts are that."""
+    if json.loads(parts[1]).get("msg_type") == "status" and json.loads(parts[4]).get("execution_state") == "idle":
+        return json.loads(parts[2]).get("msg_id")
+    return None
 
 
 def _encode(channel: str, msg: dict) -> bytes:
@@ -62,6 +74,7 @@ class DashboardClient:
         self.session = uuid.uuid4().hex
         self.states: dict[str, dict] = {}          # model id → {"model_name", "state"}
         self._updates: list[tuple[float, str, dict]] = []
+        self._idle: set[str] = set()               # ids of the messages the kernel has finished
         self._new = asyncio.Event()
         self._reader = asyncio.ensure_future(self._read())
 
@@ -99,6 +112,9 @@ class DashboardClient:
             if frame is None:
                 return
             msg = _decode(frame)
+            if msg["msg_type"] == "status" and msg["content"].get("execution_state") == "idle":
+                self._idle.add(msg["parent_header"].get("msg_id"))
+                self._new.set()
             if msg.get("msg_type") != "comm_msg":
                 continue
             content = msg["content"]
@@ -114,20 +130,25 @@ class DashboardClient:
             self._new.set()
 
     def stop_decoding(self) -> None:
-        """From now on read what the kernel sends and drop it undecoded (states are no longer
-        followed): a page that only sends, whose decoding would be its own machine's work."""
+        """From now on read only whether the kernel is idle after a message and drop the rest
+        undecoded (states are no longer followed): a page that only sends, whose decoding would
+        be its own machine's work."""
         self._reader.cancel()
 
-        async def drop():
-            while await self._ws.read_message() is not None:
-                pass
-        self._reader = asyncio.ensure_future(drop())
+        async def skim():
+            while (frame := await self._ws.read_message()) is not None:
+                if (done := _idle_after(_parts(frame))) is not None:
+                    self._idle.add(done)
+                    self._new.set()
+        self._reader = asyncio.ensure_future(skim())
 
-    def _send(self, content: dict, msg_type: str, metadata: dict | None = None) -> asyncio.Future:
-        msg = {"header": {"msg_id": uuid.uuid4().hex, "username": "student", "session": self.session,
+    async def _send(self, content: dict, msg_type: str, metadata: dict | None = None) -> str:
+        msg_id = uuid.uuid4().hex
+        msg = {"header": {"msg_id": msg_id, "username": "student", "session": self.session,
                           "msg_type": msg_type, "version": "5.3"},
                "metadata": metadata or {}, "parent_header": {}, "content": content}
-        return self._ws.write_message(_encode("shell", msg), binary=True)
+        await self._ws.write_message(_encode("shell", msg), binary=True)
+        return msg_id
 
     async def _until(self, condition, timeout: float) -> bool:
         deadline = time.perf_counter() + timeout
@@ -171,10 +192,17 @@ class DashboardClient:
             await asyncio.sleep(0.2)
         return False
 
-    async def set(self, model_id: str, value) -> None:
-        """Set widget ``model_id``'s value as a page does, waiting for nothing."""
-        await self._send({"comm_id": model_id, "data": {"method": "update", "state": {"value": value},
-                                                         "buffer_paths": []}}, "comm_msg")
+    async def set(self, model_id: str, value) -> str:
+        """Set widget ``model_id``'s value as a page does, waiting for nothing; the message's id."""
+        return await self._send({"comm_id": model_id, "data": {"method": "update", "state": {"value": value},
+                                                                "buffer_paths": []}}, "comm_msg")
+
+    async def drag(self, model_id: str, value, timeout: float = 20.0) -> bool:
+        """Set widget ``model_id``'s value as a browser's widget does while its slider is dragged:
+        send it and wait until the kernel is idle after it (ipywidgets' front end keeps one
+        message pending per widget and sends the next on that idle). True once it is."""
+        sent = await self.set(model_id, value)
+        return await self._until(lambda: sent in self._idle, timeout)
 
     async def change(self, model_id: str, value, done_by: str | None = None, timeout: float = 20.0):
         """Set widget ``model_id``'s value as a page does; return the seconds until widget

@@ -73,19 +73,24 @@ def _share() -> float:
     return share
 
 
-#: the largest share of a core the dashboards of one kernel (one student's page) take while
-#: changes keep coming: the next queued run starts no sooner than b / share after the last one
-#: started, b the last run's computing plus the drawing and sending of the last one shown (which
-#: costs as much again). 1 on a personal server (a run then waits only for the last drawing); a
-#: shared one sets ``GEARLAB_MAX_SHARE`` for its kernels (``apps/voila.json`` and the hub: 0.1), so
-#: a page sending changes as fast as it can leaves the cores to the others. A change after a pause
-#: starts at once whatever the share.
+#: the largest share of a core one kernel (one student's page) takes while changes keep coming:
+#: a run starts once the kernel's CPU time since the last run started (its computing, drawing and
+#: messages) is at most this share of the time on the clock since then, however the changes are
+#: spaced, and a change after a pause starts at once. (CPU time, not the time on the clock, which
+#: grows when the cores are shared: spacing by it would slow every student of a busy server, not
+#: the one sending too much.) 1 on a personal server; a shared one sets ``GEARLAB_MAX_SHARE`` for
+#: its kernels (``apps/voila.json`` and the hub: 0.1, twenty students on two cores), so a page
+#: sending changes as fast as it can leaves the cores to the others.
 MAX_SHARE = _share()
 #: the most RK4 steps one dashboard run may take, a student's share of a served machine (about
 #: 40 ms of a core): above the longest run the controls can ask for (1 s of the unity pair at
 #: 35000 rpm, 114 333 steps; a test keeps it so), so it bites only on a run the controls'
 #: limits let through by mistake. The library's own cap is far higher.
 MAX_RUN_STEPS = 150_000
+#: the longest the share may hold a run back, s from the last run's start: a one-off cost (the
+#: solver compiling on a server without preheating, seconds of CPU) must not hold a student's next
+#: change for ten times as long
+MAX_WAIT = 1.0
 
 
 class _Runner:
@@ -98,6 +103,7 @@ class _Runner:
         self._lock = threading.Lock()
         self._queue = collections.OrderedDict()          # id(app) -> (app, generation, job)
         self._thread = None
+        self._start, self._cpu = -math.inf, 0.0          # the last run's start: clock and process CPU time, s
 
     def submit(self, app, generation: int, job) -> None:
         with self._lock:
@@ -108,21 +114,21 @@ class _Runner:
                 self._thread.start()
 
     def _loop(self) -> None:
-        ran = busy = 0.0                             # the last run's computing, and with its drawing, s
         while True:
             with self._lock:
                 if not self._queue:
                     self._thread = None
                     return
-            # a change that came during a run waits its turn: from one run's start to the next's,
-            # busy / MAX_SHARE (the drawing goes on meanwhile, on the kernel's event loop)
-            time.sleep(max(0.0, busy / MAX_SHARE - ran))
+            # the kernel's CPU time since the last run started, over MAX_SHARE, must have passed
+            # on the clock (re-read after each wait: the drawing and the messages go on meanwhile)
+            until = self._start + MAX_WAIT
+            while (wait := min((time.process_time() - self._cpu) / MAX_SHARE + self._start,
+                               until) - time.monotonic()) > 0:
+                time.sleep(wait)
             with self._lock:
                 _, (app, generation, job) = self._queue.popitem(last=False)
-            t0 = time.perf_counter()
+            self._start, self._cpu = time.monotonic(), time.process_time()
             app._run_job(generation, job)
-            ran = time.perf_counter() - t0
-            busy = ran + app._shown_in
             del app, job
 
 
@@ -215,7 +221,6 @@ class App(traitlets.HasTraits):
         self._generation = 0                                 # of the newest request
         self._delivered = 0                                  # of the request on the panels
         self._pending = None                                 # (generation, outcome) computed, not shown
-        self._shown_in = 0.0                                 # how long the last one took to show, s
         self._closed = False
         self._request()
 
@@ -328,9 +333,7 @@ class App(traitlets.HasTraits):
                 return
             generation, outcome = pending
             if generation == self._generation:          # nothing newer was asked for meanwhile
-                t0 = time.perf_counter()
                 self._show(outcome)
-                self._shown_in = time.perf_counter() - t0
                 self._delivered = generation
             self._cv.notify_all()
 

@@ -31,7 +31,8 @@ class MeteredConnection(ZMQChannelsWebsocketConnection):
     """
 
     rate = Float(20.0, config=True, help="messages a second a page may send its kernel, sustained")
-    burst = Int(200, config=True, help="messages a page may send at once (a page's start sends dozens)")
+    burst = Int(20, config=True, help="messages a page may send at once (Voila's page sends 4 as it opens; a "
+                                      "browser's widget, one pending at a time, 11 for 60 quick key presses)")
     queue = Int(1000, config=True, help="messages kept waiting before the newest are dropped")
 
     def __init__(self, **kwargs):

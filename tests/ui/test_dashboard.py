@@ -276,39 +276,78 @@ def test_the_longest_run_the_controls_allow_fits_a_students_share_and_more_is_re
     d.close()
 
 
-def test_a_page_sending_changes_nonstop_gets_its_share_of_a_core(monkeypatch):
-    """A hammering page on a shared server (a quarter of a core): its runs are spaced so they,
-    with the drawing of each, take at most MAX_SHARE of the time, while a single change after a
-    pause starts at once."""
+def _burn(seconds: float) -> None:
+    """Use ``seconds`` of this thread's CPU time."""
+    cpu = time.thread_time()
+    while time.thread_time() - cpu < seconds:
+        pass
+
+
+class _Runs:
+    """A dashboard whose runs each take ``cpu`` s of CPU and then ``wait`` s on the clock."""
+
+    def __init__(self, cpu: float, wait: float = 0.0):
+        self.cpu, self.wait, self.started, self.ended = cpu, wait, [], []
+
+    def _run_job(self, generation, job):
+        self.started.append(time.perf_counter())
+        _burn(self.cpu)
+        time.sleep(self.wait)
+        self.ended.append(time.perf_counter())
+
+    def next_start(self, runner, timeout: float = 5.0) -> float:
+        """Submit a change; the seconds until its run starts."""
+        n, asked = len(self.started), time.perf_counter()
+        runner.submit(self, 0, None)
+        deadline = asked + timeout
+        while len(self.started) == n and time.perf_counter() < deadline:
+            time.sleep(0.001)
+        return self.started[n] - asked
+
+
+@pytest.mark.parametrize("every", [0.005, 0.07])
+def test_a_page_sending_changes_nonstop_gets_its_share_of_a_core(monkeypatch, every):
+    """A hammering page on a shared server (a quarter of a core): its kernel's CPU time stays
+    within MAX_SHARE of the time, whether its changes come during a run or each a little after
+    one (the runner idle between them), while a single change after a pause starts at once."""
     from gearlab.ui import base
     monkeypatch.setattr(base, "MAX_SHARE", 0.25)
-
-    class Busy:
-        runs, started = 0, []
-        _shown_in = 0.03                                         # its drawing took 30 ms
-
-        def _run_job(self, generation, job):
-            Busy.started.append(time.perf_counter())
-            time.sleep(0.05)                                     # a 50 ms run
-            Busy.runs += 1
-
-    app, runner = Busy(), base._Runner()
-    t0 = time.perf_counter()
-    while time.perf_counter() - t0 < 2.0:                        # a change every 5 ms for 2 s
+    app, runner = _Runs(cpu=0.05), base._Runner()
+    t0, cpu = time.perf_counter(), time.process_time()
+    while time.perf_counter() - t0 < 2.0:                        # a change every 5 or 70 ms for 2 s
         runner.submit(app, 0, None)
-        time.sleep(0.005)
+        time.sleep(every)
     while runner._thread is not None:
         time.sleep(0.01)
-    busy = Busy.runs * (0.05 + 0.03) / (time.perf_counter() - t0)
-    assert 0.15 < busy <= 0.25 + 0.04
-    time.sleep(0.3)
-    Busy.started.clear()
-    asked = time.perf_counter()
-    runner.submit(app, 0, None)
-    deadline = time.perf_counter() + 2
-    while not Busy.started and time.perf_counter() < deadline:
+    share = (time.process_time() - cpu) / (time.perf_counter() - t0)
+    assert 0.15 < share <= 0.25 + 0.04
+    time.sleep(0.5)                                              # a pause past 50 ms / 0.25
+    assert app.next_start(runner) < 0.02
+
+
+def test_on_a_busy_server_a_student_changing_now_and_then_is_not_held_back(monkeypatch):
+    """The share counts CPU time: a run that takes long on the clock because the cores are
+    shared (here 0.3 s, of which 10 ms computing) does not hold back the student's next change a
+    second later, as spacing by the clock (3 s at a tenth of a core) would."""
+    from gearlab.ui import base
+    monkeypatch.setattr(base, "MAX_SHARE", 0.1)
+    app, runner = _Runs(cpu=0.01, wait=0.29), base._Runner()
+    app.next_start(runner)
+    time.sleep(1.0)
+    assert app.next_start(runner) < 0.02
+
+
+def test_a_one_off_cost_holds_the_next_change_back_at_most_max_wait(monkeypatch):
+    """A run that took 0.3 s of CPU (the solver compiling) at a tenth of a core would hold the
+    next change for 3 s; it starts MAX_WAIT after that run's start, and not sooner."""
+    from gearlab.ui import base
+    monkeypatch.setattr(base, "MAX_SHARE", 0.1)
+    app, runner = _Runs(cpu=0.3), base._Runner()
+    app.next_start(runner)
+    while not app.ended:
         time.sleep(0.001)
-    assert Busy.started[0] - asked < 0.02
+    app.next_start(runner)
+    assert app.started[1] - app.started[0] == pytest.approx(base.MAX_WAIT, abs=0.05)
 
 
 @pytest.mark.parametrize("value", ["0", "-1", "2", "half", "nan"])
