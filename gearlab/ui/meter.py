@@ -6,6 +6,7 @@ jupyter-server's connection, which a kernel never imports); the served settings 
 from __future__ import annotations
 
 import asyncio
+import math
 import time
 from collections import deque
 
@@ -93,23 +94,24 @@ class YieldingKernelManager(ServerKernelManager):
     every student's messages a twenty-first of the machine, and it answered nothing for up to
     17 s (measured on 2 cores). So each kernel's session is given the lowest priority when it
     starts (``/proc/<pid>/autogroup``, which a process may always raise for its own user), and
-    starts are ``pace`` seconds apart: kernels share the cores among themselves, the server takes
-    what it needs first, and a refill is a few starts at a time. Where there are no autogroups
-    only the pacing applies.
+    kernels are launched one at a time, each ``pace`` seconds after the last one's launch ended
+    (a launch delayed on a busy machine does not bring the next one closer): kernels share the
+    cores among themselves, the server takes what it needs first, and a refill is a few starts at
+    a time. Where there are no autogroups only the pacing applies.
     """
 
-    pace = Float(1.0, config=True, help="seconds between two kernel starts of this server")
-    _next = 0.0                                      # when the next start may go (the loop's clock)
-
-    async def start_kernel(self, *args, **kwargs):
-        now = IOLoop.current().time()
-        at = max(now, YieldingKernelManager._next)
-        YieldingKernelManager._next = at + self.pace
-        await asyncio.sleep(at - now)
-        return await super().start_kernel(*args, **kwargs)
+    pace = Float(1.0, config=True, help="seconds from one kernel's launch to the next one's, on this server")
+    _launching: asyncio.Lock | None = None            # one launch at a time, shared by the server's kernels
+    _launched = -math.inf                             # when the last launch ended (the loop's clock)
 
     async def _async_launch_kernel(self, kernel_cmd, **kw):
-        await super()._async_launch_kernel(kernel_cmd, **kw)
+        cls, loop = YieldingKernelManager, IOLoop.current()
+        if cls._launching is None:
+            cls._launching = asyncio.Lock()
+        async with cls._launching:
+            await asyncio.sleep(max(0.0, cls._launched + self.pace - loop.time()))
+            await super()._async_launch_kernel(kernel_cmd, **kw)
+            cls._launched = loop.time()
         pid = getattr(self.provisioner, "pid", None)
         try:
             with open(f"/proc/{pid}/autogroup", "w") as group:
