@@ -18,9 +18,10 @@ _MARK = {"line": bq.Lines, "points": bq.Scatter, "vline": bq.Lines, "text": bq.L
 
 
 def _tick_format(lo: float, hi: float) -> str:
-    """SI prefixes (``12.3µ``) unless the numbers read well as they are."""
+    """SI prefixes (``12.3µ``) unless the numbers read well as they are (up to 99 999, written
+    out in full: ``10450``, not ``1.045e+4``)."""
     m = max(abs(lo), abs(hi))
-    return ".4~g" if 1e-2 <= m < 1e5 else ".3~s"
+    return (".4~g" if m < 1e4 else ".5~g") if 1e-2 <= m < 1e5 else ".3~s"
 
 
 def _decades(lo: float, hi: float, most: int = 7) -> np.ndarray | None:

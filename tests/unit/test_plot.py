@@ -141,3 +141,12 @@ def test_plot_refuses_what_it_cannot_draw(results):
         views_of({})
     with pytest.raises(ValueError, match="backend 'svg' is not one of bqplot, matplotlib"):
         results["Spectrum"].plot(backend="svg")
+
+
+@pytest.mark.parametrize("hi, tick, shown", [(15675.0, 10450.0, "10450"), (6000.0, 5225.0, "5225"),
+                                             (0.5, 0.25, "0.25")])
+def test_axis_ticks_up_to_99999_are_written_out_in_full(hi, tick, shown):
+    """The explorer's spectrum at 9500 rpm marked 2f_m as "1.045e+4". (d3's "~" trims zeros;
+    Python's "g" is d3's otherwise.)"""
+    from gearlab.plot._bqplot import _tick_format
+    assert format(tick, _tick_format(0.0, hi).replace("~", "")) == shown
