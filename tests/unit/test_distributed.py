@@ -52,8 +52,9 @@ def test_a_killed_local_worker_loses_nothing(reference):
     others = {p.pid for p in multiprocessing.active_children()}   # e.g. the Dask cluster's workers
 
     def kill_one(done, total):
-        if done == 1 and not killed:
-            child = next(p for p in multiprocessing.active_children() if p.pid not in others)
+        if done == 1 and not killed:                              # one of the sweep's pool workers
+            child = next(p for p in multiprocessing.active_children()   # (a Dask worker its nanny
+                         if p.pid not in others and not p.name.startswith("Dask"))   # restarts is not)
             os.kill(child.pid, signal.SIGKILL)
             killed.append(child.pid)
 
