@@ -192,7 +192,7 @@ def pct(values, q):
     return values[min(len(values) - 1, round(q * (len(values) - 1)))] if values else float("nan")
 
 
-def run(n: int, duration: float, hammers: int = 0, flood: bool = False) -> dict:
+def run(n: int, duration: float, hammers: int = 0, flood: bool = False, share: str | None = None) -> dict:
     out_dir = ROOT / "test-output" / "bench"
     out_dir.mkdir(parents=True, exist_ok=True)
     with tempfile.TemporaryDirectory() as tmp:
@@ -202,6 +202,8 @@ def run(n: int, duration: float, hammers: int = 0, flood: bool = False) -> dict:
         notebook.write_text((ROOT / "apps" / "explorer.ipynb").read_text())
         settings = json.loads((ROOT / "apps" / "voila.json").read_text())
         settings["VoilaConfiguration"]["default_pool_size"] = n
+        if share is not None:
+            settings["VoilaKernelManager"]["default_env_variables"]["GEARLAB_MAX_SHARE"] = share
         (config / "voila.json").write_text(json.dumps(settings))
         refill = settings["VoilaKernelManager"]["fill_delay"]
         log = out_dir / f"voila-load-{n}.log"
@@ -234,6 +236,8 @@ def main():
     ap.add_argument("--hammer", type=int, default=0,
                     help="how many of the students drag a slider as fast as the widget protocol allows "
                          "(first: one student alone)")
+    ap.add_argument("--share", help="each kernel's share of a core while changes keep coming (the pool's "
+                                    "GEARLAB_MAX_SHARE; by default apps/voila.json's)")
     ap.add_argument("--flood", action="store_true",
                     help="the hammering students send a change every 10 ms without waiting for the kernel")
     args = ap.parse_args()
@@ -241,12 +245,12 @@ def main():
         raise SystemExit("bounded: at most 40 students and 600 s, and fewer hammering than students")
     alone = None
     if args.hammer:
-        alone = pct([x * 1e3 for x in run(1, args.duration)["latency"]], 0.95)
+        alone = pct([x * 1e3 for x in run(1, args.duration, share=args.share)["latency"]], 0.95)
         print(f"one student alone: update p95 {alone:.0f} ms")
     print(f"classroom load test: apps/explorer.ipynb served as `make serve`, {psutil.cpu_count()} cores, "
           f"{args.duration:g} s of changes per class")
     for n in args.students:
-        r = run(n, args.duration, args.hammer, args.flood)
+        r = run(n, args.duration, args.hammer, args.flood, args.share)
         lat = [x * 1e3 for x in r["latency"]]
         first = r["first"] or [float("nan")]
         print(f"\n{n} students (pool of {n} preheated in {r['pool']:.0f} s):")

@@ -6,7 +6,7 @@ jupyter-server's connection, which a kernel never imports); the served settings 
 from __future__ import annotations
 
 import asyncio
-import math
+import os
 import time
 from collections import deque
 
@@ -84,40 +84,78 @@ class MeteredConnection(ZMQChannelsWebsocketConnection):
         super().disconnect()
 
 
+def _cpu_seconds(pid: int) -> float | None:
+    """The CPU time process ``pid`` has used (user and system), s; None if it is gone (or this
+    system has no ``/proc``)."""
+    try:
+        with open(f"/proc/{pid}/stat") as stat:
+            fields = stat.read().rsplit(")", 1)[1].split()
+    except (OSError, IndexError):
+        return None
+    return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
+
+
 class YieldingKernelManager(ServerKernelManager):
-    """jupyter-server's kernel manager, whose kernels yield the cores to the server and start one
-    at a time.
+    """jupyter-server's kernel manager, whose kernels yield the cores to the server, and whose
+    pool kernels preheat one at a time.
 
     Linux shares the cores out per session (autogroups), and every kernel is a session of its
-    own. Voila refills its pool all at once a minute after a class has come: twenty kernels
-    starting together (some 2.5 s of a core each) left the one server process that carries
-    every student's messages a twenty-first of the machine, and it answered nothing for up to
-    17 s (measured on 2 cores). So each kernel's session is given the lowest priority when it
-    starts (``/proc/<pid>/autogroup``, which a process may always raise for its own user), and
-    kernels are launched one at a time, each ``pace`` seconds after the last one's launch ended
-    (a launch delayed on a busy machine does not bring the next one closer): kernels share the
-    cores among themselves, the server takes what it needs first, and a refill is a few starts at
-    a time. Where there are no autogroups only the pacing applies.
+    own: each kernel's session is given the lowest priority when it starts
+    (``/proc/<pid>/autogroup``, which a process may always raise for its own user), so the one
+    server process that carries every student's messages takes what it needs first.
+
+    Voila refills its pool all at once a minute after a class has come: twenty kernels starting
+    and preheating together (some 3.7 s of a core each) took 1.3-1.9 of the two cores for 40 s,
+    and a student's kernel, one session among twenty, answered in 0.5-0.7 s instead of 0.05
+    (measured). So a kernel of the pool (Voila's ``VOILA_PREHEAT``) launches only once fewer
+    than ``turns`` of the pool kernels launched before it are still at work: a pool kernel is at
+    work until it has used less than ``quiet`` s of CPU over a second (preheated, it waits for its
+    student) or ``settle`` s have passed since its launch. A refill then takes one core at most,
+    its kernels ready one after another, the first within seconds; the kernel a student's page
+    asks for when the pool is empty launches at once.
     """
 
-    pace = Float(1.0, config=True, help="seconds from one kernel's launch to the next one's, on this server")
-    _launching: asyncio.Lock | None = None            # one launch at a time, shared by the server's kernels
-    _launched = -math.inf                             # when the last launch ended (the loop's clock)
+    turns = Int(0, config=True, help="pool kernels preheating at once (0: a quarter of the cores, at least one)")
+    settle = Float(30.0, config=True, help="the longest a pool kernel counts as at work after its launch, s")
+    quiet = Float(0.05, config=True, help="CPU seconds a second below which a pool kernel has done its work")
+    _launching: asyncio.Lock | None = None         # one pool kernel's turn awaited at a time, shared by the server
+    _at_work: list = []                           # [pid, launched, [(when, CPU s) over the last second]]
 
     async def _async_launch_kernel(self, kernel_cmd, **kw):
-        cls, loop = YieldingKernelManager, IOLoop.current()
-        if cls._launching is None:
-            cls._launching = asyncio.Lock()
-        async with cls._launching:
-            await asyncio.sleep(max(0.0, cls._launched + self.pace - loop.time()))
+        cls = YieldingKernelManager
+        if kw.get("env", {}).get("VOILA_PREHEAT") != "True":
             await super()._async_launch_kernel(kernel_cmd, **kw)
-            cls._launched = loop.time()
+        else:
+            if cls._launching is None:
+                cls._launching = asyncio.Lock()
+            async with cls._launching:
+                turns = self.turns or max(1, (os.cpu_count() or 1) // 4)
+                while len(cls._at_work) >= turns and not self._one_done():
+                    await asyncio.sleep(0.25)
+                await super()._async_launch_kernel(kernel_cmd, **kw)
+                cls._at_work.append([getattr(self.provisioner, "pid", None), time.monotonic(), []])
         pid = getattr(self.provisioner, "pid", None)
         try:
             with open(f"/proc/{pid}/autogroup", "w") as group:
                 group.write("19")
         except OSError as exc:                      # no autogroups here, or the kernel already gone
             self.log.debug("gearlab: kernel %s keeps its priority (%s)", pid, exc)
+
+    def _one_done(self) -> bool:
+        """Look at the pool kernels at work once more; True if one of them has done its work."""
+        now, before = time.monotonic(), len(YieldingKernelManager._at_work)
+        kept = []
+        for pid, launched, seen in YieldingKernelManager._at_work:
+            cpu = _cpu_seconds(pid) if pid is not None else None
+            seen.append((now, cpu))
+            while now - seen[0][0] > 1.0:
+                seen.pop(0)
+            done = cpu is None or now - launched > self.settle or (
+                now - seen[0][0] >= 0.75 and cpu - seen[0][1] < self.quiet * (now - seen[0][0]))
+            if not done:
+                kept.append([pid, launched, seen])
+        YieldingKernelManager._at_work = kept
+        return len(kept) < before
 
 
 class LeanMappingKernelManager(AsyncMappingKernelManager):

@@ -1,12 +1,11 @@
 """What the served notebooks need: the flags every gearlab Voila server runs with, the kernel
-client it talks to kernels through, and in a preheated kernel the loading (in turns, at the
-lowest priority) and the wait for a student's request.
+client it talks to kernels through, and in a preheated kernel the loading (at the lowest
+priority) and the wait for a student's request.
 (Starting servers and driving browsers is the tests' and benchmarks' business:
 ``tests/serving.py``.)"""
 
 from __future__ import annotations
 
-import contextlib
 import os
 import sys
 import time
@@ -76,56 +75,59 @@ VOILA_FLAGS = ("--no-browser", "--Voila.ip=127.0.0.1", "--show_tracebacks=False"
 
 def wait_for_request() -> None:
     """In a preheated Voila kernel (``make serve``), wait until a student's request arrives, so
-    that ``QUERY_STRING`` is theirs; anywhere else return at once.
+    that ``QUERY_STRING`` and the rest of the request's environment are theirs; anywhere else
+    return at once.
 
-    Voila's own helper is imported only when preheating: importing it costs seconds, which a
-    student opening an ordinary page should not wait for.
+    It reads what Voila's own helper (``voila.utils.wait_for_request``) reads, the one message
+    of the server's ``voila/query/<kernel id>`` websocket, with tornado (ipykernel's own): the
+    helper's module imports jupyter-server and jupyterlab-server, 4 s of a core in every kernel
+    of the pool (measured), half of its preheating. Without the server's answer (it refused the
+    connection) the page starts from its defaults, as with Voila's.
     """
-    if os.environ.get("VOILA_PREHEAT") == "True":
-        from voila.utils import wait_for_request as voila_wait
-        voila_wait()
-
-
-@contextlib.contextmanager
-def _preheat_turn():
-    """In a kernel of Voila's pool (``VOILA_PREHEAT``), wait for one of the machine's preheat turns:
-    a quarter of its cores, at least one (lock files of this user in the temp folder, which the
-    system releases if a kernel dies). Elsewhere, or without ``fcntl``, go at once."""
-    try:
-        import fcntl
-    except ImportError:
-        fcntl = None
-    if os.environ.get("VOILA_PREHEAT") != "True" or fcntl is None:
-        yield
+    if os.environ.get("VOILA_PREHEAT") != "True":
         return
-    import tempfile
-    turns = [open(os.path.join(tempfile.gettempdir(), f"gearlab-preheat-{os.getuid()}-{i}.lock"), "a")
-             for i in range(max(1, (os.cpu_count() or 1) // 4))]
-    try:
-        while True:
-            for turn in turns:
-                try:
-                    fcntl.flock(turn, fcntl.LOCK_EX | fcntl.LOCK_NB)
-                except BlockingIOError:
-                    continue
-                yield
-                return
-            time.sleep(0.2)
-    finally:
-        for turn in turns:
-            turn.close()
+    import asyncio
+    import json
+    import threading
+    import warnings
+
+    from tornado.websocket import websocket_connect
+
+    env = os.environ
+    url = (f"{env.get('VOILA_WS_PROTOCOL', 'ws')}://{env.get('VOILA_APP_IP', '127.0.0.1')}:"
+           f"{env.get('VOILA_APP_PORT', '8866')}{env.get('VOILA_WS_BASE_URL', env.get('VOILA_SERVER_URL', '/'))}"
+           f"voila/query/{env.get('VOILA_KERNEL_ID')}")
+    got = []
+
+    async def read() -> None:
+        connection = await websocket_connect(url, connect_timeout=5)
+        try:
+            got.append(await connection.read_message())
+        finally:
+            connection.close()
+
+    def wait() -> None:                            # a loop of its own: the kernel's is running this cell
+        try:
+            asyncio.run(read())
+        except (OSError, asyncio.TimeoutError) as exc:
+            warnings.warn(f"no request from {url}: {exc}")
+
+    waiter = threading.Thread(target=wait, name="gearlab-wait-for-request")
+    waiter.start()
+    waiter.join()
+    if got and got[0] is not None:
+        os.environ.update(json.loads(got[0]))
 
 
 def preheat() -> None:
     """Load what a served page needs (the widgets of :mod:`gearlab.ui`, scipy's signal package,
     the compiled solver), some 3 s of a core, and return when it is loaded.
 
-    A preheated kernel (``make serve``) calls it before :func:`wait_for_request`. When Voila
-    refills its pool after a class has come, twenty kernels loading at once would take the
-    cores from every page in the room: they take turns instead (:func:`_preheat_turn`), so that
-    one loading kernel is one process among the students' (Linux shares the cores out per
-    session, and each kernel is one), and each loads in a thread at the lowest priority (which
-    counts where the system shares them out per thread).
+    A preheated kernel (``make serve``) calls it before :func:`wait_for_request`. It loads in a
+    thread at the lowest priority (which counts where the system shares the cores out per
+    thread); the server launches the pool's kernels a few at a time
+    (:class:`gearlab.ui.meter.YieldingKernelManager`), so a pool refilling during a class does not
+    take the cores from the students.
     """
     import importlib
     import threading
@@ -148,10 +150,9 @@ def preheat() -> None:
         except BaseException as exc:              # raised again in the caller
             failed.append(exc)
 
-    with _preheat_turn():
-        loader = threading.Thread(target=load, name="gearlab-preheat")
-        loader.start()
-        loader.join()
+    loader = threading.Thread(target=load, name="gearlab-preheat")
+    loader.start()
+    loader.join()
     if failed:
         raise failed[0]
 

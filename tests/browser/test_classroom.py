@@ -65,11 +65,13 @@ def autogroup_nice(pid) -> int:
     return int(fields[-1]) if fields else 0
 
 
-def test_the_pools_kernels_start_one_a_second_and_yield_the_cores_to_the_server(tmp_path):
-    """gearlab.ui.meter.YieldingKernelManager (apps/voila.json): kernel starts are a second apart,
-    and each kernel's session (Linux autogroup) has the lowest priority while the server keeps its
-    own, so that a pool refilling during a class cannot starve the process that carries every
-    student's messages (it answered nothing for 17 s before)."""
+def test_the_pools_kernels_preheat_one_at_a_time_and_yield_the_cores_to_the_server(tmp_path):
+    """gearlab.ui.meter.YieldingKernelManager (apps/voila.json): a pool kernel launches once the
+    one before it has done its preheating (here two cores: one at a time), and each kernel's
+    session (Linux autogroup) has the lowest priority while the server keeps its own, so that a
+    pool refilling during a class cannot take the cores from the students' kernels (twenty
+    preheating together took 1.3-1.9 of two cores) nor starve the process that carries every
+    student's messages."""
     apps = tmp_path / "apps"
     apps.mkdir()
     (apps / "explorer.ipynb").write_text((ROOT / "apps" / "explorer.ipynb").read_text())
@@ -78,18 +80,26 @@ def test_the_pools_kernels_start_one_a_second_and_yield_the_cores_to_the_server(
     cfg["VoilaConfiguration"]["default_pool_size"] = 3
     (apps / "voila.json").write_text(json.dumps(cfg))
     OUTPUT.mkdir(parents=True, exist_ok=True)
-    proc, _ = start_voila(apps / "explorer.ipynb", OUTPUT / "voila-yielding.log", classroom=True)
+    log = OUTPUT / "voila-yielding.log"
+    proc, _ = start_voila(apps / "explorer.ipynb", log, classroom=True)
     try:
         server = psutil.Process(proc.pid)
-        deadline = time.time() + 120
-        while len(kernels := [c for c in server.children(recursive=True)
-                              if "ipykernel" in " ".join(c.cmdline())]) < 3:
-            assert time.time() < deadline, "the pool did not start"
-            time.sleep(0.2)
-        starts = sorted(k.create_time() for k in kernels)
-        assert all(b - a >= 0.9 for a, b in zip(starts, starts[1:])), starts
+        # each kernel's CPU time, s, at the moment the next one appeared, and at the end
+        at_next, kernels, deadline = [], {}, time.time() + 180
+        while "is filled with 3 kernel" not in log.read_text(errors="replace"):
+            assert time.time() < deadline, "the pool did not fill"
+            for c in server.children(recursive=True):
+                if c.pid not in kernels and "ipykernel" in " ".join(c.cmdline()):
+                    at_next.append([sum(k.cpu_times()[:2]) for k in kernels.values()])
+                    kernels[c.pid] = c
+            time.sleep(0.1)
+        time.sleep(2.0)
+        final = [sum(k.cpu_times()[:2]) for k in kernels.values()]
+        assert len(kernels) == 3 and min(final) > 1.0, final        # each did seconds of preheating
+        for i, seen in enumerate(at_next[1:], start=1):             # ... before the next one started
+            assert seen[i - 1] >= 0.9 * final[i - 1], (i, seen, final)
         if pathlib.Path("/proc/self/autogroup").exists():          # Linux with autogroups
-            nice = {k.pid: autogroup_nice(k.pid) for k in kernels}
+            nice = {pid: autogroup_nice(pid) for pid in kernels}
             assert set(nice.values()) == {19}, nice
             assert autogroup_nice(proc.pid) == autogroup_nice("self")
     finally:

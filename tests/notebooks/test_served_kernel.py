@@ -85,38 +85,3 @@ print(before, seen, os.getpriority(os.PRIO_PROCESS, 0), [m for m in heavy if m n
     out = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, timeout=300)
     assert out.returncode == 0, out.stderr[-2000:]
     assert out.stdout.split() == ["[]", "[19]", "0", "[]"]
-
-
-def test_the_kernels_of_a_refilling_pool_preheat_one_at_a_time(tmp_path):
-    """Kernels of Voila's pool (VOILA_PREHEAT) take turns to load, a quarter of the cores at a time
-    (here two cores: one), so that a pool refilling during a class does not take the cores from the
-    students; a kernel outside a pool goes at once."""
-    import subprocess
-    import sys
-    script = """
-import os, sys, time
-os.cpu_count = lambda: 2
-import types
-import gearlab
-import gearlab.ui
-from gearlab.ui import serve
-sys.modules["scipy.signal"] = types.ModuleType("scipy.signal")      # the loading itself is the sleep below
-gearlab.ui.EXPORTS.clear()
-gearlab.warmup = lambda: (print("start", time.time(), flush=True), time.sleep(1.5), print("end", time.time(), flush=True))
-serve.preheat()
-"""
-    def run(n, preheating):
-        env = {**os.environ, "TMPDIR": str(tmp_path), "VOILA_PREHEAT": "True" if preheating else "False"}
-        procs = [subprocess.Popen([sys.executable, "-c", script], stdout=subprocess.PIPE, text=True, env=env)
-                 for _ in range(n)]
-        spans = []
-        for p in procs:
-            out, _ = p.communicate(timeout=300)
-            assert p.returncode == 0
-            times = dict(line.split() for line in out.splitlines())
-            spans.append((float(times["start"]), float(times["end"])))
-        return sorted(spans)
-    turns = run(3, True)
-    assert all(a[1] <= b[0] for a, b in zip(turns, turns[1:]))          # one after another
-    free = run(3, False)
-    assert any(a[1] > b[0] for a, b in zip(free, free[1:]))             # together
