@@ -22,7 +22,8 @@ widget sends them (ipywidgets keeps one message pending per widget), never waiti
 ``--flood`` makes them send a change every 10 ms regardless, as only a script would. Each runs in a
 process of its own, as on a machine of its own, reading only the kernel's idle statuses of what it
 sends. The script then first runs one student alone and prints the others' p95 against the one
-student's, the figure a hammering page must not double.
+student's, the figure a hammering page must not double. ``--share S`` serves the pool's kernels
+with ``GEARLAB_MAX_SHARE=S`` instead of ``apps/voila.json``'s, to size a class's share of a core.
 """
 
 from __future__ import annotations
