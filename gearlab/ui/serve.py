@@ -91,6 +91,7 @@ def wait_for_request() -> None:
     import threading
     import warnings
 
+    from tornado.httpclient import HTTPClientError
     from tornado.websocket import websocket_connect
 
     env = os.environ
@@ -109,7 +110,7 @@ def wait_for_request() -> None:
     def wait() -> None:                            # a loop of its own: the kernel's is running this cell
         try:
             asyncio.run(read())
-        except (OSError, asyncio.TimeoutError) as exc:
+        except (OSError, asyncio.TimeoutError, HTTPClientError) as exc:
             warnings.warn(f"no request from {url}: {exc}")
 
     waiter = threading.Thread(target=wait, name="gearlab-wait-for-request")

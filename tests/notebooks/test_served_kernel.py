@@ -85,3 +85,54 @@ print(before, seen, os.getpriority(os.PRIO_PROCESS, 0), [m for m in heavy if m n
     out = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, timeout=300)
     assert out.returncode == 0, out.stderr[-2000:]
     assert out.stdout.split() == ["[]", "[19]", "0", "[]"]
+
+
+def test_a_preheated_kernel_takes_its_students_request_from_voilas_socket(monkeypatch):
+    """gearlab.ui.serve.wait_for_request reads the request Voila's own handler hands a preheated
+    kernel (voila.request_info_handler, as Voila's app routes it), without importing Voila into
+    the kernel; with no server to answer it warns and the page keeps its defaults."""
+    import asyncio
+    import json
+    import threading
+    import uuid
+
+    from tornado.web import Application
+    from voila.request_info_handler import RequestInfoSocketHandler
+
+    from gearlab.ui import serve
+    from serving import free_port
+
+    kernel_id, port = str(uuid.uuid4()), free_port()
+    monkeypatch.setenv("VOILA_PREHEAT", "True")
+    monkeypatch.setenv("VOILA_KERNEL_ID", kernel_id)
+    monkeypatch.setenv("VOILA_APP_PORT", str(port))
+    monkeypatch.setenv("VOILA_SERVER_URL", "/base/")
+    monkeypatch.delenv("QUERY_STRING", raising=False)
+    with pytest.warns(UserWarning, match="no request from ws://127.0.0.1"):
+        serve.wait_for_request()                        # nobody listening
+    assert "QUERY_STRING" not in os.environ
+
+    ready, stop = threading.Event(), {}
+
+    def server():
+        async def main():
+            app = Application([(r"/base/voila/query/(?P<kernel_id>\w+-\w+-\w+-\w+-\w+)", RequestInfoSocketHandler)])
+            listening = app.listen(port, "127.0.0.1")
+            stop["event"], stop["loop"] = asyncio.Event(), asyncio.get_running_loop()
+            RequestInfoSocketHandler.send_updates({"kernel_id": kernel_id, "payload": json.dumps(
+                {"QUERY_STRING": "preset=unity&random_error=true", "SERVER_PORT": str(port)})})
+            ready.set()
+            await stop["event"].wait()
+            listening.stop()
+        asyncio.run(main())
+
+    thread = threading.Thread(target=server)
+    thread.start()
+    try:
+        assert ready.wait(10)
+        serve.wait_for_request()
+        assert os.environ["QUERY_STRING"] == "preset=unity&random_error=true"
+        assert os.environ["SERVER_PORT"] == str(port)
+    finally:
+        stop["loop"].call_soon_threadsafe(stop["event"].set)
+        thread.join(10)
