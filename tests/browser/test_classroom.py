@@ -67,7 +67,7 @@ def autogroup_nice(pid) -> int:
 
 def test_the_pools_kernels_preheat_one_at_a_time_and_yield_the_cores_to_the_server(tmp_path):
     """gearlab.ui.meter.YieldingKernelManager (apps/voila.json): a pool kernel launches once the
-    one before it has done its preheating (here two cores: one at a time), and each kernel's
+    one before it has done its preheating (one at a time, as on two cores), and each kernel's
     session (Linux autogroup) has the lowest priority while the server keeps its own, so that a
     pool refilling during a class cannot take the cores from the students' kernels (twenty
     preheating together took 1.3-1.9 of two cores) nor starve the process that carries every
@@ -78,6 +78,7 @@ def test_the_pools_kernels_preheat_one_at_a_time_and_yield_the_cores_to_the_serv
     cfg = json.loads((ROOT / "apps" / "voila.json").read_text())
     assert cfg["MappingKernelManager"]["kernel_manager_class"] == "gearlab.ui.meter.YieldingKernelManager"
     cfg["VoilaConfiguration"]["default_pool_size"] = 3
+    cfg["YieldingKernelManager"] = {"turns": 1}             # as on two cores, whatever this machine has
     (apps / "voila.json").write_text(json.dumps(cfg))
     OUTPUT.mkdir(parents=True, exist_ok=True)
     log = OUTPUT / "voila-yielding.log"
