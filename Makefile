@@ -100,8 +100,9 @@ lab: $(LAB)
 demo: $(STAMP)
 	$(PY) -m gearlab.demo
 
+# CI (CI=true) runs every test, the slow ones too; on a workstation make test leaves those to test-all
 test: $(STAMP) $(CHROMIUM) $(POSTGRES) $(CHP)
-	$(PY) -m pytest
+	$(PY) -m pytest $(if $(filter true 1,$(CI)),-m '')
 
 test-all: $(STAMP) $(CHROMIUM) $(POSTGRES) $(CHP)
 	$(PY) -m pytest -m ''

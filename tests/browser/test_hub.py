@@ -81,6 +81,7 @@ def _log_in(browser, url, name, then):
     return context, page
 
 
+@pytest.mark.slow  # ~175 s: the real hub and three students; CI runs it
 def test_three_students_each_get_their_own_server_and_work_the_explorer(hub, browser):
     url, proc = hub
     students = ["ana", "ben", "chloe"]

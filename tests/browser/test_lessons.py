@@ -4,6 +4,8 @@
 import json
 import time
 
+import pytest
+
 from helpers import OUTPUT
 
 OUT = OUTPUT / "browser"
@@ -136,6 +138,7 @@ def test_the_mesh_animation_moves_in_step_with_its_stiffness(lessons_server, bro
     page.close()
 
 
+@pytest.mark.slow  # ~220 s: every lesson in Chromium; CI runs it
 def test_every_lesson_renders_without_an_error(lessons_server, browser):
     """Each page as a student opens it, kept as a screenshot to look at. Two pages load at once
     (a kernel each, one per core): the times kept are each page's with one other loading."""
