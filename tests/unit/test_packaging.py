@@ -7,6 +7,8 @@ import subprocess
 import sys
 import venv
 
+import pytest
+
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 SCRIPT = """
 import importlib.util, sys
@@ -20,6 +22,7 @@ print("core ok", len(r.t))
 """
 
 
+@pytest.mark.slow  # ~90 s: a fresh virtual environment; CI runs it
 def test_the_core_installs_and_simulates_without_the_extras(tmp_path):
     source = tmp_path / "source"                  # a copy: the build leaves nothing in the work tree
     shutil.copytree(ROOT, source, ignore=shutil.ignore_patterns(".venv", ".git", "build", "test-output",
@@ -103,3 +106,27 @@ print(sorted(m for m in sys.modules if m.startswith(heavy)))
                          timeout=300, cwd=ROOT)
     assert out.returncode == 0, out.stderr[-2000:]
     assert out.stdout.strip() == "[]"
+
+
+def test_the_servers_settings_load_no_numerics_and_the_package_keeps_its_names():
+    """A Jupyter or Voila server (every student's under the hub) imports the classes its settings
+    name, ``gearlab.ui.meter``, ``.contents`` and ``.serve``: they must not load numpy, scipy or
+    numba into it (75 MB of every student's server). ``gearlab``'s names come on first use, and
+    ``gearlab.simulate`` stays the function once its module of the same name is loaded."""
+    script = """
+import sys, types
+import gearlab.ui.meter, gearlab.ui.contents, gearlab.ui.serve
+print(sorted(m for m in ("numpy", "scipy", "numba") if m in sys.modules))
+import gearlab
+from gearlab import Response                       # loads the module gearlab.simulate
+assert callable(gearlab.simulate) and not isinstance(gearlab.simulate, types.ModuleType)
+namespace = {}
+exec("from gearlab import *", namespace)
+assert {n for n in namespace if not n.startswith("__")} == set(gearlab.__all__)
+assert set(gearlab.__all__) <= set(dir(gearlab)) and "ui" not in namespace
+print(gearlab.simulate(gearlab.presets.study_pair(), gearlab.presets.study_operating(), duration=0.002).t.size)
+"""
+    out = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, timeout=300, cwd=ROOT)
+    assert out.returncode == 0, out.stderr[-2000:]
+    loaded, steps = out.stdout.split("\n")[:2]
+    assert loaded == "[]" and int(steps) > 1
