@@ -84,8 +84,11 @@ c.Spawner.args = ["--VoilaConfiguration.show_tracebacks=False", "--VoilaConfigur
                   # after a burst: more than a page's runs at its share of a core can use
                   "--ServerApp.kernel_websocket_connection_class=gearlab.ui.meter.MeteredConnection",
                   "--MeteredConnection.rate=5",
-                  # a kernel's activity read from its messages' headers alone (gearlab.ui.meter)
+                  # a kernel's activity read from its messages' headers alone (gearlab.ui.meter), and
+                  # three kernels at most: a page opened past them takes the kernel of one closed
+                  # (every lesson page starts one, which culling alone would keep for 30 minutes)
                   "--ServerApp.kernel_manager_class=gearlab.ui.meter.LeanMappingKernelManager",
+                  "--LeanMappingKernelManager.max_kernels=3",
                   # the files every student's server shares (the local spawner: the repository) read-only
                   "--ServerApp.contents_manager_class=gearlab.ui.contents.ReadOnlyContents",
                   *kernel_flags,
@@ -97,10 +100,11 @@ c.Spawner.environment = {k: v for k, v in {"GEARLAB_CLASS_LOG": env("GEARLAB_CLA
                                             "GEARLAB_MAX_SHARE": "0.1",
                                             # a page is alone on its kernel: no echo of its own changes
                                             "JUPYTER_WIDGETS_ECHO": "0"}.items() if v}
-# per student (docs/classroom.md: a kernel holds ~205 MB, a Voila server ~110 MB; one run of the
-# default dashboard ~60 ms of a core). The local spawner passes them on as MEM_LIMIT/CPU_LIMIT;
-# spawners that run containers (KubeSpawner, DockerSpawner, SystemdSpawner) enforce them.
-c.Spawner.mem_limit = "512M"
+# per student (docs/classroom.md: the server and one page ~450 MB, each further page ~170 MB, so
+# the three pages of max_kernels ~800 MB; one run of the default dashboard ~60 ms of a core). The
+# local spawner passes them on as MEM_LIMIT/CPU_LIMIT; spawners that run containers (KubeSpawner,
+# DockerSpawner, SystemdSpawner) enforce them.
+c.Spawner.mem_limit = "1G"
 c.Spawner.cpu_limit = 1.0
 c.Spawner.start_timeout = 120
 # a link to a page of a server that is not running (never started, or culled) starts it

@@ -36,15 +36,17 @@ singleuser:
     - --ServerApp.kernel_websocket_connection_class=gearlab.ui.meter.MeteredConnection
     - --MeteredConnection.rate=5
     - --ServerApp.kernel_manager_class=gearlab.ui.meter.LeanMappingKernelManager
+    - --LeanMappingKernelManager.max_kernels=3
     - --ServerApp.contents_manager_class=gearlab.ui.contents.ReadOnlyContents
     - --MappingKernelManager.cull_idle_timeout=1800
     - --MappingKernelManager.cull_interval=120
     - --MappingKernelManager.cull_connected=False
     - --KernelManager.client_class=gearlab.ui.serve.RepollingKernelClient
-  # a kernel holds ~205 MB and the server ~110 MB (docs/classroom.md); a run takes ~60 ms of a core
+  # the server and one page ~450 MB, each further page ~170 MB, three at most (max_kernels), so
+  # ~800 MB (docs/classroom.md); a run takes ~60 ms of a core
   memory:
-    guarantee: 384M
-    limit: 512M
+    guarantee: 512M
+    limit: 1G
   cpu:
     guarantee: 0.25
     limit: 1

@@ -14,7 +14,8 @@ from jupyter_server.services.kernels.connection.channels import ZMQChannelsWebso
 from jupyter_server._tz import utcnow
 from jupyter_server.services.kernels.kernelmanager import AsyncMappingKernelManager, ServerKernelManager
 from tornado.ioloop import IOLoop
-from traitlets import Float, Int
+from tornado.web import HTTPError
+from traitlets import Float, Int, Set
 
 __all__ = ["MeteredConnection", "YieldingKernelManager", "LeanMappingKernelManager"]
 
@@ -169,7 +170,43 @@ class LeanMappingKernelManager(AsyncMappingKernelManager):
     and a status message's content are unpacked and nothing else; what is recorded, and when, is
     jupyter-server's (``untracked_message_types``, a busy kernel active throughout, a status
     after start read as idle).
+
+    ``max_kernels`` caps the kernels the server keeps (each page Voila renders starts one, ~250
+    MB): a page opened past the cap takes the place of the kernel whose page was closed longest
+    ago (the culler would keep it for ``cull_idle_timeout``), and with every kernel's page still
+    open it is refused with a message saying so. Kernels no page has ever connected to (Voila's
+    preheated pool) are never taken.
     """
+
+    max_kernels = Int(0, config=True, help="kernels kept at most (0: no cap); past it a new page takes the "
+                                           "kernel of the page closed longest ago, or is refused")
+    _had_page = Set()                               # ids of the kernels a page has connected to
+
+    def notify_connect(self, kernel_id: str) -> None:
+        """Notice a page connecting to kernel ``kernel_id``."""
+        super().notify_connect(kernel_id)
+        self._had_page.add(kernel_id)
+
+    async def start_kernel(self, *args, **kwargs) -> str:
+        """Start a kernel (jupyter-server's), first shutting down the one whose page was closed
+        longest ago if the server already keeps ``max_kernels``; return its id.
+
+        Raises
+        ------
+        tornado.web.HTTPError
+            503, if the server keeps ``max_kernels`` and every one of them has a page open.
+        """
+        self._had_page &= set(self.list_kernel_ids())        # (those shut down since)
+        if self.max_kernels and kwargs.get("kernel_id") not in self and len(self) >= self.max_kernels:
+            closed = [k for k in self.list_kernel_ids() if k in self._had_page and not self._kernel_connections.get(k)]
+            if not closed:
+                message = (f"{len(self)} of your pages are open, the most this server keeps (max_kernels): "
+                           f"close one of them to open this one")
+                raise HTTPError(503, message, reason=message)           # (Voila's error page shows the reason)
+            oldest = min(closed, key=lambda k: self._kernels[k].last_activity)
+            self.log.info("gearlab: %d kernels (max_kernels): shutting down %s, its page closed", len(self), oldest)
+            await self.shutdown_kernel(oldest)
+        return await super().start_kernel(*args, **kwargs)
 
     def start_watching_activity(self, kernel_id: str) -> None:
         """Record the activity of kernel ``kernel_id`` from its IOPub messages."""

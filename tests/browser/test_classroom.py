@@ -222,3 +222,51 @@ def test_the_kernel_of_a_closed_page_is_shut_down_once_idle_and_an_open_one_is_k
         assert in_thread(visits) == 1
     finally:
         stop(proc)
+
+
+def test_a_server_keeps_max_kernels_a_new_page_taking_the_kernel_of_a_closed_one():
+    """A hub's student server keeps three kernels at most (``max_kernels``, deploy/); here two. A
+    page opened past them takes the kernel of the page closed, not of one still open nor of one
+    whose page has not connected yet; with none closed it gets Voila's error page saying what to
+    do, and the open page carries on."""
+    from tornado.httpclient import AsyncHTTPClient, HTTPClientError
+    OUTPUT.mkdir(parents=True, exist_ok=True)
+    proc, url = start_voila(ROOT / "apps" / "explorer.ipynb", OUTPUT / "voila-max-kernels.log",
+                            flags=("--VoilaConfiguration.multi_kernel_manager_class="
+                                   "gearlab.ui.meter.LeanMappingKernelManager",
+                                   "--LeanMappingKernelManager.max_kernels=2"))
+    server = psutil.Process(proc.pid)
+
+    def kernel_ids(clients):
+        lines = [" ".join(c.cmdline()) for c in server.children(recursive=True) if c.is_running()]
+        return [c.kernel_id for c in clients if any(c.kernel_id in line for line in lines)]
+
+    async def visits():
+        kept, gone = await DashboardClient.open(url), await DashboardClient.open(url)
+        assert await kept.wait_for_dashboard("f_m =") and await gone.wait_for_dashboard("f_m =")
+        gone.close()
+        await asyncio.sleep(1.0)                               # (the server notices the page has gone)
+        http = AsyncHTTPClient(force_instance=True)
+        try:
+            await http.fetch(url, request_timeout=120)        # a page not yet connected to its kernel
+            assert kernel_ids([kept, gone]) == [kept.kernel_id]           # the closed page's taken
+            try:
+                await http.fetch(url, request_timeout=120)
+                refused = None
+            except HTTPClientError as exc:
+                refused = exc
+        finally:
+            http.close()
+        speed = kept.find("FloatSliderModel", description="speed (rpm)")
+        stats = kept.find("HTMLModel", value="standard deviation")
+        redrawn = await kept.change(speed, 2500.0, done_by=stats)
+        kept.close()
+        return refused, redrawn
+
+    try:
+        refused, redrawn = in_thread(visits)
+    finally:
+        stop(proc)
+    assert refused is not None and refused.code == 503
+    assert "2 of your pages are open" in refused.response.body.decode() and "close one of them" in refused.response.body.decode()
+    assert redrawn is not None

@@ -14,7 +14,7 @@ import urllib.request
 import psutil
 import pytest
 
-from helpers import OUTPUT
+from helpers import OUTPUT, hub_config
 from serving import DRAWN_JS, free_port
 
 ROOT = OUTPUT.parent
@@ -92,7 +92,14 @@ def test_three_students_each_get_their_own_server_and_work_the_explorer(hub, bro
         page.wait_for_function(f"({DRAWN_JS})(2).length > 1000", timeout=120_000)
         times[name] = round(time.perf_counter() - t0, 1)
         pages[name] = (context, page)
-    assert set(_servers(proc)) == set(students)
+    servers = _servers(proc)
+    assert set(servers) == set(students)
+    # at most what a student's container would hold: its server and kernel, resident (what the two
+    # share counted twice)
+    student_mb = {name: round(sum(p.memory_info().rss for p in [s, *s.children(recursive=True)]) / 1e6)
+                  for name, s in servers.items()}
+    limit = hub_config(("Spawner.mem_limit",))["Spawner.mem_limit"]
+    assert max(student_mb.values()) * 1e6 < int(limit[:-1]) * {"M": 2**20, "G": 2**30}[limit[-1]], student_mb
 
     # each toggles random error and sees every panel change
     for name, (_, page) in pages.items():
@@ -127,4 +134,5 @@ def test_three_students_each_get_their_own_server_and_work_the_explorer(hub, bro
     while _servers(proc) and time.time() < deadline:
         time.sleep(2)
     assert not _servers(proc), "idle servers still running"
-    (OUT / "hub_times.json").write_text(json.dumps({"login_to_drawn_explorer_s": times}, indent=1))
+    (OUT / "hub_times.json").write_text(json.dumps({"login_to_drawn_explorer_s": times,
+                                                     "student_rss_mb": student_mb}, indent=1))

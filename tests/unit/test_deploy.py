@@ -61,8 +61,9 @@ def test_the_schema_check_refuses_what_helm_would(path, value):
 def test_a_students_pod_runs_the_server_make_hub_runs():
     """The same single-user server arguments (kernel culling, the meter, the lean activity reading,
     read-only files, no terminals) and the same per-student settings in the environment."""
-    hub = hub_config()
+    hub = hub_config(("Spawner.args", "Spawner.environment", "Spawner.mem_limit", "Spawner.cpu_limit"))
     pod = VALUES["singleuser"]
+    assert pod["memory"]["limit"] == hub["Spawner.mem_limit"] and pod["cpu"]["limit"] == hub["Spawner.cpu_limit"]
     assert pod["cmd"][0] == "jupyterhub-singleuser"
     assert sorted(pod["cmd"][1:]) == sorted(a for a in hub["Spawner.args"] if a != "--allow-root")
     shared = {k: v for k, v in hub["Spawner.environment"].items()
