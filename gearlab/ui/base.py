@@ -28,6 +28,7 @@ from ..params import ImplausibleWarning
 from ..simulate import InstabilityWarning
 from ..plot import Panel
 from ..plot.views import POINTS as TRACE_POINTS
+from .serve import served
 from .session import RESTORED, SessionGuard, settings_query
 
 __all__ = ["App", "TRACE_POINTS", "MAX_SHARE", "MAX_RUN_STEPS", "close_widgets"]
@@ -213,7 +214,7 @@ class App(traitlets.HasTraits):
         self._building = False
         # in a Voila page, a watchdog keeps the settings in the address and reloads the page
         # with them if the kernel dies (not in JupyterLab, whose address it must not touch)
-        self.guard = SessionGuard() if os.environ.get("SERVER_SOFTWARE", "").startswith("voila") else None
+        self.guard = SessionGuard() if served() else None
         self.widget = self._layout() if self.guard is None else W.VBox([self.guard, self._layout()])
         self._background = background
         self._loop = _kernel_loop()

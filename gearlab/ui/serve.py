@@ -16,7 +16,7 @@ from jupyter_client.asynchronous import AsyncKernelClient
 from jupyter_client.channels import AsyncZMQSocketChannel
 from traitlets import Type
 
-__all__ = ["VOILA_FLAGS", "RepollingKernelClient", "REPOLL", "preheat", "wait_for_request",
+__all__ = ["VOILA_FLAGS", "RepollingKernelClient", "REPOLL", "preheat", "wait_for_request", "served",
            "harden_served_kernel", "limit_served_memory"]
 
 #: the longest a wait for a kernel's message goes without looking at the socket again, s
@@ -158,8 +158,16 @@ def preheat() -> None:
         raise failed[0]
 
 
+def served() -> bool:
+    """Whether this process is a kernel Voila serves: a student's page (Voila sets
+    ``SERVER_SOFTWARE``), or a kernel of its preheated pool (``VOILA_PREHEAT``), which has the
+    page's environment only once its student comes (:func:`wait_for_request`), after it has
+    imported :mod:`gearlab.ui`."""
+    return os.environ.get("SERVER_SOFTWARE", "").startswith("voila") or os.environ.get("VOILA_PREHEAT") == "True"
+
+
 def harden_served_kernel() -> bool:
-    """In a kernel Voila serves (a student's page; Voila sets ``SERVER_SOFTWARE``), keep what the
+    """In a kernel Voila serves (:func:`served`: a student's page or the pool's), keep what the
     page is sent to what a student needs: an exception in a widget's callback is shown as one
     line naming its type, its traceback (server paths, code) goes to the server's log only; and
     ``kernel_info`` names no Python, IPython or kernel version. Anywhere else nothing changes.
@@ -170,7 +178,7 @@ def harden_served_kernel() -> bool:
     bool
         Whether the kernel was hardened.
     """
-    if not os.environ.get("SERVER_SOFTWARE", "").startswith("voila"):
+    if not served():
         return False
     try:
         from IPython import get_ipython
@@ -197,7 +205,7 @@ def harden_served_kernel() -> bool:
 
 
 def limit_served_memory() -> int | None:
-    """In a kernel Voila serves, cap the memory it may allocate at ``GEARLAB_KERNEL_MEMORY``
+    """In a kernel Voila serves (:func:`served`), cap the memory it may allocate at ``GEARLAB_KERNEL_MEMORY``
     (bytes, or with a suffix K, M or G; ``apps/voila.json`` sets 1500M for a class): past it an
     allocation raises ``MemoryError`` in that kernel (shown on its page as any error) instead of the
     machine running out under every student. The limit is the process's data size (``RLIMIT_DATA``:
@@ -215,7 +223,7 @@ def limit_served_memory() -> int | None:
         If ``GEARLAB_KERNEL_MEMORY`` is not a size of at least 256M.
     """
     text = os.environ.get("GEARLAB_KERNEL_MEMORY", "").strip()
-    if not text or not os.environ.get("SERVER_SOFTWARE", "").startswith("voila"):
+    if not text or not served():
         return None
     import resource
 

@@ -31,7 +31,8 @@ def test_the_shipped_configuration_serves_a_class_safely():
 
 def test_a_preheated_kernel_still_starts_from_the_students_url(tmp_path):
     """With the pool, the notebook runs before anyone asks; it waits for the request, so
-    ?preset=unity still reaches the dashboard."""
+    ?preset=unity still reaches the dashboard. The kernel is served as a page's is: its memory
+    capped at apps/voila.json's GEARLAB_KERNEL_MEMORY (it imported gearlab.ui before any request)."""
     OUTPUT.mkdir(parents=True, exist_ok=True)
     apps = tmp_path / "apps"
     apps.mkdir()
@@ -47,6 +48,10 @@ def test_a_preheated_kernel_still_starts_from_the_students_url(tmp_path):
             assert time.time() < deadline, "no pool kernel"
             time.sleep(0.5)
         time.sleep(8)                                    # let it warm up and wait for a request
+        kernel = next(c for c in server.children(recursive=True) if "ipykernel" in " ".join(c.cmdline()))
+        data = next(line for line in pathlib.Path(f"/proc/{kernel.pid}/limits").read_text().splitlines()
+                    if line.startswith("Max data size"))
+        assert data.split()[3] == str(1500 << 20), data
 
         async def visit():
             async with await DashboardClient.open(url, "?preset=unity&torque=45.2") as c:

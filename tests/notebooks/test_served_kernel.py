@@ -20,18 +20,23 @@ print('VERSION', repr(k.kernel_info['implementation_version']), repr(k.kernel_in
       repr(k.kernel_info['banner'].strip()))"""]
 
 
+SERVED = {"a page": ("SERVER_SOFTWARE", "voila/test"), "the pool": ("VOILA_PREHEAT", "True"), None: None}
+
+
 def _outputs(monkeypatch, served):
+    for name in ("SERVER_SOFTWARE", "VOILA_PREHEAT"):
+        monkeypatch.delenv(name, raising=False)
     if served:
-        monkeypatch.setenv("SERVER_SOFTWARE", "voila/test")
-    else:
-        monkeypatch.delenv("SERVER_SOFTWARE", raising=False)
+        monkeypatch.setenv(*SERVED[served])
     nb = execute_notebook(nbformat.v4.new_notebook(cells=[nbformat.v4.new_code_cell(c) for c in CELLS]), 120)
     return [" ".join(str(o.get(k, "")) for k in ("text", "traceback", "ename", "evalue")) for o in nb.cells[0].outputs], \
         "".join(o.get("text", "") for o in nb.cells[1].outputs)
 
 
-@pytest.mark.parametrize("served", [True, False])
+@pytest.mark.parametrize("served", list(SERVED))
 def test_a_served_kernel_sends_no_traceback_or_versions(monkeypatch, served):
+    """Served as a page's kernel, or as one of the pool's (whose page's environment comes after
+    it has imported gearlab.ui), it is hardened; outside Voila it is not."""
     first, second = _outputs(monkeypatch, served)
     text = " ".join(first)
     if served:
@@ -57,9 +62,11 @@ def test_a_served_kernel_gets_the_memory_cap_the_server_sets():
     def run(**env):
         import os
         return subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120,
-                              env={**{k: v for k, v in os.environ.items() if k != "SERVER_SOFTWARE"}, **env})
-    served = run(SERVER_SOFTWARE="voila/test", GEARLAB_KERNEL_MEMORY="1500M")
-    assert served.stdout.strip() == "REFUSED", served.stderr[-500:]
+                              env={**{k: v for k, v in os.environ.items()
+                                      if k not in ("SERVER_SOFTWARE", "VOILA_PREHEAT")}, **env})
+    for name, value in filter(None, SERVED.values()):                # a page's kernel, the pool's
+        served = run(**{name: value}, GEARLAB_KERNEL_MEMORY="1500M")
+        assert served.stdout.strip() == "REFUSED", (name, served.stderr[-500:])
     assert run(GEARLAB_KERNEL_MEMORY="1500M").stdout.strip() == "ALLOWED"
     bad = run(SERVER_SOFTWARE="voila/test", GEARLAB_KERNEL_MEMORY="lots")
     assert bad.returncode != 0 and "GEARLAB_KERNEL_MEMORY = 'lots'" in bad.stderr
