@@ -441,6 +441,23 @@ class App(traitlets.HasTraits):
         """A dashboard whose settings come from a URL query string (``?preset=unity``),
         as Voila passes it in ``QUERY_STRING``. Unknown or bad values are ignored, with a
         message on the page, rather than refused."""
+        settings, note = cls._read_query(query)
+        return cls(**settings, _note=note, **kwargs)
+
+    def follow_query_string(self, query: str) -> None:
+        """Take the settings of a URL query string as :meth:`from_query_string` does, on a
+        dashboard already built (a preheated kernel's, built before its student came): they
+        become its defaults, what *reset to defaults* returns to. One run if they change
+        anything or there is something to say about the address; none otherwise."""
+        settings, self._note = self._read_query(query)
+        preset = settings.get("preset", self.settings_class().preset)
+        self.defaults = self.settings_class(**{**preset_defaults(preset), **settings})
+        if self._note or self.defaults != self.settings:
+            self.set(**vars(self.defaults))
+
+    @classmethod
+    def _read_query(cls, query: str) -> tuple[dict, str]:
+        """The settings a URL query string gives (those it gives well) and the note for the page."""
         known = {f.name for f in fields(cls.settings_class)}
         settings, ignored = {}, []
         parsed = parse_qs(query or "", max_num_fields=100)
@@ -468,4 +485,4 @@ class App(traitlets.HasTraits):
         if restored:
             note += (" <b style='color:#664d03'>(the server restarted your session: "
                      "your settings are restored)</b>")
-        return cls(**settings, _note=note, **kwargs)
+        return settings, note

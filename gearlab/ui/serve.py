@@ -16,7 +16,7 @@ from jupyter_client.asynchronous import AsyncKernelClient
 from jupyter_client.channels import AsyncZMQSocketChannel
 from traitlets import Type
 
-__all__ = ["VOILA_FLAGS", "RepollingKernelClient", "REPOLL", "preheat", "wait_for_request", "served",
+__all__ = ["VOILA_FLAGS", "RepollingKernelClient", "REPOLL", "preheat", "wait_for_request", "served_dashboard", "served",
            "harden_served_kernel", "limit_served_memory"]
 
 #: the longest a wait for a kernel's message goes without looking at the socket again, s
@@ -156,6 +156,26 @@ def preheat() -> None:
     loader.join()
     if failed:
         raise failed[0]
+
+
+def served_dashboard(cls):
+    """The dashboard of class ``cls`` (``Dashboard``, ``NoiseDashboard``) for this page's student,
+    with the settings of their address (``QUERY_STRING``, as
+    :meth:`gearlab.ui.base.App.from_query_string` reads it).
+
+    A preheated kernel (``make serve``) builds it and computes its first run before its student
+    comes, then waits for them (:func:`wait_for_request`) and takes the address's settings: one
+    more run only if they change something. Twenty students arriving at once then cost their
+    kernels no widgets to build and, on the default address, no run. Anywhere else it is built
+    from the address at once.
+    """
+    if os.environ.get("VOILA_PREHEAT") != "True":
+        return cls.from_query_string(os.environ.get("QUERY_STRING", ""))
+    dashboard = cls()
+    dashboard.wait()
+    wait_for_request()
+    dashboard.follow_query_string(os.environ.get("QUERY_STRING", ""))
+    return dashboard
 
 
 def served() -> bool:

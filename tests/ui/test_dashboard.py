@@ -117,6 +117,26 @@ def test_query_string_chooses_the_start_and_ignores_bad_values():
     assert "ignored from the URL: speed_rpm, evil" in d.message.value
 
 
+@pytest.mark.parametrize("query", ["", "preset=unity&random_error=true&speed_rpm=abc&evil=1", "torque=1500",
+                                   "evil=1", "speed_rpm=3000&__restored__=1", "preset=unity&torque=45.2"])
+def test_a_dashboard_built_first_then_given_the_address_ends_as_one_built_from_it(query):
+    """A preheated kernel builds its dashboard before its student comes and then follows their
+    address (gearlab.ui.serve.served_dashboard): the same settings, defaults (what reset returns
+    to) and page message as a dashboard built from the address; no second run for the plain one."""
+    from gearlab.ui.session import RESTORED
+    query = query.replace("__restored__", RESTORED)
+    built = Dashboard.from_query_string(query, background=False)
+    followed = Dashboard(background=False)
+    runs = followed._generation
+    followed.follow_query_string(query)
+    assert followed.settings == built.settings and followed.defaults == built.defaults
+    assert followed.message.value == built.message.value
+    assert followed._generation == runs + (query != "")
+    followed.reset.click()
+    assert followed.settings == built.defaults
+    built.close(), followed.close()
+
+
 def test_one_line_with_chosen_defaults_and_clear_errors():
     d = Dashboard(preset="unity", torque=45.2, background=False)
     assert d.response.operating.torque == 45.2
