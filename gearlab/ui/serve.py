@@ -11,10 +11,14 @@ import sys
 import time
 import traceback
 from queue import Empty
+from typing import TYPE_CHECKING
 
 from jupyter_client.asynchronous import AsyncKernelClient
 from jupyter_client.channels import AsyncZMQSocketChannel
 from traitlets import Type
+
+if TYPE_CHECKING:
+    from .base import App
 
 __all__ = ["VOILA_FLAGS", "RepollingKernelClient", "REPOLL", "preheat", "wait_for_request", "served_dashboard", "served",
            "harden_served_kernel", "limit_served_memory"]
@@ -158,7 +162,7 @@ def preheat() -> None:
         raise failed[0]
 
 
-def served_dashboard(cls):
+def served_dashboard(cls: type[App]) -> App:
     """The dashboard of class ``cls`` (``Dashboard``, ``NoiseDashboard``) for this page's student,
     with the settings of their address (``QUERY_STRING``, as
     :meth:`gearlab.ui.base.App.from_query_string` reads it).
