@@ -107,10 +107,11 @@ class YieldingKernelManager(ServerKernelManager):
 
     Voila refills its pool all at once a minute after a class has come: twenty kernels starting
     and preheating together took 1.3-1.9 of the two cores for 40 s, and a student's kernel, one
-    session among twenty, answered in 0.5-0.7 s instead of 0.05 (measured on 2 cores). So a kernel of the pool (Voila's ``VOILA_PREHEAT``) launches only once fewer
-    than ``turns`` of the pool kernels launched before it are still at work: a pool kernel is at
-    work until it has used less than ``quiet`` s of CPU over a second (preheated, it waits for its
-    student) or ``settle`` s have passed since its launch. A refill then takes one core at most,
+    session among twenty, answered in 0.5-0.7 s instead of 0.05 (measured on 2 cores). So a
+    kernel of the pool (Voila's ``VOILA_PREHEAT``) launches only once fewer than ``turns`` of the
+    pool kernels launched before it are still at work: a pool kernel is at work until it has used
+    less than ``quiet`` s of CPU over a second (preheated, it waits for its student) or ``settle``
+    s have passed since its launch. A refill then takes one core at most,
     its kernels ready one after another, the first within seconds; the kernel a student's page
     asks for when the pool is empty launches at once.
     """

@@ -88,7 +88,7 @@ def wait_for_request() -> None:
     of the pool (measured), half of its preheating. Without the server's answer (it refused the
     connection) the page starts from its defaults, as with Voila's.
     """
-    if os.environ.get("VOILA_PREHEAT") != "True":
+    if not _preheated():
         return
     import asyncio
     import json
@@ -173,7 +173,7 @@ def served_dashboard(cls: type[App]) -> App:
     kernels no widgets to build and, on the default address, no run. Anywhere else it is built
     from the address at once.
     """
-    if os.environ.get("VOILA_PREHEAT") != "True":
+    if not _preheated():
         return cls.from_query_string(os.environ.get("QUERY_STRING", ""))
     dashboard = cls()
     dashboard.wait()
@@ -187,7 +187,12 @@ def served() -> bool:
     ``SERVER_SOFTWARE``), or a kernel of its preheated pool (``VOILA_PREHEAT``), which has the
     page's environment only once its student comes (:func:`wait_for_request`), after it has
     imported :mod:`gearlab.ui`."""
-    return os.environ.get("SERVER_SOFTWARE", "").startswith("voila") or os.environ.get("VOILA_PREHEAT") == "True"
+    return os.environ.get("SERVER_SOFTWARE", "").startswith("voila") or _preheated()
+
+
+def _preheated() -> bool:
+    """Whether this is a kernel of Voila's preheated pool (it sets ``VOILA_PREHEAT``)."""
+    return os.environ.get("VOILA_PREHEAT") == "True"
 
 
 def harden_served_kernel() -> bool:
