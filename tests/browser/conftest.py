@@ -37,3 +37,20 @@ def browser():
         b = p.chromium.launch(executable_path=CHROMIUM, args=CHROMIUM_FLAGS)
         yield b
         b.close()
+
+
+@pytest.fixture(autouse=True)
+def _pages_closed(request):
+    """Every page a test opens is closed by it: one left open goes on rendering (a class view
+    polling, a page reconnecting to a stopped server) and takes a core from every later test. A
+    test leaving one fails (after it is closed)."""
+    if "browser" not in request.fixturenames:
+        yield
+        return
+    failed = request.session.testsfailed
+    yield
+    b = request.getfixturevalue("browser")
+    left = [page.url for context in b.contexts for page in context.pages]
+    for context in b.contexts:
+        context.close()
+    assert not left or request.session.testsfailed > failed, f"pages left open: {left}"

@@ -36,7 +36,7 @@ def class_servers(tmp_path_factory):
 
 def _answer(browser, url, text):
     """A student (a browser of their own) answers exercise 1.1; returns the page and when."""
-    page = browser.new_context(viewport={"width": 1200, "height": 900}).new_page()
+    page = browser.new_page(viewport={"width": 1200, "height": 900})
     page.goto(url + "voila/render/01_spur_pair.ipynb", **OPEN)
     q = page.locator(".gearlab-question", has_text="Exercise 1.1.")
     q.wait_for(timeout=90_000)
@@ -81,3 +81,5 @@ def test_the_instructor_sees_the_class_answer_and_can_start_a_second_vote(class_
     assert "(2 attempts)" in teacher.inner_text("body") and link.get_attribute("href").startswith("data:text/csv")
     (OUT / "classview_latency.json").write_text(json.dumps({"answer_to_instructor_s": round(latency, 2)}))
     assert latency < 5
+    for page in (teacher, ana, ben):
+        page.close()
