@@ -77,9 +77,10 @@ def _share() -> float:
 #: the largest share of a core one kernel (one student's page) takes while changes keep coming:
 #: a run starts once the kernel's CPU time since the last run started (its computing, drawing and
 #: messages) is at most this share of the time on the clock since then, however the changes are
-#: spaced, and a change after a pause starts at once. (CPU time, not the time on the clock, which
-#: grows when the cores are shared: spacing by it would slow every student of a busy server, not
-#: the one sending too much.) 1 on a personal server; a shared one sets ``GEARLAB_MAX_SHARE`` for
+#: spaced, and a change after a pause starts at once. (CPU time, stretched by :data:`STRETCH` at
+#: most when the cores are busy; not the time on the clock, which grows with every kernel sharing
+#: the cores and would hold back every student of a busy server, not the one sending too much;
+#: and never more than :data:`MAX_WAIT`.) 1 on a personal server; a shared one sets ``GEARLAB_MAX_SHARE`` for
 #: its kernels (``apps/voila.json`` and the hub: 0.1, twenty students on two cores), so a page
 #: sending changes as fast as it can leaves the cores to the others.
 MAX_SHARE = _share()
@@ -92,19 +93,28 @@ MAX_RUN_STEPS = 150_000
 #: solver compiling on a server without preheating, seconds of CPU) must not hold a student's next
 #: change for ten times as long
 MAX_WAIT = 1.0
+#: when the cores are busy, the most the share scales the kernel's CPU time by: the last run's
+#: computing took longer on the clock than on a core (it waited for one), so the CPU time since
+#: it started counts that many times over, up to this. A page sending changes nonstop then
+#: yields more when the cores are scarce (two of them on one free core took 0.04 of a core each
+#: instead of 0.09, and the other 18 students' p95 fell by a quarter: benchmarks/load_test.py),
+#: while a change after a pause still starts at once.
+STRETCH = 4.0
 
 
 class _Runner:
     """One worker thread for every dashboard of the process, running while there is work and
     ending when there is none. Each dashboard has at most one queued request: a newer one
     replaces it, so a slider storm costs one run, not one per position; back-to-back runs are
-    spaced so that they take at most :data:`MAX_SHARE` of a core."""
+    spaced so that they take at most :data:`MAX_SHARE` of a core (of its time on the clock, when
+    the cores are busy: :data:`STRETCH`)."""
 
     def __init__(self):
         self._lock = threading.Lock()
         self._queue = collections.OrderedDict()          # id(app) -> (app, generation, job)
         self._thread = None
         self._start, self._cpu = -math.inf, 0.0          # the last run's start: clock and process CPU time, s
+        self._stretch = 1.0                              # the last run's time on the clock over its CPU time
 
     def submit(self, app, generation: int, job) -> None:
         with self._lock:
@@ -120,16 +130,19 @@ class _Runner:
                 if not self._queue:
                     self._thread = None
                     return
-            # the kernel's CPU time since the last run started, over MAX_SHARE, must have passed
-            # on the clock (re-read after each wait: the drawing and the messages go on meanwhile)
+            # the kernel's CPU time since the last run started (stretched), over MAX_SHARE, must have
+            # passed on the clock (re-read after each wait: the drawing and the messages go on meanwhile)
             until = self._start + MAX_WAIT
-            while (wait := min((time.process_time() - self._cpu) / MAX_SHARE + self._start,
+            while (wait := min((time.process_time() - self._cpu) * self._stretch / MAX_SHARE + self._start,
                                until) - time.monotonic()) > 0:
                 time.sleep(wait)
             with self._lock:
                 _, (app, generation, job) = self._queue.popitem(last=False)
-            self._start, self._cpu = time.monotonic(), time.process_time()
+            self._start, self._cpu, computed = time.monotonic(), time.process_time(), time.thread_time()
             app._run_job(generation, job)
+            computed = time.thread_time() - computed
+            if computed > 1e-3:                          # (not a run superseded before it began)
+                self._stretch = min(STRETCH, max(1.0, (time.monotonic() - self._start) / computed))
             del app, job
 
 

@@ -345,6 +345,26 @@ def test_a_page_sending_changes_nonstop_gets_its_share_of_a_core(monkeypatch, ev
     assert app.next_start(runner) < 0.02
 
 
+def test_when_the_cores_are_scarce_a_page_sending_changes_nonstop_yields_more(monkeypatch):
+    """Runs that take three times as long on the clock as on a core (the kernel waiting for
+    one: 50 ms computing, 100 ms waiting) count for the share as their time on the clock: a
+    hammering page at a quarter of a core then takes a third of that, a run every 0.6 s or more
+    (never more than MAX_WAIT apart)."""
+    from gearlab.ui import base
+    monkeypatch.setattr(base, "MAX_SHARE", 0.25)
+    app, runner = _Runs(cpu=0.05, wait=0.1), base._Runner()
+    t0, cpu = time.perf_counter(), time.process_time()
+    while time.perf_counter() - t0 < 3.0:
+        runner.submit(app, 0, None)
+        time.sleep(0.005)
+    while runner._thread is not None:
+        time.sleep(0.01)
+    took = time.perf_counter() - t0
+    assert 0.04 < (time.process_time() - cpu) / took <= 0.25 / 3 + 0.02
+    spacing = [b - a for a, b in zip(app.started, app.started[1:])]
+    assert 0.05 * 3 / 0.25 - 0.05 < min(spacing) and max(spacing) < base.MAX_WAIT + 0.05
+
+
 def test_on_a_busy_server_a_student_changing_now_and_then_is_not_held_back(monkeypatch):
     """The share counts CPU time: a run that takes long on the clock because the cores are
     shared (here 0.3 s, of which 10 ms computing) does not hold back the student's next change a
