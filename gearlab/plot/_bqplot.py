@@ -34,6 +34,19 @@ def _decades(lo: float, hi: float, most: int = 7) -> np.ndarray | None:
     return 10.0 ** np.arange(first, last + 1, step)
 
 
+def _round_ticks(lo: float, hi: float, most: int = 6) -> np.ndarray | None:
+    """Ticks at round values (steps of 1, 2 or 5 times a power of ten, multiples of the step,
+    so 0 where the range crosses it), at most ``most`` of them; None for an empty range. (bqplot
+    spaces an axis's ``num_ticks`` evenly over its range: ``-168µ, -112µ, -55.1µ, 1.52µ``.)"""
+    if not (math.isfinite(lo) and math.isfinite(hi) and hi > lo):
+        return None
+    for step in (m * 10.0 ** math.floor(math.log10((hi - lo) / most)) for m in (1, 2, 5, 10, 20)):
+        first, last = math.ceil(lo / step - 1e-9), math.floor(hi / step + 1e-9)
+        if last - first + 1 <= most:
+            return np.arange(first, last + 1) * step
+    return None
+
+
 def _data_range(view: View, axis: str) -> tuple[float, float]:
     values = [np.asarray(getattr(s, axis), float) for s in view.series
               if s.kind in ("line", "points") and len(s.x)]
@@ -66,7 +79,7 @@ class Panel:
     def __init__(self, title: str = "", height: str = "300px"):
         self._log = False
         self.x_scale = bq.LinearScale()
-        self.x_axis = bq.Axis(scale=self.x_scale, num_ticks=5)
+        self.x_axis = bq.Axis(scale=self.x_scale)
         self.y_axis = bq.Axis(orientation="vertical", label_offset="55px", scale=bq.LinearScale())
         self.figure = bq.Figure(title=title, marks=[], axes=[self.x_axis, self.y_axis], animation_duration=0,
                                 fig_margin=dict(top=40, bottom=45, left=75, right=15), legend_location="top-right",
@@ -126,7 +139,8 @@ class Panel:
         with self.x_axis.hold_sync():
             self.x_axis.label = view.xlabel
             self.x_axis.tick_format = _tick_format(x0, x1)
-            self.x_axis.tick_values = np.asarray(view.xticks, float) if view.xticks is not None else None
+            self.x_axis.tick_values = (np.asarray(view.xticks, float) if view.xticks is not None
+                                       else _round_ticks(x0, x1))
         with self.y_axis.hold_sync():
             self.y_axis.label = view.ylabel
             self.y_axis.tick_format = _tick_format(lo, hi)

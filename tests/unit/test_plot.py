@@ -150,3 +150,20 @@ def test_axis_ticks_up_to_99999_are_written_out_in_full(hi, tick, shown):
     Python's "g" is d3's otherwise.)"""
     from gearlab.plot._bqplot import _tick_format
     assert format(tick, _tick_format(0.0, hi).replace("~", "")) == shown
+
+
+@pytest.mark.parametrize("lo, hi", [(-168e-6, 58.1e-6), (0.2045, 0.2069), (0.0, 15675.0), (-1.0, 1.0),
+                                    (1e-9, 7e-9), (-7.0, -3.0), (2.0, 2.0 + 1e-7)])
+def test_an_axis_is_ticked_at_round_values_with_zero_where_the_range_crosses_it(lo, hi):
+    """The explorer's phase portrait was ticked "-168µ, -112µ, -55.1µ, 1.52µ, 58.1µ" (bqplot
+    spreads ``num_ticks`` evenly over the range): now steps of 1, 2 or 5 times a power of ten,
+    each tick a whole number of steps, 2 to 6 of them inside the range."""
+    p = Panel()
+    p.show(views.View("phase", "DTE (m)", "v (m/s)", (views.Series([lo, hi], [0.0, 1.0]),)))
+    ticks = np.asarray(p.x_axis.tick_values)
+    step = ticks[1] - ticks[0]
+    mantissa = step / 10.0 ** np.floor(np.log10(step))
+    assert 2 <= len(ticks) <= 6 and lo - 1e-12 * abs(hi) <= ticks[0] and ticks[-1] <= hi + 1e-12 * abs(hi)
+    assert any(np.isclose(mantissa, m) for m in (1, 2, 5))
+    assert np.allclose(ticks / step, np.round(ticks / step), atol=1e-6) and np.allclose(np.diff(ticks), step)
+    assert (0.0 in ticks) == (lo <= 0 <= hi)
