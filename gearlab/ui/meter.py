@@ -201,8 +201,11 @@ class LeanMappingKernelManager(AsyncMappingKernelManager):
         if self.max_kernels and kwargs.get("kernel_id") not in self and len(self) >= self.max_kernels:
             closed = [k for k in self.list_kernel_ids() if k in self._had_page and not self._kernel_connections.get(k)]
             if not closed:
-                message = (f"{len(self)} of your pages are open, the most this server keeps (max_kernels): "
-                           f"close one of them to open this one")
+                n = len(self)
+                which = f"{n} are open. Close one of their tabs" if n > 1 else "it is open. Close its tab"
+                message = (f"Too many pages open: this server keeps {n} page{'s' * (n > 1)} of yours running at once, "
+                           f"and {which}, then reload this page.")
+                self.log.warning("gearlab: a page refused, %d kernels with their pages open (max_kernels)", len(self))
                 raise HTTPError(503, message, reason=message)           # (Voila's error page shows the reason)
             oldest = min(closed, key=lambda k: self._kernels[k].last_activity)
             self.log.info("gearlab: %d kernels (max_kernels): shutting down %s, its page closed", len(self), oldest)

@@ -273,5 +273,6 @@ def test_a_server_keeps_max_kernels_a_new_page_taking_the_kernel_of_a_closed_one
     finally:
         stop(proc)
     assert refused is not None and refused.code == 503
-    assert "2 of your pages are open" in refused.response.body.decode() and "close one of them" in refused.response.body.decode()
+    assert "keeps 2 pages of yours running at once, and 2 are open. Close one of their tabs, then reload" \
+        in refused.response.body.decode()
     assert redrawn is not None
