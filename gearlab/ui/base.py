@@ -80,9 +80,9 @@ def _share() -> float:
 #: spaced, and a change after a pause starts at once. (CPU time, stretched by :data:`STRETCH` at
 #: most when the cores are busy; not the time on the clock, which grows with every kernel sharing
 #: the cores and would hold back every student of a busy server, not the one sending too much;
-#: and never more than :data:`MAX_WAIT`.) 1 on a personal server; a shared one sets ``GEARLAB_MAX_SHARE`` for
-#: its kernels (``apps/voila.json`` and the hub: 0.1, twenty students on two cores), so a page
-#: sending changes as fast as it can leaves the cores to the others.
+#: and never more than :data:`MAX_WAIT`.) 1 on a personal server; a shared one sets
+#: ``GEARLAB_MAX_SHARE`` for its kernels (``apps/voila.json`` and the hub: 0.1, twenty students on
+#: two cores), so a page sending changes as fast as it can leaves the cores to the others.
 MAX_SHARE = _share()
 #: the most RK4 steps one dashboard run may take, a student's share of a served machine (about
 #: 40 ms of a core): above the longest run the controls can ask for (1 s of the unity pair at
@@ -114,7 +114,7 @@ class _Runner:
         self._queue = collections.OrderedDict()          # id(app) -> (app, generation, job)
         self._thread = None
         self._start, self._cpu = -math.inf, 0.0          # the last run's start: clock and process CPU time, s
-        self._stretch = 1.0                              # the last run's time on the clock over its CPU time
+        self._stretch = 1.0                              # the last run's computing: clock over CPU time
 
     def submit(self, app, generation: int, job) -> None:
         with self._lock:

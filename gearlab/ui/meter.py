@@ -205,7 +205,7 @@ class LeanMappingKernelManager(AsyncMappingKernelManager):
                 which = f"{n} are open. Close one of their tabs" if n > 1 else "it is open. Close its tab"
                 message = (f"Too many pages open: this server keeps {n} page{'s' * (n > 1)} of yours running at once, "
                            f"and {which}, then reload this page.")
-                self.log.warning("gearlab: a page refused, %d kernels with their pages open (max_kernels)", len(self))
+                self.log.warning("gearlab: a page refused, %d kernels with their pages open (max_kernels)", n)
                 raise HTTPError(503, message, reason=message)           # (Voila's error page shows the reason)
             oldest = min(closed, key=lambda k: self._kernels[k].last_activity)
             self.log.info("gearlab: %d kernels (max_kernels): shutting down %s, its page closed", len(self), oldest)
