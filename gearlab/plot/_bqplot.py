@@ -112,6 +112,18 @@ class Panel:
         ys = self._y_scale(view.log_y)
         lo, hi = view.ylim if view.ylim is not None else _data_range(view, "y")
         x0, x1 = view.xlim if view.xlim is not None else _data_range(view, "x")
+        # the axes first: the page redraws an axis for new data as a transition that labels it
+        # in the format it has then, and one changed after the data is overwritten by it (the
+        # trace read "1.2e+4, 1e+4, 8000" once one run took it from 8000 to 14000 m/s²)
+        with self.x_axis.hold_sync():
+            self.x_axis.label = view.xlabel
+            self.x_axis.tick_format = _tick_format(x0, x1)
+            self.x_axis.tick_values = (np.asarray(view.xticks, float) if view.xticks is not None
+                                       else _round_ticks(x0, x1))
+        with self.y_axis.hold_sync():
+            self.y_axis.label = view.ylabel
+            self.y_axis.tick_format = _tick_format(lo, hi)
+            self.y_axis.tick_values = _decades(lo, hi) if view.log_y else None
         scales = {"x": self.x_scale, "y": ys}
         used = {kind: 0 for kind in _MARK}
         marks, current, base = [], {}, {}
@@ -136,15 +148,6 @@ class Panel:
             self.figure.title = view.title
             if view.legend != "none":
                 self.figure.legend_location = view.legend
-        with self.x_axis.hold_sync():
-            self.x_axis.label = view.xlabel
-            self.x_axis.tick_format = _tick_format(x0, x1)
-            self.x_axis.tick_values = (np.asarray(view.xticks, float) if view.xticks is not None
-                                       else _round_ticks(x0, x1))
-        with self.y_axis.hold_sync():
-            self.y_axis.label = view.ylabel
-            self.y_axis.tick_format = _tick_format(lo, hi)
-            self.y_axis.tick_values = _decades(lo, hi) if view.log_y else None
         for scale, (a, b) in ((self.x_scale, (view.xlim or (None, None))), (ys, (view.ylim or (None, None)))):
             with scale.hold_sync():
                 scale.min, scale.max = a, b

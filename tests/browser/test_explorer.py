@@ -52,6 +52,35 @@ def test_preset_from_the_query_string(voila, browser):
     page.close()
 
 
+#: JavaScript: the tick labels of the y axis of the first figure (the trace)
+Y_TICKS_JS = """() => Array.from(document.querySelectorAll('.bqplot.figure')[0].querySelectorAll('g.axis'))
+  .map(a => Array.from(a.querySelectorAll('g.tick text')).map(t => t.textContent))
+  .find(labels => labels.includes('0') && labels.some(l => l.startsWith('-')))"""
+
+
+def test_an_axis_is_labelled_in_the_format_its_new_range_asks_for(voila, browser):
+    """One run that takes the trace from ±8000 to ±14000 m/s² (4000 -> 9000 rpm, the speed typed
+    in) changes the y axis's number format with its data. The page labelled the new ticks in the
+    old format ("-1.4e+4 … 1e+4, 1.2e+4, 1.4e+4") when the format came after the data: redrawing an
+    axis for new data is a transition, which wrote its labels over the new format's."""
+    url, _ = voila
+    page = browser.new_page(viewport={"width": 1400, "height": 1100})
+    page.goto(url + "?preset=unity&random_error=true")
+    page.wait_for_selector("text=f_m = 1867 Hz", timeout=90_000)
+    assert "8000" in page.evaluate(Y_TICKS_JS) and "14000" not in page.evaluate(Y_TICKS_JS)
+    readout = page.locator(".widget-slider", has_text="speed (rpm)").locator(".widget-readout")
+    readout.click()
+    page.keyboard.press("Control+A")
+    page.keyboard.type("9000")
+    page.keyboard.press("Enter")
+    page.wait_for_selector("text=f_m = 4200 Hz", timeout=30_000)
+    page.wait_for_function(f"({Y_TICKS_JS})().length > 12", timeout=10_000)   # the new range drawn
+    time.sleep(0.5)                                       # (a transition still pending would land by now)
+    labels = page.evaluate(Y_TICKS_JS)
+    assert "14000" in labels and "-14000" in labels and not any("e" in label for label in labels), labels
+    page.close()
+
+
 def test_voila_refuses_execute_requests_from_a_crafted_client(voila, tmp_path):
     url, log = voila
     html = urllib.request.urlopen(url).read().decode()
