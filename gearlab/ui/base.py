@@ -98,7 +98,7 @@ MAX_WAIT = 1.0
 #: it started counts that many times over, up to this. A page sending changes nonstop then
 #: yields more when the cores are scarce (two of them on one free core took 0.04 of a core each
 #: instead of 0.09, and the other 18 students' p95 fell by a quarter: benchmarks/load_test.py),
-#: while a change after a pause still starts at once.
+#: while a change after a pause still starts at once. (A personal server, share 1, is never held.)
 STRETCH = 4.0
 
 
@@ -141,7 +141,7 @@ class _Runner:
             self._start, self._cpu, computed = time.monotonic(), time.process_time(), time.thread_time()
             app._run_job(generation, job)
             computed = time.thread_time() - computed
-            if computed > 1e-3:                          # (not a run superseded before it began)
+            if computed > 1e-3 and MAX_SHARE < 1:        # (a shared server; a run that computed)
                 self._stretch = min(STRETCH, max(1.0, (time.monotonic() - self._start) / computed))
             del app, job
 
