@@ -22,7 +22,11 @@ async def _watch(manager_class) -> dict:
         await client.wait_for_ready(timeout=60)
         deadline = time.monotonic() + 30
         while kernel.execution_state == "starting" and time.monotonic() < deadline:
-            await asyncio.sleep(0.05)
+            # the manager's IOPub subscription may have joined after the statuses of
+            # wait_for_ready's requests (ZeroMQ's slow joiner): ask again, the kernel answers each
+            # with a status, and both managers leave "starting" on the first they read
+            await client.kernel_info(reply=True, timeout=30)
+            await asyncio.sleep(0.2)
         seen = {"after start": kernel.execution_state}
         await asyncio.sleep(0.3)
         idle_since = kernel.last_activity
