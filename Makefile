@@ -119,6 +119,7 @@ bench: $(STAMP) $(CHROMIUM)
 	$(PY) benchmarks/bench_core.py
 	$(PY) benchmarks/bench_random.py
 	$(PY) benchmarks/bench_dashboard.py
+	$(PY) benchmarks/bench_animation.py
 	$(PY) benchmarks/bench_sweep.py
 
 clean:

@@ -16,13 +16,18 @@ from typing import Callable
 
 from gearlab.ui.serve import VOILA_FLAGS
 
-__all__ = ["VOILA_FLAGS", "CHROMIUM", "CHROMIUM_FLAGS", "DRAWN_JS", "free_port", "start_voila", "stop",
+__all__ = ["VOILA_FLAGS", "CHROMIUM", "CHROMIUM_FLAGS", "OPEN", "DRAWN_JS", "free_port", "start_voila", "stop",
            "start_postgres"]
 
 #: Debian's Chromium, and the flags it needs headless on a closed network
 CHROMIUM = "/usr/bin/chromium"
 CHROMIUM_FLAGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-background-networking",
                   "--disable-component-update", "--disable-sync", "--no-first-run"]
+
+#: ``page.goto`` arguments: a page is waited for by what it shows, not by its "load" event (Voila's
+#: page asks for fonts from outside, whose failed look-ups on a closed network can hold "load" back
+#: for a minute although the page works), and a busy machine may take a minute to serve it
+OPEN = dict(wait_until="domcontentloaded", timeout=120_000)
 
 #: JavaScript ``i => d``: the drawn data of the i-th bqplot figure on the page (the longest
 #: line path among its marks), to tell when a panel has been redrawn

@@ -14,7 +14,7 @@ from helpers import OUTPUT as _OUT
 
 OUTPUT = _OUT / "browser"
 
-from serving import DRAWN_JS
+from serving import DRAWN_JS, OPEN
 
 
 def drawn(page, i):
@@ -25,7 +25,7 @@ def drawn(page, i):
 def test_explorer_renders_and_follows_random_error(voila, browser):
     url, _ = voila
     page = browser.new_page(viewport={"width": 1400, "height": 1100})
-    page.goto(url)
+    page.goto(url, **OPEN)
     page.wait_for_selector("text=f_m = 1100 Hz", timeout=90_000)
     page.wait_for_function(f"({DRAWN_JS})(2).length > 1000", timeout=30_000)
     trace, spectrum, phase = (drawn(page, i) for i in range(3))
@@ -46,7 +46,7 @@ def test_explorer_renders_and_follows_random_error(voila, browser):
 def test_preset_from_the_query_string(voila, browser):
     url, _ = voila
     page = browser.new_page()
-    page.goto(url + "?preset=unity")
+    page.goto(url + "?preset=unity", **OPEN)
     page.wait_for_selector("text=unity pair", timeout=90_000)
     assert "f_m = 1867 Hz" in page.inner_text("body")
     page.close()
@@ -59,25 +59,33 @@ Y_TICKS_JS = """() => Array.from(document.querySelectorAll('.bqplot.figure')[0].
 
 
 def test_an_axis_is_labelled_in_the_format_its_new_range_asks_for(voila, browser):
-    """One run that takes the trace from ±8000 to ±14000 m/s² (4000 -> 9000 rpm, the speed typed
+    """One run that takes the trace from ±6600 to ±24 000 m/s² (6000 -> 7000 rpm, the speed typed
     in) changes the y axis's number format with its data. The page labelled the new ticks in the
-    old format ("-1.4e+4 … 1e+4, 1.2e+4, 1.4e+4") when the format came after the data: redrawing an
-    axis for new data is a transition, which wrote its labels over the new format's."""
+    old format ("-2e+4 … 1e+4, 2e+4") when the format came after the data: redrawing an axis for
+    new data is a transition, which wrote its labels over the new format's. Teeth kept in contact
+    (a linear model, one periodic orbit), so the amplitude does not hang on the machine's rounding
+    as a separating, chaotic run's does."""
     url, _ = voila
     page = browser.new_page(viewport={"width": 1400, "height": 1100})
-    page.goto(url + "?preset=unity&random_error=true")
-    page.wait_for_selector("text=f_m = 1867 Hz", timeout=90_000)
-    assert "8000" in page.evaluate(Y_TICKS_JS) and "14000" not in page.evaluate(Y_TICKS_JS)
+    page.goto(url + "?tooth_separation=false&speed_rpm=6000", **OPEN)
+    page.wait_for_selector("text=f_m = 3300 Hz", timeout=90_000)
+
+    def values():
+        return [float(label.replace("\u2212", "-")) for label in page.evaluate(Y_TICKS_JS)]
+
+    assert max(map(abs, values())) < 1e4                 # the old format (.4~g) writes these in full
     readout = page.locator(".widget-slider", has_text="speed (rpm)").locator(".widget-readout")
     readout.click()
     page.keyboard.press("Control+A")
-    page.keyboard.type("9000")
+    page.keyboard.type("7000")
     page.keyboard.press("Enter")
-    page.wait_for_selector("text=f_m = 4200 Hz", timeout=30_000)
-    page.wait_for_function(f"({Y_TICKS_JS})().length > 12", timeout=10_000)   # the new range drawn
+    page.wait_for_selector("text=f_m = 3850 Hz", timeout=30_000)
+    page.wait_for_function(f"({Y_TICKS_JS})().some(l => Math.abs(Number(l.replace('\u2212', '-'))) >= 1e4)",
+                           timeout=10_000)               # the new range drawn
     time.sleep(0.5)                                       # (a transition still pending would land by now)
     labels = page.evaluate(Y_TICKS_JS)
-    assert "14000" in labels and "-14000" in labels and not any("e" in label for label in labels), labels
+    assert not any("e" in label for label in labels), labels    # .4~g would write 20000 as 2e+4
+    assert max(map(abs, values())) >= 2e4, labels
     page.close()
 
 
@@ -126,7 +134,7 @@ def test_noise_app_renders_its_spectrum_and_loads(browser, tmp_path):
     proc, url = start_voila(root / "apps" / "noise.ipynb", OUTPUT / "voila-noise.log")
     try:
         page = browser.new_page(viewport={"width": 1400, "height": 1000})
-        page.goto(url)
+        page.goto(url, **OPEN)
         page.wait_for_selector("text=f_m = 1867 Hz", timeout=90_000)
         page.wait_for_function(f"({DRAWN_JS})(1).length > 100", timeout=30_000)
         assert len(drawn(page, 0)) > 100

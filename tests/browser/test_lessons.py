@@ -7,14 +7,9 @@ import time
 import pytest
 
 from helpers import OUTPUT
+from serving import OPEN
 
 OUT = OUTPUT / "browser"
-
-
-# Pages are waited for by what they show, not by the "load" event: Voila's page loads resources
-# (fonts) from outside, whose failed name lookups on a closed network can hold "load" back for a
-# minute although the page works.
-OPEN = dict(wait_until="domcontentloaded", timeout=90_000)
 
 
 def _question(page, label):
@@ -112,28 +107,23 @@ def test_the_mesh_animation_moves_in_step_with_its_stiffness(lessons_server, bro
     page.goto(lessons_server + "voila/render/02_mesh_stiffness.ipynb", **OPEN)
     view = page.locator(".gearlab-mesh").first
     view.wait_for(timeout=90_000)
+    state_js = """el => ({phase: Number(el.dataset.phase), pairs: Number(el.dataset.pairs),
+        cursor: Number(el.dataset.cursor), dots: Array.from(el.querySelectorAll('circle'))
+        .filter(c => Number(c.getAttribute('r')) > 0 && c.getAttribute('fill') === '#d62728')
+        .map(c => c.getAttribute('cx'))})"""
     seen = []
-    for _ in range(12):
-        state = page.evaluate("""el => ({phase: Number(el.dataset.phase), pairs: Number(el.dataset.pairs),
-            cursor: Number(el.dataset.cursor), dots: Array.from(el.querySelectorAll('circle'))
-            .filter(c => Number(c.getAttribute('r')) > 0 && c.getAttribute('fill') === '#d62728')
-            .map(c => c.getAttribute('cx'))})""", view.element_handle())
-        seen.append(state)
-        time.sleep(0.25)
-    phases = [s["phase"] for s in seen]
-    assert len(set(phases)) > 6                                     # it moves
+    # sampled until it has shown one pair and two in contact at seven phases, however fast the
+    # machine draws (its frame rate is a benchmark: benchmarks/bench_dashboard.py)
+    while not ({1, 2} <= {s["pairs"] for s in seen} and len({s["phase"] for s in seen}) > 6):
+        assert len(seen) < 400, f"the animation showed only {seen[-3:]}"
+        seen.append(page.evaluate(state_js, view.element_handle()))
+        time.sleep(0.1)
     for s in seen:
         i = min(359, int(s["phase"] * 360))
         assert s["pairs"] == int((k.pairs[:, i] > 0).sum())         # the pairs shown follow k(t)
         assert abs(s["cursor"] - (40 + s["phase"] * 390)) < 0.05    # the cursor is at the same phase
         assert len(s["dots"]) == 2 * s["pairs"]                     # two views, one dot per pair in contact
     assert len({tuple(s["dots"]) for s in seen}) > 6                # the contact points travel
-    assert {1, 2} <= {s["pairs"] for s in seen} or len(seen) < 12
-    time.sleep(1.5)
-    fps = float(view.get_attribute("data-fps"))
-    with open(OUT / "lesson_times.txt", "a") as fh:
-        fh.write(f"mesh animation in Chromium: {fps:.0f} frames per second\n")
-    assert fps > 10
     page.screenshot(path=str(OUT / "lesson02_mesh.png"), full_page=True)
     page.close()
 

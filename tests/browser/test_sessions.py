@@ -7,6 +7,7 @@ import signal
 import psutil
 
 from helpers import OUTPUT as _OUT
+from serving import OPEN
 
 OUTPUT = _OUT / "browser"
 
@@ -21,7 +22,7 @@ def kernel_process(kernel_id: str) -> psutil.Process:
 def test_a_dead_kernel_is_replaced_and_the_page_recovers_its_controls(voila, browser):
     url, _ = voila
     page = browser.new_page(viewport={"width": 1400, "height": 1000})
-    page.goto(url + "?speed_rpm=3000")
+    page.goto(url + "?speed_rpm=3000", **OPEN)
     page.wait_for_selector("text=f_m = 1650 Hz", timeout=90_000)
     page.get_by_role("checkbox", name="random transmission error").click()
     page.wait_for_function("location.search.includes('random_error=true') && "

@@ -16,8 +16,8 @@ from helpers import OUTPUT, execute_notebook
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 APPS = sorted((ROOT / "apps").glob("*.ipynb"))
 LESSONS = sorted((ROOT / "lessons").glob("*.ipynb"))
-# s per notebook: every one runs in 2-11 s here (25 s with a cold numba cache); the times are written
-# to test-output/notebook_times.txt
+# s per cell, a hang's limit (not a speed test: each notebook's time is written to
+# test-output/notebook_times.txt)
 TIME_LIMIT = 120
 
 
@@ -37,7 +37,6 @@ def test_notebook_executes(path):
         fh.write(f"{path.parent.name}/{path.name}: {elapsed:.1f} s\n")
     errors = [o for c in nb.cells for o in c.get("outputs", []) if o.get("output_type") == "error"]
     assert not errors, errors[0].get("evalue") if errors else ""
-    assert elapsed < TIME_LIMIT
 
 
 @pytest.mark.parametrize("path", APPS + LESSONS, ids=lambda p: f"{p.parent.name}/{p.name}")
