@@ -233,6 +233,10 @@ class Spectrum(Plottable):
         Hz.
     shaft_frequencies : tuple
         Pinion and gear rotation frequencies, Hz.
+    shaft_orders : bool
+        Whether the run's teeth differ from one another (per-tooth errors, random waviness
+        phases), the only source of lines at shaft orders; with identical teeth a line beside a
+        mesh harmonic is a subharmonic or belongs to a response that does not repeat.
     """
 
     frequency: np.ndarray
@@ -242,6 +246,7 @@ class Spectrum(Plottable):
     kind: str
     mesh_frequency: float
     shaft_frequencies: tuple
+    shaft_orders: bool = True
 
     @property
     def resolution(self) -> float:
@@ -255,7 +260,10 @@ class Spectrum(Plottable):
 
     def peaks(self, harmonics=(1, 2), window: float | None = None, prominence_db: float = 15.0,
               floor_db: float = 100.0, max_sidebands: int = 20, orders: int = 5) -> list[Peak]:
-        """The mesh harmonics and the sidebands around them, labelled by shaft order.
+        """The mesh harmonics and the lines around them: sidebands labelled by shaft order
+        (``"f_m − 6×f_pinion"``) where the teeth differ; otherwise a subharmonic by its
+        fraction of f_m (``"3/2 f_m (subharmonic)"``), and any other line by its offset, as
+        a line of a response that does not repeat (``"f_m − 530.4 Hz (aperiodic)"``).
 
         Parameters
         ----------
@@ -284,7 +292,6 @@ class Spectrum(Plottable):
         window = (orders + 0.5) * max(self.shaft_frequencies) if window is None else window
         level = 10 * np.log10(np.maximum(self.density, np.finfo(float).tiny))
         found = []
-        names = ("pinion", "gear")
         tol = max(1.5 * self.resolution, 0.5)
         for h in harmonics:
             centre = h * self.mesh_frequency
@@ -301,13 +308,24 @@ class Spectrum(Plottable):
                       & (level[idx] > level[top] - floor_db)]
             for i in idx[np.argsort(self.density[idx])[::-1][:max_sidebands]]:
                 off = float(self.frequency[i] - centre)
-                label = f"{name} {'+' if off > 0 else '−'} {abs(off):.1f} Hz"
-                best = min(((abs(abs(off) - k * f), k, n) for f, n in zip(self.shaft_frequencies, names)
-                            for k in range(1, int(window / f) + 2)))
-                if best[0] <= tol:
-                    label = f"{name} {'+' if off > 0 else '−'} {best[1]}×f_{best[2]}"
-                found.append(Peak(float(self.frequency[i]), float(self.density[i]), h, off, label))
+                found.append(Peak(float(self.frequency[i]), float(self.density[i]), h, off,
+                                  self._label(name, h, off, window, tol)))
         return sorted(found, key=lambda p: p.frequency)
+
+    def _label(self, name: str, harmonic: int, off: float, window: float, tol: float) -> str:
+        """What the line ``off`` Hz from harmonic ``name`` is (see :meth:`peaks`)."""
+        sign = "+" if off > 0 else "−"
+        if self.shaft_orders:
+            best = min(((abs(abs(off) - k * f), k, n) for f, n in zip(self.shaft_frequencies, ("pinion", "gear"))
+                        for k in range(1, int(window / f) + 2)))
+            if best[0] <= tol:
+                return f"{name} {sign} {best[1]}×f_{best[2]}"
+            return f"{name} {sign} {abs(off):.1f} Hz"
+        for q in (2, 3, 4):
+            p = round((harmonic + off / self.mesh_frequency) * q)
+            if p % q and abs(p / q * self.mesh_frequency - harmonic * self.mesh_frequency - off) <= tol:
+                return f"{p}/{q} f_m (subharmonic)"
+        return f"{name} {sign} {abs(off):.1f} Hz (aperiodic)"
 
 
 def psd(response: Response, quantity: str = "pinion_theta", kind: str = "acceleration",
@@ -336,7 +354,14 @@ def psd(response: Response, quantity: str = "pinion_theta", kind: str = "acceler
 
     f, p = welch(x - np.mean(x), fs=fs, nperseg=max(nper, 8), detrend=False)
     return Spectrum(f, p, unit, quantity, kind, response.mesh_frequency,
-                    tuple(response.pair.shaft_frequency(response.operating)))
+                    tuple(response.pair.shaft_frequency(response.operating)), _teeth_differ(response))
+
+
+def _teeth_differ(response: Response) -> bool:
+    """Whether the run's teeth differ from one another: per-tooth errors, or random waviness phases."""
+    sc = response.scenario
+    wavy = sc.waviness == "random" and (sc.waviness_pinion > 0 or sc.waviness_gear > 0)
+    return bool(wavy or (sc.random_error and sc.noise_model == "per-tooth"))
 
 
 # -- phase space --------------------------------------------------------------------------

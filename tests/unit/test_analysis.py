@@ -137,3 +137,22 @@ def test_monte_carlo_rejects(study):
         monte_carlo(pair, op, Scenario(), n=1)
     with pytest.raises(TypeError, match="scenarios"):
         monte_carlo(pair, op, ["random"], n=3)
+
+
+def test_a_deterministic_run_with_identical_teeth_has_no_shaft_order_sidebands():
+    """Lesson 10 at 5400 rpm: the response does not repeat every mesh period, and its lines beside the
+    harmonics are named as such, not as shaft orders (identical teeth make none)."""
+    from gearlab import Operating, presets, simulate
+    r = simulate(presets.study_pair(), Operating(5400.0, 2340.7), duration=0.1)
+    peaks = psd(r, "pinion_y").peaks()
+    beside = [p for p in peaks if p.offset != 0]
+    assert beside and not [p for p in peaks if "×f_" in p.label]
+    assert all(p.label.endswith("Hz (aperiodic)") for p in beside)
+
+
+def test_a_period_two_response_has_its_lines_named_subharmonics():
+    from gearlab.lessons import poincare_gallery
+    spectrum = psd(poincare_gallery()["B"], "dte", "displacement")
+    labels = [p.label for p in spectrum.peaks(harmonics=(1,), window=0.6 * spectrum.mesh_frequency)]
+    assert "1/2 f_m (subharmonic)" in labels and "3/2 f_m (subharmonic)" in labels
+    assert not [label for label in labels if "×f_" in label or "aperiodic" in label]
