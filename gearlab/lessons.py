@@ -55,9 +55,35 @@ def _torsional_hz(k: float) -> float:
     return math.sqrt(k / equivalent_mass(presets.study_pair())) / _TWO_PI
 
 
-def _t_half_width(n: int, s: float) -> float:
+def _t_quantile(dof: float) -> float:
     from scipy.stats import t
-    return float(t.ppf(0.975, n - 1) * s / math.sqrt(n))
+    return float(t.ppf(0.975, dof))
+
+
+def _t_half_width(n: int, s: float) -> float:
+    return _t_quantile(n - 1) * s / math.sqrt(n)
+
+
+def _t_table() -> str:
+    """The quantiles t_{0.975, ν} an exercise needs, as the page prints them."""
+    return ", ".join(f"{dof}: {_t_quantile(dof):.3f}" for dof in (9, 11, 24, 47)) + ", ∞: 1.960"
+
+
+def _pair_stiffness_at_hpstc() -> float:
+    """One tooth pair's stiffness at the study pair's highest point of single contact, N/m."""
+    import numpy as np
+
+    from .stiffness import tooth_pair_stiffness
+    pair = presets.study_pair()
+    return float(tooth_pair_stiffness(pair, np.array([pair.path_of_contact[0] + pair.base_pitch]))[0])
+
+
+def _rbp() -> str:
+    return si(presets.study_pair().base_radius.pinion, "m", 4)
+
+
+def _mode_text() -> str:
+    return si(_mesh_mode_hz("mean"), "Hz", 4)
 
 
 def _mesh_mode_hz(stiffness: str) -> float:
@@ -210,12 +236,15 @@ EXERCISES: dict[str, Exercise] = {
                 lambda: (_stiffness_values()[0] + _stiffness_values()[1]) / 2))),
     # 03 the time step
     "torsional-frequency": Exercise(
-        "Compute the torsional natural frequency √(k/m_e)/2π of the study pair for k = 1.2 GN/m.",
+        _q("Compute the torsional natural frequency √(k/m_e)/2π of the study pair for k = 1.2 GN/m (base radii "
+           "r_bp = {}, r_bg = {}; inertias I_p = {} kg·m², I_g = {} kg·m²).", _rbp,
+           lambda: si(presets.study_pair().base_radius.gear, "m", 4),
+           lambda: f"{presets.study_pair().pinion.inertia:.4g}", lambda: f"{presets.study_pair().gear.inertia:.4g}"),
         lambda: _torsional_hz(1.2e9), rel_tol=0.005, unit="Hz",
         hint="1/m_e = r_bp²/I_p + r_bg²/I_g, with the base radii.",
         why="the two inertias act through their base radii as one equivalent mass on the mesh spring.",
-        worked=lambda: "1/m_e = r_bp²/I_p + r_bg²/I_g with r_bp = 108.5 mm, r_bg = 85.5 mm, I_p = 0.14767, "
-                       "I_g = 0.061426 kg·m²; f = √(k/m_e)/2π.",
+        worked=lambda: "1/m_e = r_bp²/I_p + r_bg²/I_g with the base radii and inertias of the question; "
+                       "f = √(k/m_e)/2π.",
         slips=(("ω in rad/s instead of f in Hz", lambda: _torsional_hz(1.2e9) * _TWO_PI),)),
     "rk4-limit": Exercise(
         "What is the largest stable RK4 step for an undamped mode at 4294 Hz?",
@@ -252,11 +281,12 @@ EXERCISES: dict[str, Exercise] = {
         why="μ0 is 2.18 standard deviations above zero; 1.46 % of a Gaussian lies below that.",
         worked=lambda: "Φ(−0.109/0.05) = Φ(−2.18)."),
     "pitch-point-arm": Exercise(
-        "What is the moment arm of the friction force about the pinion centre at the pitch point?",
+        _q("What is the moment arm of the friction force about the pinion centre at the pitch point (study pair: "
+           "base radius r_bp = {}, pressure angle α = 20°)?", _rbp),
         lambda: float(presets.study_pair().curvature_radius(0.0).pinion), rel_tol=0.002, unit="m",
         hint="Friction acts along the flank's tangent: its arm is the radius of curvature r_bp tan α, not r_bp.",
         why="the arm is the distance from the centre to the friction force's line, r_bp tan α = r_p sin α.",
-        worked=lambda: "r_bp tan α = 108.5 mm × tan 20°.",
+        worked=lambda: f"r_bp tan α = {_rbp()} × tan 20°.",
         slips=(("the base radius — friction acts across the line of action, not along it",
                 lambda: float(presets.study_pair().base_radius.pinion)),
                ("the gear's arm — the question asks for the pinion",
@@ -281,28 +311,32 @@ EXERCISES: dict[str, Exercise] = {
     # 07 phase space
     "classify-poincare": Exercise(
         "Section C above is the once-per-mesh-period Poincaré section of one of the four runs (its title counts its "
-        "distinct points). Which kind of motion is it?",
+        "distinct points). Unlike the others it is a run of seed 002's 28/28 unity pair, not of the 33/26 study "
+        "pair. Which kind of motion is it?",
         lambda: GALLERY["C"], choices=("period-1", "period-2", "repeats each revolution", "random"),
         hint="Compare the number of distinct points with the number of periods: one point, two, z of them "
              "visited in turn, or as many as there are periods (nothing ever repeats).",
         why="with per-tooth errors the state repeats once per revolution of the gear (28 mesh periods for a "
             "28/28 pair): the section is a ring of 28 points, visited in turn."),
     "resonance-speed": Exercise(
-        "At what pinion speed does the mesh frequency of the study pair meet its mesh mode at the <i>mean</i> stiffness?",
+        _q("The study pair's mesh mode is at {} with its mean mesh stiffness and at {} with its largest (double "
+           "contact). At what pinion speed does the mesh frequency (33-tooth pinion) meet the mode at the "
+           "<i>mean</i> stiffness?", _mode_text, lambda: si(_mesh_mode_hz("max"), "Hz", 4)),
         lambda: _mesh_mode_hz("mean") * 60 / 33, rel_tol=0.02, unit="rpm",
-        hint="n = 60 f_mode / z_pinion, with f_mode = gearlab.modes(pair, k_mean).frequencies.max().",
-        why="the response peaks where f_m meets the mode of the mean stiffness (≈ 7160 rpm; near 7000 rpm in a "
-            "sweep with the teeth kept in contact); with separation the softening jump comes near 5300 rpm.",
+        hint="n = 60 f_mode / z_pinion, with the mode at the mean stiffness.",
+        why="the response peaks where f_m meets the mode of the mean stiffness (a sweep with the teeth kept in "
+            "contact peaks a little lower); with separation the softening jump comes far lower (lesson 10).",
         worked=lambda: "f_mode(k̄) = {} so n = 60 f / 33.".format(si(_mesh_mode_hz("mean"), "Hz", 4)),
         slips=(("the mode at the stiffest instant (double contact), not at the mean stiffness",
                 lambda: _mesh_mode_hz("max") * 60 / 33),)),
     # 08 Monte Carlo
     "ci-half-width": Exercise(
-        "What is the 95 % confidence half-width of a mean of n = 25 samples whose sample std is 10 (Student t)?",
+        _q("What is the 95 % confidence half-width of a mean of n = 25 samples whose sample std is 10 (Student t)? "
+           "The quantiles t_{{0.975, ν}} for ν degrees of freedom: {}.", _t_table),
         lambda: _t_half_width(25, 10.0), rel_tol=0.005,
         hint="t_{0.975, n−1} s / √n.",
         why="the mean of n samples scatters as s/√n; Student's t widens it for an estimated s.",
-        worked=lambda: "t(0.975, 24) = 2.064; 2.064 × 10 / 5.",
+        worked=lambda: f"t(0.975, 24) = {_t_quantile(24):.3f}; {_t_quantile(24):.3f} × 10 / 5.",
         slips=(("1.96 (the normal quantile) instead of Student's t for n − 1 = 24", lambda: 1.96 * 10 / 5),
                ("s/√n without the quantile", lambda: 10 / 5))),
     "sigma-for-seed-rise": Exercise(
@@ -317,8 +351,9 @@ EXERCISES: dict[str, Exercise] = {
                 lambda: 5e-6 * 65.2 / (100 * (_noise_stds()[1] / _noise_stds()[0] - 1))),)),
     # 09 waviness and sound
     "waves-per-pitch": Exercise(
-        "Seed 002 makes its sinusoidal waviness complete whole cycles per mesh period with κ = 2π·857 rad/m. "
-        "How many whole waves is that in one base pitch of the unity pair?",
+        _q("Seed 002 makes its sinusoidal waviness complete whole cycles per mesh period with κ = 2π·857 rad/m. "
+           "How many whole waves is that in one base pitch of the unity pair (p_b = {})?",
+           lambda: si(presets.unity_pair().base_pitch, "m", 4)),
         _waves_per_base_pitch, abs_tol=0, rel_tol=0,
         hint="p_b = π m cos α; count κ p_b / 2π and round to a whole number.",
         why="the contact moves one base pitch along each flank per mesh period, so whole waves per pitch "
@@ -334,8 +369,8 @@ EXERCISES: dict[str, Exercise] = {
         worked=lambda: "|Γ| = {:.4g} Pa/(m/s²); L = 20 log10(|Γ| × 1 / 20e-6).".format(_gamma_100_hz())),
     # 10 speed sweeps, resonance and separation
     "superharmonic-speed": Exercise(
-        "At what pinion speed does the study pair's <i>second</i> mesh harmonic, 2 f_m, meet its mesh mode at "
-        "the mean stiffness (the superharmonic resonance)?",
+        _q("At what pinion speed does the study pair's <i>second</i> mesh harmonic, 2 f_m, meet its mesh mode at "
+           "the mean stiffness, {} (the superharmonic resonance)?", _mode_text),
         lambda: _mesh_mode_hz("mean") * 60 / (2 * 33), rel_tol=0.02, unit="rpm",
         hint="2 f_m = f_mode, with f_m = 33 n / 60.",
         why="the excitation has harmonics at k f_m; the k-th meets the mode at 1/k of the primary resonance speed.",
@@ -343,19 +378,19 @@ EXERCISES: dict[str, Exercise] = {
         slips=(("the primary resonance (f_m = f_mode), not the superharmonic one",
                 lambda: _mesh_mode_hz("mean") * 60 / 33),)),
     "tip-relief-amount": Exercise(
-        "What tip relief does the classical rule give the study pair for its 2340.7 N·m design torque (the "
-        "deflection of one tooth pair carrying the whole load at the highest point of single contact)?",
+        _q("What tip relief does the classical rule give the study pair for its 2340.7 N·m design torque (the "
+           "deflection of one tooth pair carrying the whole load at the highest point of single contact)? There one "
+           "tooth pair's stiffness is k_pair = {}; r_bp = {}.", lambda: si(_pair_stiffness_at_hpstc(), "N/m", 4), _rbp),
         _design_relief, rel_tol=0.02, unit="m",
-        hint="C = (T / r_bp) / k_pair(s at the highest point of single contact), with k_pair from "
-             "gearlab.tooth_pair_stiffness.",
+        hint="C = (T / r_bp) / k_pair: the load of the whole mesh on one pair's stiffness.",
         why="at the design load the relieved pair then takes up the load exactly as the other releases it.",
-        worked=lambda: "gearlab.design_tip_relief(pair, 2340.7).pinion.tip_relief.",
+        worked=lambda: f"C = 2340.7 N·m / ({_rbp()} × {si(_pair_stiffness_at_hpstc(), 'N/m', 4)}).",
         slips=(("the mean mesh deflection T / (r_bp k̄) — the rule uses a single pair's stiffness",
                 _static_deflection),)),
     # 11 parametric instability
     "tongue-speed": Exercise(
-        "At what pinion speed does the study pair sit at the centre of its first parametric instability tongue "
-        "(f_m = 2 f_n, with f_n its mesh mode at the mean stiffness)?",
+        _q("At what pinion speed does the study pair sit at the centre of its first parametric instability tongue "
+           "(f_m = 2 f_n, with f_n = {} its mesh mode at the mean stiffness; 33-tooth pinion)?", _mode_text),
         lambda: 2 * _mesh_mode_hz("mean") * 60 / 33, rel_tol=0.02, unit="rpm",
         hint="The first Mathieu tongue is centred on ω_m = 2 ω_n.",
         why="a stiffness varying at twice the natural frequency pumps energy in once per half cycle of the "
@@ -374,16 +409,64 @@ EXERCISES: dict[str, Exercise] = {
                ("ζ itself", lambda: 0.005))),
 }
 
-#: the predictions asked before the main interactive of lessons 03 on
+def _pairs_explanation() -> str:
+    eps = presets.study_pair().contact_ratio
+    return (f"<b>One or two, in turn</b>: the contact ratio is ε = {eps:.3f}, so two pairs share the load for "
+            f"{eps - 1:.0%} of each mesh period and one pair carries it alone for the rest. Watch the green "
+            "(two pairs) and orange (one pair) stretches of the line of action.")
+
+
+def _stiffness_step_explanation() -> str:
+    ks, kd, _, _ = _stiffness_values()
+    return (f"It <b>drops at once</b>: the mesh stiffness is the sum of the stiffnesses of the pairs in contact, so "
+            f"when one pair leaves it falls in a step, from about {si(kd, 'N/m')} to {si(ks, 'N/m')}. Each pair's "
+            "own stiffness changes smoothly along its path; the steps come from pairs entering and leaving.")
+
+
+@lru_cache(maxsize=None)
+def _torque_ratios() -> tuple[float, float]:
+    """Smallest and largest ratio of the acceleration std at 2340.7 and 1170.35 N·m (study pair,
+    2000 rpm, x, y and θ of the pinion)."""
+    from .simulate import simulate
+    pair = presets.study_pair()
+    low, high = (simulate(pair, Operating(2000.0, torque), duration=0.1).acceleration
+                 for torque in (1170.35, 2340.7))
+    ratios = [high[c].std() / low[c].std() for c in ("pinion_x", "pinion_y", "pinion_theta")]
+    return min(ratios), max(ratios)
+
+
+def _torque_explanation() -> str:
+    low, high = _torque_ratios()
+    return ("It <b>nearly doubles</b> while the teeth stay in contact: here by ×{:.2f}–{:.2f}. The model is linear, "
+            "and the load-driven excitations — the stiffness variation acting on the static deflection, and "
+            "friction — are proportional to the load; but the seeds' transmission error E sin ω_m t (5 µm) is a "
+            "displacement set by the tooth shapes, which does not grow with the load, so its part of the response "
+            "stays put (without it the response doubles exactly). Try 1170 and 2340 N·m with “keep as "
+            "baseline”.").format(low, high)
+
+
+def _peak_speed_explanation() -> str:
+    f = _mesh_mode_hz("mean")
+    return (f"f_m = f_mode at n = 60 × {f:.0f} / 33 ≈ {60 * f / 33:.0f} rpm; the sweep peaks a little lower, "
+            "because damping and the stiffness variation shift it. With the teeth allowed to separate the mesh "
+            "softens and the response jumps far lower going up (the sweeps further down show where).")
+
+
+#: the predictions asked before the main interactive of every lesson
 PREDICTIONS: dict[str, Prediction] = {
+    "01-pairs-in-contact": Prediction(
+        "Before you watch the mesh turn: how many tooth pairs carry the study pair's load?",
+        ("always one", "one or two, in turn", "always two", "two or three, in turn"),
+        _pairs_explanation, expected=lambda: "one or two, in turn"),
+    "02-stiffness-step": Prediction(
+        "When the second tooth pair leaves contact, what does the mesh stiffness do?",
+        ("it drops at once", "it falls gradually over the period", "it rises", "it stays the same"),
+        _stiffness_step_explanation, expected=lambda: "it drops at once"),
     "03-torque-doubling": Prediction(
         "Before you move the torque slider: if the torque doubles, what happens to the vibration "
-        "(the acceleration std) of this linear model?",
+        "(the acceleration std)?",
         ("it doubles", "it grows by √2", "it stays the same", "it halves"),
-        "It <b>doubles</b> while the teeth stay in contact: every excitation — the stiffness variation "
-        "acting on the static deflection, and friction — is proportional to the load, and the model is "
-        "linear. Try 1170 and 2340 N·m with “keep as baseline”.",
-        expected=lambda: "it doubles"),
+        _torque_explanation, expected=lambda: "it doubles"),
     "04-halving-dt": Prediction(
         "When the time step dt is halved, what happens to the y-acceleration std with the <b>step</b> noise "
         "model (a fresh random value every step), and with <b>band-limited</b> noise?",
@@ -423,9 +506,7 @@ PREDICTIONS: dict[str, Prediction] = {
     "10-peak-speed": Prediction(
         "Sweep the speed with the teeth kept in contact: near which pinion speed (rpm) will the RMS DTE peak? "
         "(The mesh mode at the mean stiffness is about 3.94 kHz; the pinion has 33 teeth.)",
-        (), "f_m = f_mode at n = 60 × 3937 / 33 ≈ 7160 rpm; the sweep peaks a little lower, near 7000 rpm, "
-            "because damping and the stiffness variation shift it. With the teeth allowed to separate the "
-            "mesh softens and the response jumps far lower, near 5300 rpm going up.",
+        (), _peak_speed_explanation,
         expected=lambda: _mesh_mode_hz("mean") * 60 / 33, unit="rpm", rel_tol=0.05),
     "11-bounded": Prediction(
         "The mesh stiffness swings ±30 % at f_m = 2 f_n, damping ratio 0.5 %, the teeth kept in contact. "
@@ -434,7 +515,7 @@ PREDICTIONS: dict[str, Prediction] = {
         "It <b>grows</b>: inside the first tongue the parametric pumping (ε ω_n / 4) beats the damping "
         "(ζ ω_n). gearlab stops such a run and says so rather than plot numbers of 1e78. The scan below finds "
         "the tongue's edges where the estimate 2(1 ± ε/4) puts them (unstable at 1.9 and 2.1, bounded at 1.7 "
-        "and 2.3), and a growth rate about 85 % of the one-degree-of-freedom estimate: the mesh mode also "
+        "and 2.3), and a growth rate somewhat below the one-degree-of-freedom estimate: the mesh mode also "
         "moves the bearings, so only part of its stiffness is the mesh's, and only that part is modulated.",
         expected=lambda: "it grows without bound"),
     "09-waviness-lines": Prediction(

@@ -198,9 +198,11 @@ class GearPair:
             disc = g.mass * ra**2 / 2
             if g.inertia > 1.01 * disc:
                 warnings.warn(f"GearPair.{name}.inertia = {g.inertia:.5g} kg·m² is more than a solid disc of "
-                              f"its mass ({g.mass:g} kg) out to its tip radius ({ra * 1e3:.1f} mm) can have, "
+                              f"its mass ({g.mass:g} kg) out to its tip radius ({ra * 1e3:.1f} mm) has, "
                               f"{disc:.4g} kg·m²: its radius of gyration would be "
-                              f"{math.sqrt(g.inertia / g.mass) * 1e3:.1f} mm", ImplausibleWarning, stacklevel=3)
+                              f"{math.sqrt(g.inertia / g.mass) * 1e3:.1f} mm, implausible for a gear body (only "
+                              f"mass far out in the teeth, up to a thin ring at the tip, gives more)",
+                              ImplausibleWarning, stacklevel=3)
 
     # -- geometry (all derived from the fields; see gearlab.geometry) -------------
     @property

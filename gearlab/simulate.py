@@ -474,7 +474,7 @@ def _periodic_state(guess, dt, P, mesh_args, teeth, pair, te, tabulate, follow):
     if te is not None:
         raise _NotPeriodic("a measured transmission error need not repeat every mesh period")
     if not n_per:
-        raise _NotPeriodic(f"the step {dt:.4g} s does not divide the mesh period {P[K.T_MESH]:.4g} s")
+        raise _NotPeriodic(f"the time step does not divide the mesh period ({dt:.4g} s into {P[K.T_MESH]:.4g} s)")
     rb = pair.base_radius
     deflection = P[K.Q_LIMIT] / GROWTH_LIMIT
     scale = np.array([1, 1, 1 / rb.pinion, 1, 1, 1 / rb.gear] * 2) * deflection
@@ -511,14 +511,15 @@ def _periodic_state(guess, dt, P, mesh_args, teeth, pair, te, tabulate, follow):
                 if np.max(np.abs(F_trial)) < np.max(np.abs(F)):
                     break
             y, F = trial, F_trial
-        raise _NotPeriodic(f"Newton's method found no periodic orbit in {SHOOTING_STEPS} steps "
-                           "(the response may be chaotic or subharmonic)")
+        raise _NotPeriodic("this response does not repeat every mesh period: it may be chaotic, or repeat only "
+                           f"every few periods (Newton's method found no periodic orbit in {SHOOTING_STEPS} steps)")
 
     def stable(y, jacobian, done):
         monodromy = jacobian + np.eye(basis.shape[1])                # reduced to the ten directions
         multiplier = float(np.max(np.abs(np.linalg.eigvals(monodromy))))
         if multiplier >= 1.0:
-            raise _NotPeriodic(f"the periodic orbit found is unstable (Floquet multiplier {multiplier:.4g})")
+            raise _NotPeriodic("the response that repeats every mesh period is unstable, so the motion settles on "
+                              f"another (the periodic orbit's Floquet multiplier is {multiplier:.4g})")
         return y, (f"on its periodic steady state (shooting, {done} Newton step{'s' * (done != 1)}, largest "
                    f"Floquet multiplier {multiplier:.3g})")
 
@@ -535,7 +536,7 @@ def _periodic_state(guess, dt, P, mesh_args, teeth, pair, te, tabulate, follow):
     except _Stopped:
         raise _NotPeriodic("the response grows without bound from the periodic start") from None
     except np.linalg.LinAlgError:
-        raise _NotPeriodic("the period map is singular there") from None
+        raise _NotPeriodic("no response repeating every mesh period was found (the period map is singular)") from None
 
 
 _KEPT_STATES: dict = {}

@@ -2,6 +2,7 @@
 `make lessons` serves): navigation, answering exercises, predictions, the mesh animation."""
 
 import json
+import re
 import time
 
 import pytest
@@ -145,7 +146,7 @@ def test_every_lesson_renders_without_an_error(lessons_server, browser):
     import collections
     import pathlib
     # the last cell is on the page once every cell before it has run
-    last = {"00_index.ipynb": "text=predictions in", "99_wrap_up.ipynb": "text=Where to go next"}
+    last = {"00_index.ipynb": "text=Show the worked solution", "99_wrap_up.ipynb": "text=Where to go next"}
     times, loading = {}, collections.deque()
 
     def check(name, page, t0):
@@ -156,6 +157,9 @@ def test_every_lesson_renders_without_an_error(lessons_server, browser):
         times[name] = round(time.perf_counter() - t0, 1)
         body = page.inner_text("body")
         assert "Traceback" not in body and "There was an error" not in body, name
+        assert not re.search(r"Newton|Floquet|shooting|period map", body), name      # no solver internals
+        if name[:2] in ("01", "02"):
+            assert "Predict first." in body, name
         page.screenshot(path=str(OUT / f"lesson_{pathlib.Path(name).stem}.png"), full_page=True)
         page.close()
 

@@ -71,15 +71,16 @@ def test_every_exercise_is_an_answer_widget_used_once():
         assert "check(" not in _text(p, "code") and "answer = None" not in _text(p, "code"), p.name
 
 
-@pytest.mark.parametrize("path", [p for p in NUMBERED if int(p.name[:2]) >= 3], ids=lambda p: p.name)
+@pytest.mark.parametrize("path", NUMBERED, ids=lambda p: p.name)
 def test_a_prediction_comes_before_the_main_interactive(path):
     cells = [c for c in json.loads(path.read_text())["cells"] if c["cell_type"] == "code"]
     sources = ["".join(c["source"]) for c in cells]
     # the first cell that runs the model for the student to look at; a prediction must come first
     # (in an earlier cell, or earlier in the same cell, whose results it then hides)
-    runs = re.compile(r"Dashboard\(|monte_carlo\(|speed_sweep\(")
-    if not any(runs.search(s) for s in sources):           # a lesson whose interactive is its own runs
-        runs = re.compile(r"simulate\(")
+    for kind in (r"Dashboard\(|monte_carlo\(|speed_sweep\(", r"simulate\(", r"MeshView\(|mesh_stiffness\("):
+        runs = re.compile(kind)                  # a lesson whose interactive is its own runs, or the mesh
+        if any(runs.search(s) for s in sources):
+            break
     interactive = next(i for i, s in enumerate(sources) if runs.search(s))
     predictions = [i for i, s in enumerate(sources) if re.search(r"predict\('([^']+)'\)", s)]
     assert predictions and predictions[0] <= interactive

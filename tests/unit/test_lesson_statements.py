@@ -17,8 +17,8 @@ def study():
 
 
 def test_the_response_peaks_at_the_mean_stiffness_mode_and_jumps_earlier_with_separation(study):
-    """Lesson 07: ≈ 7160 rpm from the mode at the mean stiffness, near 7000 rpm in a sweep with the
-    teeth in contact; with separation the jump comes near 5300 rpm."""
+    """Lessons 07 and 10: the sweep with the teeth in contact peaks a little below the speed of the
+    mode at the mean stiffness; with separation the jump comes far lower."""
     pair, op = study
     speeds = np.arange(6400, 7801, 100)
     linear = gearlab.speed_sweep(pair, op.torque, speeds, Scenario(tooth_separation=False), duration=0.05)
@@ -88,12 +88,17 @@ def test_the_stability_limit_of_the_damped_mode_is_longer(study):
     assert 2 * math.sqrt(2) / (2 * math.pi * 4294) < r.stability_limit < 1.1 * 2 * math.sqrt(2) / (2 * math.pi * 4294)
 
 
-def test_the_seed_inertia_exceeds_what_its_mass_allows(study):
-    """Lesson 01: the pinion's radius of gyration is larger than its pitch radius."""
+def test_the_seed_inertia_is_implausible_for_a_gear_body_but_not_impossible(study):
+    """Lesson 01: both radii of gyration are below the tip radius (the thin ring's bound), the
+    pinion's above its pitch radius and the gear's within 1 % of its own; a solid disc to the tip
+    has a little over half of each inertia."""
     pair, _ = study
+    for name in ("pinion", "gear"):
+        g, r_pitch, r_tip = getattr(pair, name), getattr(pair.pitch_radius, name), getattr(pair.tip_radius, name)
+        k = math.sqrt(g.inertia / g.mass)
+        assert k < r_tip and k > 0.99 * r_pitch
+        assert 0.5 < g.mass * r_tip**2 / 2 / g.inertia < 0.6
     assert math.sqrt(pair.pinion.inertia / pair.pinion.mass) > pair.pitch_radius.pinion
-    assert pair.pinion.inertia > pair.pinion.mass * pair.tip_radius.pinion**2 / 2
-    assert Operating(2000.0, 1.0)                      # (the operating point itself is ordinary)
 
 
 def test_the_first_tongue_edges_and_growth_rate_as_lesson_11_says():
@@ -120,3 +125,24 @@ def test_the_first_tongue_edges_and_growth_rate_as_lesson_11_says():
             rate = np.polyfit(t[len(t) // 2:], np.log(swing[len(t) // 2:]), 1)[0]
     assert grows == {1.7: False, 1.9: True, 2.0: True, 2.1: True, 2.3: False}
     assert 0.7 < rate / (2 * math.pi * f_n * (0.3 / 4 - 0.005)) < 1.0
+
+
+def test_the_response_nearly_doubles_with_the_torque_because_the_error_does_not_grow_with_it(study):
+    """Lesson 03's prediction: ×1.9–2.0 with the seeds' 5 µm transmission error, exactly ×2 without it."""
+    from gearlab.lessons import _torque_ratios
+    low, high = _torque_ratios()
+    assert 1.85 < low <= high < 2.0
+    pair, _ = study
+    runs = [gearlab.simulate(pair, Operating(2000.0, t), Scenario(te_amplitude=0.0), duration=0.1)
+            for t in (1170.35, 2340.7)]
+    assert runs[1].acceleration["pinion_y"].std() / runs[0].acceleration["pinion_y"].std() == pytest.approx(2, rel=1e-6)
+
+
+@pytest.mark.parametrize("rpm", [3000.0, 4500.0, 5400.0])
+def test_a_start_says_in_words_what_it_means_and_keeps_the_numerics_in_parentheses(study, rpm):
+    """What a page shows of Response.start (its text outside parentheses) has no solver internals."""
+    import re
+    pair, op = study
+    r = gearlab.simulate(pair, Operating(rpm, op.torque), duration=0.02)
+    shown = re.sub(r" [(][^)]*[)]", "", r.start)
+    assert not re.search(r"Newton|Floquet|shooting|period map", shown), shown
