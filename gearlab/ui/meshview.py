@@ -69,11 +69,16 @@ function render({ model, el }) {
       const [x0, y0] = at(s0), [x1, y1] = at(s1);
       mk("line", {x1: x0, y1: y0, x2: x1, y2: y1, stroke: colour, "stroke-width": 5 * px, opacity: 0.55}, svg);
     }
+    if (w === 440) for (const [cx, name] of [[0, "pinion"], [g.centre, "gear"]]) {   // the whole pair: name each
+      const t = mk("text", {x: cx, y: 0, "font-size": 14 * px, "text-anchor": "middle", fill: "#222"}, svg);
+      t.textContent = name;
+    }
     const dots = g.slots.map(() => mk("circle", {r: 0, fill: "#d62728", stroke: "black", "stroke-width": px}, svg));
     views.push({pin, gear, dots, at, px});
   }
   const legend = document.createElement("div");
-  legend.innerHTML = "<span style='color:#2ca02c'>■</span> double contact &nbsp; <span style='color:#ff7f0e'>■</span> single contact" +
+  legend.innerHTML = "<span style='color:#a8c5e6'>■</span> pinion &nbsp; <span style='color:#f2c4a8'>■</span> gear &nbsp; " +
+                     "<span style='color:#2ca02c'>■</span> double contact &nbsp; <span style='color:#ff7f0e'>■</span> single contact" +
                      " &nbsp; <span style='color:#d62728'>●</span> contact points, area ∝ load";
   root.appendChild(legend);
   const status = document.createElement("div"); status.className = "gearlab-mesh-status";

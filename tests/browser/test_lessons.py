@@ -160,6 +160,7 @@ def test_every_lesson_renders_without_an_error(lessons_server, browser):
         assert not re.search(r"Newton|Floquet|shooting|period map", body), name      # no solver internals
         if name[:2] in ("01", "02"):
             assert "Predict first." in body, name
+            assert page.locator(".gearlab-mesh svg text", has_text="pinion").count() == 1, name   # the pair named
         page.screenshot(path=str(OUT / f"lesson_{pathlib.Path(name).stem}.png"), full_page=True)
         page.close()
 
