@@ -119,6 +119,15 @@ def _unit(coordinate: str, kind: str = "acceleration") -> str:
     return base + {"displacement": "", "velocity": "/s", "acceleration": "/s²"}[kind]
 
 
+def _legend_top(lo: float, hi: float, entries: int, log: bool = False) -> float:
+    """The top of a y axis whose data spans ``lo`` … ``hi`` that leaves a band above the data for a
+    legend of ``entries`` rows (a row takes about a tenth of a panel's height), so that it covers none."""
+    share = 0.05 + 0.1 * entries
+    if log:
+        return 10 ** (math.log10(lo) + (math.log10(hi) - math.log10(lo)) / (1 - share))
+    return lo + (hi - lo) / (1 - share)
+
+
 def _check(name: str, value, options) -> None:
     if value not in options:
         raise ValueError(f"{name} {value!r} is not one of {', '.join(map(str, options))}")
@@ -145,8 +154,10 @@ def trace(response: "Response", coordinate: str = "y", periods: float | None = 1
     series = tuple(Series(*envelope(t[-n:], response.acceleration[f"{m}_{coordinate}"][-n:], points // 2),
                           label=m, color=COLORS[m]) for m in ("pinion", "gear"))
     span = "whole run" if periods is None else f"last {periods:g} mesh periods"
+    lo, hi = min(float(s.y.min()) for s in series), max(float(s.y.max()) for s in series)
+    pad = 0.05 * (hi - lo) or 0.05 * abs(hi) or 1.0                   # the axis contains every sample
     return View(f"{coordinate.replace('theta', 'θ')} acceleration, {span}", "t (s)",
-                f"{coordinate} acceleration ({unit})", series)
+                f"{coordinate} acceleration ({unit})", series, ylim=(lo - pad, _legend_top(lo - pad, hi + pad, 2)))
 
 
 def spectrum(spec: "Spectrum", f_max: float | None = None, points: int = POINTS, sidebands: bool = True) -> View:
@@ -186,7 +197,8 @@ def spectrum(spec: "Spectrum", f_max: float | None = None, points: int = POINTS,
                                  marker="triangle-down"))
     name = spec.quantity.replace("_theta", " θ").replace("_", " ")
     return View(f"{name} {spec.kind} spectrum (Welch)", "f (Hz)", f"PSD (({spec.unit})²/Hz)",
-                tuple(series), log_y=True, xlim=(0.0, f_max), ylim=(bottom, top * 30),
+                tuple(series), log_y=True, xlim=(0.0, f_max),
+                ylim=(bottom, _legend_top(bottom, top * 30, sum(bool(s.label) for s in series), log=True)),
                 xticks=tuple(np.arange(0, f_max + 1e-9, fm)), legend="top-left")
 
 
@@ -258,29 +270,33 @@ def sound(levels: "SoundLevels", points: int = POINTS) -> View:
                 (Series(f, y, label="all lines", color="#2ca02c", width=1.0),
                  Series(levels.frequencies, levels.total, label="mesh harmonics", color="#d62728",
                         kind="points", width=40)),
-                xlim=(0.0, (len(levels.frequencies) + 0.5) * f_m), ylim=(top - 90.0, top + 5.0),
+                xlim=(0.0, (len(levels.frequencies) + 0.5) * f_m), ylim=(top - 90.0, _legend_top(top - 90.0, top + 5.0, 2)),
                 xticks=tuple(levels.frequencies))
 
 
-def pair_loads(response: "Response", periods: float = 3, points: int = POINTS) -> View:
-    """Normal load of each tooth pair slot and their total over the last mesh periods.
+def pair_loads(response: "Response", periods: int = 3, points: int = POINTS) -> View:
+    """Normal load of each tooth pair slot and their total over the last whole mesh periods,
+    against the time in mesh periods from the start of the window: two runs of one pair at one
+    speed share the window and the mesh phase, so a baseline lies under the run it compares.
 
     Parameters
     ----------
     response : Response
-    periods : float
+    periods : int
         Number of mesh periods shown.
     points : int
         The most points per series.
     """
-    n = min(len(response.t), math.ceil(periods / response.mesh_frequency * response.sample_rate))
-    t = response.t[-n:]
-    series = [Series(*envelope(t, response.pair_loads[-n:, i], points // 2), label=f"slot {i}",
+    cycles = response.t * response.mesh_frequency                    # the mesh phase, in periods
+    start = math.floor(cycles[-1] + 1e-9) - periods
+    keep = slice(int(np.searchsorted(cycles, start - 1e-9)), int(np.searchsorted(cycles, start + periods + 1e-9)))
+    x = cycles[keep] - start
+    series = [Series(*envelope(x, response.pair_loads[keep, i], points // 2), label=f"slot {i}",
                      color=_CYCLE[i % len(_CYCLE)]) for i in range(response.pair_loads.shape[1])]
-    series.append(Series(*envelope(t, response.mesh_force[-n:], points // 2), label="total", color="black",
+    series.append(Series(*envelope(x, response.mesh_force[keep], points // 2), label="total", color="black",
                          dashed=True, width=1.0))
-    return View(f"tooth pair loads, last {periods:g} mesh periods", "t (s)",
-                "normal load (N)", tuple(series))
+    return View(f"tooth pair loads, last {periods:g} whole mesh periods", "t (mesh periods)",
+                "normal load (N)", tuple(series), xlim=(0.0, float(periods)), xticks=tuple(range(periods + 1)))
 
 
 _SWEPT = {"rms_dte": ("RMS DTE", "m"), "dynamic_factor": ("dynamic factor", "1"),
