@@ -147,6 +147,8 @@ def test_every_lesson_renders_without_an_error(lessons_server, browser):
     import pathlib
     # the last cell is on the page once every cell before it has run
     last = {"00_index.ipynb": "text=Show the worked solution", "99_wrap_up.ipynb": "text=Where to go next"}
+    explorers = {p.name for p in pathlib.Path(__file__).resolve().parents[2].joinpath("lessons").glob("*.ipynb")
+                 if re.search(r"\bDashboard\(", p.read_text())}
     times, loading = {}, collections.deque()
 
     def check(name, page, t0):
@@ -155,12 +157,14 @@ def test_every_lesson_renders_without_an_error(lessons_server, browser):
             page.wait_for_function("() => document.querySelectorAll('a[href=\"00_index.ipynb\"]').length >= 2",
                                    timeout=120_000)
         times[name] = round(time.perf_counter() - t0, 1)
+        if name[:2] in ("01", "02"):                   # a prediction first, and the mesh picture names the pair
+            page.locator(".gearlab-question", has_text="Predict first.").first.wait_for(timeout=60_000)
+            page.locator(".gearlab-mesh svg text", has_text="pinion").first.wait_for(timeout=60_000)
+        if name in explorers:                          # the run's summary, which says how it started
+            page.wait_for_selector("text=teeth out of contact", timeout=120_000)
         body = page.inner_text("body")
         assert "Traceback" not in body and "There was an error" not in body, name
         assert not re.search(r"Newton|Floquet|shooting|period map", body), name      # no solver internals
-        if name[:2] in ("01", "02"):
-            assert "Predict first." in body, name
-            assert page.locator(".gearlab-mesh svg text", has_text="pinion").count() == 1, name   # the pair named
         page.screenshot(path=str(OUT / f"lesson_{pathlib.Path(name).stem}.png"), full_page=True)
         page.close()
 
