@@ -1,7 +1,9 @@
 """The instructor's live view of a class log (:mod:`gearlab.classroom`): for the question on the
 screen, how the class answered (each student's latest answer, as bars) and the share right,
 following the answers as they come; a button starts a second vote on it; a table of every
-question below; the whole log as CSV.
+question below; the whole log as CSV. It reads only the rows added since its last read
+(:class:`gearlab.classroom.Follower`), and says when answers wait in a spool because the log
+refused them, or were written late.
 
 It reads the log only: serve it to the instructor alone (``make class``), never beside the
 students' pages.
@@ -13,6 +15,7 @@ import base64
 import html
 import io
 import threading
+import time
 
 import ipywidgets as W
 
@@ -62,6 +65,7 @@ class ClassView(W.VBox):
         self.reset = W.Button(description="Start a second vote", icon="refresh", layout=W.Layout(width="auto"))
         self.export = W.Button(description="Export CSV", icon="download", layout=W.Layout(width="auto"))
         self.heading = W.HTML()
+        self.warning = W.HTML()
         self.bars = W.HTML()
         self.table = W.HTML()
         self.download = W.HTML()
@@ -69,7 +73,8 @@ class ClassView(W.VBox):
         self.export.on_click(lambda _: self._export())
         self.question.observe(lambda _: self.refresh(), names="value")
         self._stop = threading.Event()
-        super().__init__([W.HBox([self.question, self.reset, self.export]), self.heading, self.bars,
+        self._reading = threading.RLock()      # the follower thread, a click and a choice of question
+        super().__init__([W.HBox([self.question, self.reset, self.export]), self.warning, self.heading, self.bars,
                           W.HTML("<h4>Every question (this round)</h4>"), self.table, self.download])
         try:
             self.class_log = log or classroom.from_environment()
@@ -84,15 +89,22 @@ class ClassView(W.VBox):
                 "<code>postgresql://</code> URL (<code>make class CLASS_LOG=…</code>, "
                 "<code>make serve CLASS_LOG=…</code>).</p>")]
             return
-        self.refresh()
+        self.follower = classroom.Follower(self.class_log)
+        self._notices: list[str] = []
+        self._seen_problem = 0
+        self._read()
         threading.Thread(target=self._follow, daemon=True, name="gearlab-classview").start()
 
     def _follow(self) -> None:
         while not self._stop.wait(self.interval):
-            try:
-                self.refresh()
-            except Exception as exc:      # a database gone away: say so, try again next time
-                self.heading.value = f"<p style='color:#b00020'>The class log cannot be read: {html.escape(str(exc))}</p>"
+            self._read()
+
+    def _read(self) -> None:
+        try:
+            self.refresh()
+        except Exception as exc:          # a database gone away: say so, try again next time
+            self.warning.value = (f"<p role='alert' style='color:#b00020'>⚠ The class log cannot be read "
+                                  f"({html.escape(type(exc).__name__)}: {html.escape(str(exc))}); trying again.</p>")
 
     def close(self) -> None:
         """Stop following the log and close the widgets."""
@@ -100,8 +112,13 @@ class ClassView(W.VBox):
         super().close()
 
     def refresh(self) -> None:
-        """Read the log and redraw what changed."""
-        tallies = self.class_log.tally()
+        """Read what was added to the log and redraw what changed."""
+        with self._reading:
+            self._redraw()
+
+    def _redraw(self) -> None:
+        self.follower.update()
+        tallies = self.follower.tallies()
         if list(tallies) != list(self.question.options):
             current = self.question.value
             self.question.options = list(tallies)
@@ -118,11 +135,26 @@ class ClassView(W.VBox):
         table = "".join(f"<tr><td style='padding:2px 8px'>{html.escape(q)}</td><td>{t.round + 1}</td>"
                         f"<td>{t.students}</td><td>{100 * t.share_right:.0f} %</td></tr>"
                         for q, t in tallies.items())
-        for widget, value in ((self.heading, heading), (self.bars, bars), (self.table, (
+        for widget, value in ((self.warning, self._warnings()), (self.heading, heading), (self.bars, bars), (self.table, (
                 "<table><tr><th>question</th><th>round</th><th>students</th><th>right</th></tr>"
                 + table + "</table>") if tallies else "")):
             if widget.value != value:
                 widget.value = value
+
+    def _warnings(self) -> str:
+        """What the students' kernels could not write: what waits in a spool on this machine, and
+        the notices kernels anywhere left once their spool was written."""
+        for problem, at, message in self.class_log.problems(self._seen_problem):
+            self._seen_problem = problem
+            when = time.strftime("%H:%M:%S", time.localtime(at))
+            self._notices = [*self._notices, f"{when}: {message}"][-5:]
+        waiting, reason = self.class_log.waiting()
+        lines = [f"⚠ {n}" for n in self._notices]
+        if waiting:
+            lines.insert(0, f"⚠ {waiting} answer{'' if waiting == 1 else 's'} wait in the students' kernels' "
+                            f"spool: the class log refused them ({reason}). They are written when it takes them "
+                            "again, and counted here then.")
+        return "".join(f"<p style='color:#8a4b00;margin:2px 0'>{html.escape(line)}</p>" for line in lines)
 
     def _reset(self) -> None:
         if self.question.value:

@@ -11,12 +11,21 @@ Answers are kept in the browser's storage (per question), so a reload or a new k
 them; the checking itself is always done here, in Python. Where the server keeps a class log
 (``GEARLAB_CLASS_LOG``, :mod:`gearlab.classroom`) every attempt goes to it too, for the
 instructor's live view; nothing from it is ever sent to a student's page.
+
+What is logged and revealed is the kernel's alone: the page may only send actions (an answer, a
+replay of its stored answers once, a request for the worked solution); an update of the widget's
+state from the page is refused (logged, and the kernel's values sent back). The student is whoever
+the server says (:func:`gearlab.classroom.identify`), and a page gets at most
+:data:`ATTEMPTS_PER_MINUTE` attempts a minute, each at most :data:`MAX_ANSWER` characters: past
+them it gets a polite line and the server's log a refusal.
+
+The verdict, the worked solution and a prediction's explanation are live regions (a screen reader
+announces them), and the answer field has a label of its own.
 """
 
 from __future__ import annotations
 
 import html
-import logging
 
 import anywidget
 import ipywidgets as W
@@ -27,10 +36,14 @@ from ..lessons import EXERCISES, PREDICTIONS, Feedback, check, parse_answer, si
 
 __all__ = ["Question", "Predict", "exercise", "predict"]
 
-_logger = logging.getLogger(__name__)
-
 #: the longest answer taken from a page, characters
-MAX_ANSWER = 200
+MAX_ANSWER = classroom.MAX_TEXT
+#: attempts a page may make a minute (after a first burst of ten)
+ATTEMPTS_PER_MINUTE = 30
+#: the most stored answers a page may replay to a new kernel
+MAX_REPLAY = 20
+#: the cap on every page's attempts (one student per kernel: :func:`gearlab.classroom.identify`)
+LIMIT = classroom.RateLimit(per_minute=ATTEMPTS_PER_MINUTE, burst=10)
 #: wrong attempts before the worked solution may be revealed
 ATTEMPTS_BEFORE_SOLUTION = 3
 
@@ -41,19 +54,20 @@ function render({ model, el }) {
                        catch (e) { return {answers: []}; } };
   const save = (s) => { try { localStorage.setItem(key, JSON.stringify(s)); } catch (e) {} };
   const newId = () => Date.now().toString(36) + "-" + Math.random().toString(36).slice(2, 12);
-  // a pseudonym for the class log, made once per browser (the hub's user name replaces it)
-  const student = () => {
-    try {
-      let id = localStorage.getItem("gearlab:v1:student");
-      if (!id) { id = "s-" + newId(); localStorage.setItem("gearlab:v1:student", id); }
-      return id;
-    } catch (e) { return ""; }
-  };
+  // the pseudonym the server signed for this browser (the hub's user name replaces it)
+  const token = () => { try { return localStorage.getItem("gearlab:v1:student") || ""; } catch (e) { return ""; } };
+  model.on("msg:custom", (msg) => {
+    if (msg && typeof msg.token === "string") {
+      try { localStorage.setItem("gearlab:v1:student", msg.token); } catch (e) {}
+    }
+  });
+  const uid = "gearlab-q-" + Math.random().toString(36).slice(2, 10);
   const box = document.createElement("div");
   box.className = "gearlab-question";
   box.style.cssText = "border:1px solid #c8d3e0;border-left:4px solid #3b6ea5;border-radius:4px;" +
                       "padding:8px 12px;margin:6px 0;max-width:820px;font-size:14px;background:#fbfcfe";
   const head = document.createElement("div");
+  head.id = uid + "-q";
   head.innerHTML = "<b>" + model.get("label") + "</b> " + model.get("question");
   box.appendChild(head);
   const row = document.createElement("div");
@@ -61,6 +75,8 @@ function render({ model, el }) {
   let read;
   const choices = model.get("choices");
   if (choices.length) {
+    row.setAttribute("role", "radiogroup");
+    row.setAttribute("aria-labelledby", head.id);
     const name = key + ":" + Math.random();
     const inputs = choices.map((c) => {
       const label = document.createElement("label");
@@ -75,7 +91,11 @@ function render({ model, el }) {
     read.set = (v) => inputs.forEach((i) => { i.checked = (i.value === v); });
   } else {
     const input = document.createElement("input");
-    input.type = "text"; input.className = "gearlab-answer";
+    input.type = "text"; input.className = "gearlab-answer"; input.id = uid + "-a";
+    input.setAttribute("aria-describedby", head.id);
+    const label = document.createElement("label");
+    label.htmlFor = input.id; label.textContent = model.get("answer_label");
+    row.appendChild(label);
     input.placeholder = model.get("placeholder");
     input.style.cssText = "width:220px;padding:3px 6px;font-size:14px";
     input.addEventListener("keydown", (e) => { if (e.key === "Enter") button.click(); });
@@ -91,6 +111,8 @@ function render({ model, el }) {
   box.appendChild(row);
   const feedback = document.createElement("div");
   feedback.className = "gearlab-feedback";
+  feedback.setAttribute("role", "status");        // a live region: the verdict is announced
+  feedback.setAttribute("aria-atomic", "true");
   box.appendChild(feedback);
   const reveal = document.createElement("button");
   reveal.className = "gearlab-reveal";
@@ -100,11 +122,18 @@ function render({ model, el }) {
   const solution = document.createElement("div");
   solution.className = "gearlab-solution";
   solution.style.cssText = "margin-top:6px;padding:6px;background:#f3f6fa";
-  box.appendChild(solution);
+  // live regions stay in the page (a region shown only as it fills is not announced)
+  const live = (child) => {
+    const region = document.createElement("div");
+    region.setAttribute("aria-live", "polite");
+    region.appendChild(child);
+    box.appendChild(region);
+  };
+  live(solution);
   const explanation = document.createElement("div");
   explanation.className = "gearlab-explanation";
   explanation.style.cssText = "margin-top:6px;padding:6px 8px;background:#eef6ee;border-radius:3px";
-  box.appendChild(explanation);
+  live(explanation);
   el.appendChild(box);
 
   const draw = () => {
@@ -125,18 +154,18 @@ function render({ model, el }) {
     if (!value.trim()) return;
     const attempt = newId();
     const s = load(); s.answers.push({ a: value, id: attempt }); save(s);
-    model.send({ answer: value, attempt: attempt, student: student() });
+    model.send({ answer: value, attempt: attempt, token: token() });
   });
   reveal.addEventListener("click", () => {
     const s = load(); s.revealed = true; save(s);
-    model.send({ reveal: true });
+    model.send({ reveal: true, token: token() });
   });
   // answers kept before attempts had ids are plain strings
   const saved = load().answers.map((x) => (typeof x === "string" ? { a: x, id: "" } : x));
   if (saved.length && model.get("attempts") === 0) {
     read.set(saved[saved.length - 1].a);
     model.send({ restore: saved.slice(-20).map((x) => ({ answer: x.a, attempt: x.id })),
-                 revealed: !!load().revealed, student: student() });
+                 revealed: !!load().revealed, token: token() });
   }
 }
 export default { render };
@@ -163,6 +192,7 @@ class Question(anywidget.AnyWidget):
     question = traitlets.Unicode().tag(sync=True)
     choices = traitlets.List(traitlets.Unicode()).tag(sync=True)
     placeholder = traitlets.Unicode().tag(sync=True)
+    answer_label = traitlets.Unicode("Your answer").tag(sync=True)
     button = traitlets.Unicode("Check").tag(sync=True)
     feedback = traitlets.Unicode().tag(sync=True)
     state = traitlets.Unicode("unanswered").tag(sync=True)
@@ -183,25 +213,72 @@ class Question(anywidget.AnyWidget):
             key=f"{kind}:{name}", label=label or ("Predict first." if kind == "prediction" else ""),
             question=self.item.text, choices=list(self.item.choices),
             placeholder=(f"a number in {unit} (or with its unit)" if unit else "a number"),
+            answer_label=f"Your answer ({unit}):" if unit else "Your answer:",
             button="Check" if kind == "exercise" else "Commit my prediction")
+        self._replayed = False
         self.on_msg(self._message)
+
+    def set_state(self, sync_data) -> None:
+        """Refuse an update of the widget's state from the page (its front end sends actions
+        only): it is logged, and the kernel's values are sent back to the page."""
+        names = sorted(str(n)[:40] for n in sync_data)[:20] if isinstance(sync_data, dict) else []
+        classroom.server_log.warning("a page tried to set %s of %s: refused", names, self.key)
+        kept = [n for n in names if n in self.keys]
+        if kept:
+            self.send_state(kept)
 
     def _message(self, _, content, buffers) -> None:
         if not isinstance(content, dict):
             return
-        student = content.get("student")
+        student = self._student(content.get("token"))
         if "answer" in content:
-            self.submit(str(content["answer"]), attempt=content.get("attempt"), student=student)
+            self._attempt(content["answer"], content.get("attempt"), student)
         elif isinstance(content.get("restore"), list):
-            for item in content["restore"][-20:]:
+            # once, into a fresh kernel, as the page does: a page cannot write rows by replaying
+            if self._replayed or self.attempts:
+                classroom.server_log.warning("a page replayed its answers to %s again: refused", self.key)
+                return
+            self._replayed = True
+            for item in content["restore"][-MAX_REPLAY:]:
                 item = item if isinstance(item, dict) else {"answer": item}
-                self.submit(str(item.get("answer", "")), attempt=item.get("attempt"), student=student)
+                answer = item.get("answer", "")
+                if isinstance(answer, str) and len(answer) <= MAX_ANSWER:
+                    self.submit(answer, attempt=item.get("attempt"), student=student)
             if content.get("revealed"):
                 self.reveal()
         elif content.get("reveal"):
             self.reveal()
 
-    def submit(self, answer: str, attempt: object = None, student: object = None) -> Feedback:
+    def _student(self, token: object) -> str:
+        """The student the server says this page is; a page without the server's token is sent one."""
+        if classroom.from_environment() is None:
+            return "page"                       # no log: the id is only the rate cap's
+        student, issued = classroom.identify(token)
+        if issued:
+            self.send({"token": issued})
+        return student
+
+    def _attempt(self, answer: object, attempt: object, student: str) -> None:
+        """One answer from the page, within the size and rate caps (a refusal gets a polite
+        line in the page and a line in the server's log)."""
+        if isinstance(answer, (int, float)) and not isinstance(answer, bool):
+            answer = str(answer)
+        if not isinstance(answer, str) or len(answer) > MAX_ANSWER:
+            size = len(answer) if isinstance(answer, str) else type(answer).__name__
+            classroom.server_log.warning("refused an answer to %s from %s: %s characters (at most %d)",
+                                         self.key, student, size, MAX_ANSWER)
+            self.feedback = (f"That answer is too long to check: answers here are at most {MAX_ANSWER} "
+                             "characters. Shorten it, then check again.")
+            return
+        if not LIMIT.admit(student):
+            classroom.server_log.warning("refused an attempt at %s from %s: over %d a minute",
+                                         self.key, student, ATTEMPTS_PER_MINUTE)
+            self.feedback = ("That was a lot of answers at once: wait a few seconds, then check again "
+                             "(this one was not checked).")
+            return
+        self.submit(answer, attempt=attempt, student=student)
+
+    def submit(self, answer: str, attempt: object = None, student: str | None = None) -> Feedback:
         """Judge one answer as the page would (the typed text, with or without its unit), and
         keep it in the class log where the server has one (:mod:`gearlab.classroom`).
 
@@ -213,7 +290,8 @@ class Question(anywidget.AnyWidget):
             The id the page gave this attempt: an attempt sent again is logged once. Without
             one (an old page's replay) the answer is judged but not logged again.
         student : str, optional
-            The page's pseudonym for the student (:func:`gearlab.classroom.student_id`).
+            Who answers, as the server identified them (:func:`gearlab.classroom.identify`;
+            by default this kernel's student).
         """
         answer = answer[:MAX_ANSWER]
         self.attempts += 1
@@ -231,16 +309,18 @@ class Question(anywidget.AnyWidget):
             self.can_reveal = self.can_reveal or (not verdict.ok and self.attempts >= ATTEMPTS_BEFORE_SOLUTION)
         return verdict
 
-    def _log(self, answer: str, verdict: Feedback, attempt: object, student: object) -> None:
+    def _log(self, answer: str, verdict: Feedback, attempt: object, student: str | None) -> None:
         log = classroom.from_environment()
         if log is None or not isinstance(attempt, str) or not attempt:
             return
+        student = student or classroom.identify()[0]
         graded = self.kind == "exercise" or self.item.expected is not None
         try:
-            log.record(classroom.student_id(student), self.key, answer, verdict.ok if graded else None,
-                       attempt=attempt)
+            # the attempt id is the page's, under its student: no page can take another's ids
+            log.record(student, self.key, answer, verdict.ok if graded else None,
+                       attempt=f"{student}/{attempt[:100]}")
         except Exception as exc:          # the student's page goes on; the page keeps the answer
-            _logger.warning("the class log did not take an answer to %s: %s", self.key, exc)
+            classroom.server_log.warning("the class log did not take an answer to %s: %s", self.key, exc)
 
     def _predicted(self, answer: str) -> Feedback:
         expected = self.item.expected() if self.item.expected else None

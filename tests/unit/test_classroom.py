@@ -44,6 +44,7 @@ def test_a_tally_counts_each_students_latest_answer_and_who_got_it_right(url):
     log.record("ana", "prediction:p1", "it doubles", True, attempt="4")
     log.record("ben", "prediction:p1", "it doubles", True, attempt="5")
     log.record("ben", "prediction:p1", "it halves", False, attempt="6")     # changed their mind
+    assert log.settle(30)
     t = log.tally()
     assert t["exercise:e1"].students == 2 and t["exercise:e1"].right == 1
     assert t["exercise:e1"].answers == {"1.65 kHz": 1, "12 Hz": 1}
@@ -55,6 +56,7 @@ def test_an_attempt_sent_again_is_kept_once(url):
     log = classroom.connect(url)
     for _ in range(3):
         log.record("ana", "exercise:e1", "1.65 kHz", True, attempt="same")
+    assert log.settle(30)
     out = io.StringIO()
     assert log.export_csv(out) == 1
 
@@ -62,9 +64,11 @@ def test_an_attempt_sent_again_is_kept_once(url):
 def test_a_second_vote_starts_from_nothing_and_the_first_stays_in_the_export(url, tmp_path):
     log = classroom.connect(url)
     log.record("ana", "prediction:p1", "it doubles", True, attempt="a")
+    assert log.settle(30)
     assert log.reset("prediction:p1") == 1
     assert log.tally()["prediction:p1"] == classroom.Tally("prediction:p1", 1)
     log.record("ana", "prediction:p1", "it halves", False, attempt="b")
+    assert log.settle(30)
     t = log.tally()["prediction:p1"]
     assert t.round == 1 and t.answers == {"it halves": 1}
     assert log.reset("prediction:p1") == 2
@@ -91,6 +95,7 @@ WRITER = textwrap.dedent("""
         log.record(student, "prediction:p1", "it doubles" if i % 3 else "it halves", i % 3 != 0,
                    attempt=f"{student}-p-{i}")
         log.record(student, "exercise:e1", "1.65 kHz", True, attempt=f"{student}-e-{i}")
+    log.close(None)
     print("done", flush=True)
 """)
 
@@ -135,6 +140,7 @@ def test_a_kernel_killed_mid_write_loses_and_duplicates_nothing_once_the_page_re
         log.record("victim", "prediction:p1", "it doubles" if i % 3 else "it halves", i % 3 != 0,
                    attempt=f"victim-p-{i}")
         log.record("victim", "exercise:e1", "1.65 kHz", True, attempt=f"victim-e-{i}")
+    assert log.settle(60)
     out = io.StringIO()
     assert log.export_csv(out) == 2 * n
     ids = [r["attempt"] for r in csv.DictReader(io.StringIO(out.getvalue()))]
@@ -153,29 +159,28 @@ def test_bad_logs_are_refused_with_the_reason(tmp_path):
         log.record("ana", "exercise:e1", 3.0, True)
 
 
-def test_the_student_id_is_the_hubs_user_or_a_plain_pseudonym(monkeypatch):
-    monkeypatch.delenv("JUPYTERHUB_USER", raising=False)
-    assert classroom.student_id("s-abc123") == "s-abc123"
-    fallback = classroom.student_id("<script>")
-    assert fallback.startswith("anon-") and fallback == classroom.student_id(None)
-    monkeypatch.setenv("JUPYTERHUB_USER", "ana")
-    assert classroom.student_id("s-abc123") == "ana"
-
-
 def test_the_lesson_widgets_write_to_the_servers_log_and_show_the_student_nothing_of_it(tmp_path, monkeypatch):
     from gearlab.ui.question import Question
     monkeypatch.setenv(classroom.ENVIRONMENT, str(tmp_path / "class.sqlite"))
+    monkeypatch.setenv(classroom.SPOOL_ENVIRONMENT, str(tmp_path / "spool"))
     monkeypatch.delenv("JUPYTERHUB_USER", raising=False)
+    monkeypatch.setattr(classroom, "_FROM_ENV", {})
+    monkeypatch.setattr(classroom, "_PAGE_TOKEN", [])           # the other student's kernel
     other = Question("contact-ratio-unity")
-    other._message(None, {"answer": "1.61", "attempt": "x1", "student": "s-other"}, [])
+    other._message(None, {"answer": "1.61", "attempt": "x1"}, [])
+    monkeypatch.setattr(classroom, "_PAGE_TOKEN", [])           # mine
     mine = Question("contact-ratio-unity")
-    mine._message(None, {"answer": "2", "attempt": "m1", "student": "s-mine"}, [])
-    mine._message(None, {"restore": [{"answer": "2", "attempt": "m1"}], "student": "s-mine"}, [])
-    mine._message(None, {"restore": ["2"]}, [])                  # an old page's replay: not logged
-    t = classroom.from_environment().tally()["exercise:contact-ratio-unity"]
+    mine._message(None, {"answer": "2", "attempt": "m1"}, [])
+    again = Question("contact-ratio-unity")                     # the same page replays into a new widget
+    again._message(None, {"restore": [{"answer": "2", "attempt": "m1"}]}, [])
+    Question("contact-ratio-unity")._message(None, {"restore": ["2"]}, [])    # an old page's replay: not logged
+    log = classroom.from_environment()
+    assert log.settle(30)
+    t = log.tally()["exercise:contact-ratio-unity"]
     assert t.students == 2 and t.answers == {"1.61": 1, "2": 1}
     synced = " ".join(str(getattr(mine, n)) for n in mine.trait_names(sync=True))
-    assert "1.61" not in synced and "s-other" not in synced
+    assert "1.61" not in synced
+    log.close()
 
 
 def test_the_instructors_view_follows_the_log_and_says_when_there_is_none(tmp_path, monkeypatch):
@@ -187,6 +192,7 @@ def test_the_instructors_view_follows_the_log_and_says_when_there_is_none(tmp_pa
     try:
         assert "No answers yet" in view.heading.value
         log.record("ana", "exercise:contact-ratio-unity", "1.61", True, attempt="1")
+        assert log.settle(30)
         deadline = time.monotonic() + 10
         while "1</b> student answered" not in view.heading.value and time.monotonic() < deadline:
             time.sleep(0.05)
