@@ -327,11 +327,27 @@ class ClassLog:
             raise
         return db
 
-    def _run(self, db, query: str, params: tuple = ()) -> list[tuple]:
+    def _run(self, db, query: str, params=(), many: bool = False) -> list[tuple]:
+        """One statement, or with ``many`` the statement for each of ``params`` in one transaction."""
+        query = query if self.kind == "sqlite" else query.replace("?", "%s")
         cur = db.cursor()
         try:
-            cur.execute(query if self.kind == "sqlite" else query.replace("?", "%s"), params)
-            return cur.fetchall() if cur.description else []
+            if not many:
+                cur.execute(query, params)
+                return cur.fetchall() if cur.description else []
+            if self.kind == "postgresql":
+                with db.transaction():
+                    cur.executemany(query, params)
+                return []
+            cur.execute("BEGIN IMMEDIATE")
+            try:
+                cur.executemany(query, params)
+                cur.execute("COMMIT")
+            except BaseException:
+                if db.in_transaction:
+                    db.rollback()
+                raise
+            return []
         finally:
             cur.close()
 
@@ -360,7 +376,7 @@ class ClassLog:
                 pass
             self._db = None
 
-    def _execute(self, query: str, params: tuple = ()) -> list[tuple]:
+    def _execute(self, query: str, params=(), many: bool = False) -> list[tuple]:
         """Run one statement, (re)connecting as needed: a connection that fails is dropped, and a
         statement on one that had worked is tried once more on a new one (a restarted server)."""
         for again in (True, False):
@@ -371,7 +387,7 @@ class ClassLog:
                         self._db = self._connect()
                     elif self.kind == "sqlite" and self._gone():
                         raise OSError(f"the class log {self.path!r} was deleted or replaced")
-                    return self._run(self._db, query, params)
+                    return self._run(self._db, query, params, many)
                 except Exception:
                     self._drop()
                     if fresh or not again:
@@ -429,9 +445,11 @@ class ClassLog:
                 self._writer.start()
         self._queue.put(row)
 
-    def _write(self, row: dict) -> None:
-        self._execute(_RECORD, (row["attempt"], row["student"], row["question"], row["answer"],
-                                None if row["correct"] is None else int(row["correct"]), row["question"], row["at"]))
+    def _write(self, rows: list[dict]) -> None:
+        """Write ``rows`` in one transaction (a few pages of the file, however many rows)."""
+        self._execute(_RECORD, [(r["attempt"], r["student"], r["question"], r["answer"],
+                                 None if r["correct"] is None else int(r["correct"]), r["question"], r["at"])
+                                for r in rows], many=True)
 
     def _write_loop(self) -> None:
         while True:
@@ -450,13 +468,11 @@ class ClassLog:
     def _handle(self, rows: list[dict]) -> None:
         if (self._spooled or self._held) and not self._replay():
             self._spool(rows, self.problem or "the log is refusing writes")
-        else:
-            for i, row in enumerate(rows):
-                try:
-                    self._write(row)
-                except Exception as exc:
-                    self._spool(rows[i:], f"{type(exc).__name__}: {exc}")
-                    break
+        elif rows:
+            try:
+                self._write(rows)
+            except Exception as exc:
+                self._spool(rows, f"{type(exc).__name__}: {exc}")
         with self._state:
             self._pending -= len(rows)
             self._state.notify_all()
@@ -490,8 +506,7 @@ class ClassLog:
             if self._spooled:
                 with open(self.spool_file, encoding="utf-8") as fh:
                     rows += [json.loads(line) for line in fh if line.strip()]
-            for row in rows:
-                self._write(row)
+            self._write(rows)
         except Exception as exc:
             self.problem = f"{type(exc).__name__}: {exc}"
             return False

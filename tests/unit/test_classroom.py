@@ -2,6 +2,7 @@
 many students at once, a second vote, the export, and a kernel killed mid-write."""
 
 import csv
+import errno
 import io
 import os
 import signal
@@ -95,6 +96,7 @@ WRITER = textwrap.dedent("""
         log.record(student, "prediction:p1", "it doubles" if i % 3 else "it halves", i % 3 != 0,
                    attempt=f"{student}-p-{i}")
         log.record(student, "exercise:e1", "1.65 kHz", True, attempt=f"{student}-e-{i}")
+        log.flush()                                      # a page answers one at a time
     log.close(None)
     print("done", flush=True)
 """)
@@ -201,3 +203,242 @@ def test_the_instructors_view_follows_the_log_and_says_when_there_is_none(tmp_pa
         assert "No answers yet in this round" in view.bars.value
     finally:
         view.close()
+
+
+def test_cells_a_spreadsheet_would_evaluate_are_exported_as_text(tmp_path):
+    log = classroom.connect(tmp_path / "c.sqlite")
+    answers = ['=HYPERLINK("http://evil.example","click")', "@SUM(A1:A9)", "+1+2", "-1+cmd|' /C calc'!A0",
+               "\t=1+1", "＝1+1", "-3", "-2.5e3", "+12", "1.65 kHz", "−3 dB"]
+    for i, answer in enumerate(answers):
+        log.record("ana", "exercise:e1", answer, False, attempt=f"a{i}", at=1000.0 + i)
+    log.record("=cmd", "exercise:e1", "1", False, attempt="-1+1", at=2000.0)
+    assert log.settle(30)
+    out = io.StringIO()
+    log.export_csv(out)
+    rows = list(csv.DictReader(io.StringIO(out.getvalue())))
+    assert [r["answer"] for r in rows[:-1]] == [
+        "'" + answers[0], "'@SUM(A1:A9)", "'+1+2", "'-1+cmd|' /C calc'!A0", "'=1+1", "'＝1+1",
+        "-3", "-2.5e3", "+12", "1.65 kHz", "−3 dB"]                  # plain numbers stay numbers
+    assert classroom._cell("\tx") == "'\tx" and classroom._cell("\r=1") == "'\r=1"   # kept by an older log
+    assert (rows[-1]["student"], rows[-1]["attempt"], rows[-1]["round"]) == ("'=cmd", "'-1+1", "0")
+
+
+def test_the_follower_reads_only_the_new_rows_by_the_primary_key(url):
+    log = classroom.connect(url)
+    students = [f"s{i:03d}" for i in range(200)]
+    for i in range(2000):
+        log.record(students[i % 200], f"exercise:e{i % 5}", str(i), i % 7 == 0, attempt=f"a{i}", at=1000.0 + i)
+    assert log.settle(60)
+    follower = classroom.Follower(log)
+    assert follower.update() == {f"exercise:e{k}" for k in range(5)} and follower.read == 2000
+    assert follower.update() == set() and follower.read == 0
+    log.record("s000", "exercise:e0", "late", True, attempt="b1", at=5000.0)
+    log.record("s005", "exercise:e0", "replayed late", False, attempt="b2", at=10.0)   # older than s005's latest
+    assert log.settle(30)
+    assert follower.update() == {"exercise:e0"} and follower.read == 2
+    assert follower.tallies() == log.tally()                    # the same as reading it all again
+    t = follower.tallies()["exercise:e0"]
+    assert t.students == 40 and t.answers["late"] == 1 and "replayed late" not in t.answers
+    log.reset("exercise:e0")
+    assert follower.update() == {"exercise:e0"} and follower.tallies()["exercise:e0"].students == 0
+
+    # the query uses the index: the primary key, not a scan of the table
+    query = classroom._SINCE
+    if url.startswith("postgresql"):
+        log._execute("ANALYZE attempts")
+        plan = " ".join(r[0] for r in log._execute("EXPLAIN " + query, (follower.last - 5, classroom.BATCH)))
+        assert "Index Scan using attempts_pkey" in plan and "Seq Scan" not in plan, plan
+    else:
+        plan = " ".join(r[-1] for r in log._execute("EXPLAIN QUERY PLAN " + query, (follower.last - 5, classroom.BATCH)))
+        assert "SEARCH attempts USING INTEGER PRIMARY KEY (rowid>?)" in plan and "SCAN" not in plan, plan
+
+
+def test_a_log_made_before_rows_had_ids_is_carried_over(tmp_path):
+    import sqlite3
+    path = tmp_path / "old.sqlite"
+    db = sqlite3.connect(path)
+    db.execute("""CREATE TABLE attempts (attempt TEXT PRIMARY KEY, student TEXT NOT NULL, question TEXT NOT NULL,
+                  answer TEXT NOT NULL, correct INTEGER, round INTEGER NOT NULL, at DOUBLE PRECISION NOT NULL)""")
+    db.execute("CREATE INDEX attempts_question ON attempts (question, round)")
+    db.executemany("INSERT INTO attempts VALUES (?, ?, ?, ?, ?, 0, ?)",
+                   [("x2", "ben", "exercise:e1", "2", 0, 20.0), ("x1", "ana", "exercise:e1", "1.6", 1, 10.0)])
+    db.commit()
+    db.close()
+    log = classroom.connect(path)
+    assert log.tally()["exercise:e1"] == classroom.Tally("exercise:e1", 0, {"1.6": 1, "2": 1}, 2, 1)
+    assert [r[0] for r in log._execute("SELECT attempt FROM attempts ORDER BY id")] == ["x1", "x2"]
+    log.record("ana", "exercise:e1", "1.61", True, attempt="x3")
+    assert log.settle(30) and log.export_csv(io.StringIO()) == 3
+
+
+# --- nothing lost: each fault with the real thing ---------------------------------------------------
+
+def _exported(log) -> list[str]:
+    out = io.StringIO()
+    log.export_csv(out)
+    return [r["attempt"] for r in csv.DictReader(io.StringIO(out.getvalue()))]
+
+
+def _until(condition, timeout=60.0):
+    """Wait for ``condition()`` (a generous bound: the machine may be loaded), return whether it held."""
+    deadline = time.monotonic() + timeout
+    while not condition():
+        if time.monotonic() > deadline:
+            return False
+        time.sleep(0.05)
+    return True
+
+
+@pytest.fixture
+def spool(tmp_path, caplog):
+    caplog.set_level("WARNING", logger="gearlab.classroom")
+    folder = tmp_path / "spool"
+    return folder
+
+
+def _spooled_and_replayed(log, caplog, fix, attempts):
+    """The answers ``attempts`` were spooled with a warning in the server's log; after ``fix()`` they
+    are written, the spool is empty and the instructor has a notice."""
+    assert _until(lambda: log.waiting()[0] >= len(attempts)), log.waiting()
+    assert "refused a write" in caplog.text and log.problem
+    assert os.path.exists(log.spool_file)
+    fix()
+    assert log.settle(90), (log.waiting(), log.problem)
+    assert set(attempts) <= set(_exported(log))
+    assert not os.path.exists(log.spool_file) and log.waiting() == (0, None)
+    assert "are written now" in caplog.text
+    assert any("could not write to the class log" in m for _, _, m in log.problems())
+
+
+def test_a_restarted_or_stopped_postgresql_loses_no_answer(postgres, spool, caplog):
+    import psycopg
+    with psycopg.connect(postgres, autocommit=True) as db:
+        data = db.execute("SHOW data_directory").fetchone()[0]
+        db.execute("CREATE DATABASE restarts")
+    url = postgres.rsplit("/", 1)[0] + "/restarts"
+    as_user = ["runuser", "-u", "postgres", "--"] if os.geteuid() == 0 else []
+    pg_ctl = sorted(__import__("glob").glob("/usr/lib/postgresql/*/bin/pg_ctl"))[-1]
+
+    def server(action, *mode):
+        # the server's output to its log file: a pipe it kept open would hold this call
+        subprocess.run([*as_user, pg_ctl, "-D", data, "-l", os.path.join(os.path.dirname(data), "postgres.log"),
+                        "-w", *mode, action], check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+                       timeout=120)
+
+    log = classroom.ClassLog(url, spool=spool, retry=0.2)
+    log.record("ana", "exercise:e1", "1", False, attempt="before")
+    assert log.settle(30)
+    server("restart", "-m", "fast")
+    log.record("ana", "exercise:e1", "2", False, attempt="after-restart")     # a dead connection: a new one
+    assert log.settle(30) and "refused a write" not in caplog.text
+    server("stop", "-m", "fast")
+    try:
+        for i in range(3):
+            log.record("ana", "exercise:e1", "3", False, attempt=f"down-{i}")
+        _spooled_and_replayed(log, caplog, lambda: server("restart"), [f"down-{i}" for i in range(3)])
+    except BaseException:
+        server("restart")                                                   # for the other tests
+        raise
+    assert {"before", "after-restart"} <= set(_exported(log))
+    log.close()
+
+
+LOCKER = textwrap.dedent("""
+    import sqlite3, sys
+    db = sqlite3.connect(sys.argv[1], isolation_level=None)
+    db.execute("BEGIN EXCLUSIVE")
+    print("locked", flush=True)
+    sys.stdin.readline()
+    db.execute("COMMIT")
+""")
+
+
+def test_a_sqlite_log_locked_by_another_program_neither_blocks_the_feedback_nor_loses_the_answer(
+        tmp_path, spool, caplog, monkeypatch):
+    from gearlab.ui.classview import ClassView
+    from gearlab.ui.question import Question
+    path = tmp_path / "class.sqlite"
+    classroom.connect(path).close()
+    monkeypatch.setenv(classroom.ENVIRONMENT, str(path))
+    monkeypatch.setenv(classroom.SPOOL_ENVIRONMENT, str(spool))
+    monkeypatch.setattr(classroom, "_FROM_ENV", {})
+    monkeypatch.setattr(classroom, "_PAGE_TOKEN", [])
+    locker = subprocess.Popen([sys.executable, "-c", LOCKER, str(path)], stdin=subprocess.PIPE,
+                              stdout=subprocess.PIPE, text=True)
+    view = None
+    try:
+        assert locker.stdout.readline().strip() == "locked"
+        q = Question("contact-ratio-unity")
+        q._message(None, {"answer": "1.61", "attempt": "p1"}, [])
+        log = classroom.from_environment()
+        assert q.state == "wrong" and "✘" in q.feedback and not log.flush(timeout=0)   # the verdict came before the write
+        student = classroom.identify()[0]
+        view = ClassView(classroom.ClassLog(path, spool=spool), interval=0.05)
+        assert _until(lambda: "1 answer wait" in view.warning.value), view.warning.value
+        assert "database is locked" in view.warning.value
+        _spooled_and_replayed(log, caplog, lambda: locker.communicate("go\n", timeout=30), [f"{student}/p1"])
+        assert _until(lambda: "1</b> student answered" in view.heading.value)
+        assert _until(lambda: "are written now" in view.warning.value), view.warning.value
+    finally:
+        if view:
+            view.close()
+        locker.kill()
+        classroom.from_environment().close()
+
+
+@pytest.fixture
+def small_disk(tmp_path):
+    """A tmpfs of 512 kB of its own, unmounted at the end."""
+    folder = tmp_path / "disk"
+    folder.mkdir()
+    done = subprocess.run(["mount", "-t", "tmpfs", "-o", "size=512k,mode=0777", "tmpfs", str(folder)],
+                          capture_output=True, text=True)
+    if done.returncode:
+        pytest.skip(f"a tmpfs cannot be mounted here ({done.stderr.strip()}): needs root or CAP_SYS_ADMIN")
+    yield folder
+    subprocess.run(["umount", "-l", str(folder)], capture_output=True)
+
+
+def test_a_full_disk_loses_no_answer(small_disk, spool, caplog):
+    log = classroom.ClassLog(small_disk / "class.sqlite", spool=spool, retry=0.2).check()
+    filler = small_disk / "filler"
+    with open(filler, "wb", buffering=0) as fh:
+        try:
+            while True:
+                fh.write(b"\0" * 4096)
+        except OSError as exc:
+            assert exc.errno == errno.ENOSPC
+    attempts = [f"full-{i}" for i in range(40)]
+    for a in attempts:
+        log.record("ana", "exercise:e1", "x" * 150, False, attempt=a)
+    _spooled_and_replayed(log, caplog, filler.unlink, attempts)
+    log.close()
+
+
+def test_a_read_only_folder_loses_no_answer(small_disk, spool, caplog):
+    path = small_disk / "class.sqlite"
+    classroom.connect(path).close()
+    subprocess.run(["mount", "-o", "remount,ro", str(small_disk)], check=True)
+    with pytest.raises(OSError):
+        (small_disk / "probe").write_text("x")                    # read-only even to root
+    log = classroom.ClassLog(path, spool=spool, retry=0.2)
+    log.record("ana", "exercise:e1", "1.61", True, attempt="ro-1")
+    log.record("ben", "exercise:e1", "2", False, attempt="ro-2")
+    _spooled_and_replayed(log, caplog, lambda: subprocess.run(["mount", "-o", "remount,rw", str(small_disk)], check=True),
+                          ["ro-1", "ro-2"])
+    log.close()
+
+
+def test_a_folder_deleted_mid_class_loses_no_later_answer(tmp_path, spool, caplog):
+    import shutil
+    folder = tmp_path / "class"
+    folder.mkdir()
+    log = classroom.ClassLog(folder / "class.sqlite", spool=spool, retry=0.2)
+    log.record("ana", "exercise:e1", "1", False, attempt="first")
+    assert log.settle(30)
+    shutil.rmtree(folder)
+    log.record("ana", "exercise:e1", "1.61", True, attempt="gone-1")
+    log.record("ben", "exercise:e1", "1.61", True, attempt="gone-2")
+    _spooled_and_replayed(log, caplog, folder.mkdir, ["gone-1", "gone-2"])
+    assert "does not exist" in caplog.text or "deleted" in caplog.text
+    log.close()
