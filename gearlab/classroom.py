@@ -452,6 +452,7 @@ class ClassLog:
                                 for r in rows], many=True)
 
     def _write_loop(self) -> None:
+        self._adopt()
         while True:
             try:
                 rows = [self._queue.get(timeout=self.retry if self._spooled or self._held else None)]
@@ -499,13 +500,26 @@ class ClassLog:
             with self._state:
                 self._held.extend(rows)
 
+    def _adopt(self) -> None:
+        """Take over the spool files of this log's kernels that ended with answers in them."""
+        for name in glob.glob(os.path.join(glob.escape(self.spool_folder), self._prefix + "-*.jsonl")):
+            try:
+                pid = int(os.path.basename(name).split("-")[1])
+                if pid == os.getpid() or _alive(pid):
+                    continue
+                taken = f"{self.spool_file}.{pid}"
+                os.rename(name, taken)                  # only one kernel gets it
+            except (ValueError, IndexError, OSError):
+                continue
+            self._spool(_read_spool(taken), f"kept in the spool of a kernel that ended (pid {pid})")
+            os.unlink(taken)
+
     def _replay(self) -> bool:
         """Write what waits in the spool (and memory); True once nothing waits."""
         try:
             rows = list(self._held)
             if self._spooled:
-                with open(self.spool_file, encoding="utf-8") as fh:
-                    rows += [json.loads(line) for line in fh if line.strip()]
+                rows += _read_spool(self.spool_file)
             self._write(rows)
         except Exception as exc:
             self.problem = f"{type(exc).__name__}: {exc}"
@@ -572,8 +586,12 @@ class ClassLog:
             except OSError:
                 continue
             count += len(lines)
-            if lines:
-                reason = json.loads(lines[-1]).get("error", reason)
+            for line in lines[::-1]:
+                try:
+                    reason = json.loads(line).get("error", reason)
+                    break
+                except ValueError:            # a line cut short
+                    count -= 1
         return count, reason
 
     def problems(self, since: int = 0) -> list[tuple[int, float, str]]:
@@ -652,6 +670,30 @@ class ClassLog:
             self._writer = None
         with self._lock:
             self._drop()
+
+
+def _alive(pid: int) -> bool:
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except PermissionError:
+        pass
+    return True
+
+
+def _read_spool(path: str) -> list[dict]:
+    """The attempts in a spool file (a line cut short by a kill is left out, and logged)."""
+    rows = []
+    with open(path, encoding="utf-8") as fh:
+        for line in fh:
+            try:
+                row = json.loads(line)
+                rows.append({k: row[k] for k in _FIELDS})
+            except (ValueError, KeyError, TypeError):
+                if line.strip():
+                    server_log.error("a line of the class log's spool %s cannot be read: %.80r", path, line)
+    return rows
 
 
 _FORMULA = tuple("=+-@\t\r") + tuple("＝＋－＠")          # and their full-width forms, which some spreadsheets take

@@ -4,6 +4,7 @@ many students at once, a second vote, the export, and a kernel killed mid-write.
 import csv
 import errno
 import io
+import json
 import os
 import signal
 import subprocess
@@ -441,4 +442,23 @@ def test_a_folder_deleted_mid_class_loses_no_later_answer(tmp_path, spool, caplo
     log.record("ben", "exercise:e1", "1.61", True, attempt="gone-2")
     _spooled_and_replayed(log, caplog, folder.mkdir, ["gone-1", "gone-2"])
     assert "does not exist" in caplog.text or "deleted" in caplog.text
+    log.close()
+
+
+def test_a_spool_left_by_a_kernel_that_ended_is_written_by_the_next(tmp_path, spool, caplog):
+    dead = subprocess.Popen([sys.executable, "-c", "pass"])
+    dead.wait()
+    path = tmp_path / "class.sqlite"
+    prefix = os.path.basename(classroom.ClassLog(path, spool=spool).spool_file).split("-")[0]
+    spool.mkdir()
+    orphan = spool / f"{prefix}-{dead.pid}-abcd.jsonl"
+    lines = [json.dumps({"attempt": f"o{i}", "student": "ana", "question": "exercise:e1", "answer": "1",
+                         "correct": False, "at": 10.0 + i, "error": "database is locked"}) for i in range(3)]
+    orphan.write_text("\n".join(lines) + "\n" + lines[0][:20])          # the last line cut short by the kill
+    log = classroom.ClassLog(path, spool=spool, retry=0.2)
+    assert log.waiting()[0] == 3
+    log.record("ben", "exercise:e1", "2", False, attempt="b1")
+    assert log.settle(60)
+    assert set(_exported(log)) == {"o0", "o1", "o2", "b1"} and not orphan.exists()
+    assert "cannot be read" in caplog.text
     log.close()
