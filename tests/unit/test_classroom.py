@@ -462,3 +462,18 @@ def test_a_spool_left_by_a_kernel_that_ended_is_written_by_the_next(tmp_path, sp
     assert set(_exported(log)) == {"o0", "o1", "o2", "b1"} and not orphan.exists()
     assert "cannot be read" in caplog.text
     log.close()
+
+
+def test_the_logs_warnings_go_to_the_servers_log_not_the_page(tmp_path, monkeypatch, capfd):
+    """In a kernel sys.stderr is the page; the process's own stderr (fd 2) is the server's log."""
+    page = io.StringIO()
+    monkeypatch.setattr(sys, "stderr", page)
+    folder = tmp_path / "gone"
+    log = classroom.ClassLog(folder / "class.sqlite", spool=tmp_path / "spool", retry=0.2)
+    log.record("ana", "exercise:e1", "1", False, attempt="a1")
+    assert _until(lambda: log.waiting()[0] == 1)
+    assert page.getvalue() == ""
+    assert "refused a write" in capfd.readouterr().err
+    folder.mkdir()
+    assert log.settle(60)
+    log.close()
