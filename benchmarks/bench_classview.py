@@ -61,6 +61,8 @@ def main() -> None:
 
     t0 = time.perf_counter()
     view = ClassView(classroom.ClassLog(url, spool=folder))
+    while "Reading the class log" in view.heading.value:
+        time.sleep(0.01)
     print(f"the view's first read: {time.perf_counter() - t0:.2f} s (interval {view.interval} s)")
     view.question.value = "exercise:e07"
     student = classroom.ClassLog(url, spool=folder)

@@ -92,10 +92,12 @@ class ClassView(W.VBox):
         self.follower = classroom.Follower(self.class_log)
         self._notices: list[str] = []
         self._seen_problem = 0
-        self._read()
+        # a long log takes a while to read first: the page is drawn meanwhile
+        self.heading.value = "<p><i>Reading the class log…</i></p>"
         threading.Thread(target=self._follow, daemon=True, name="gearlab-classview").start()
 
     def _follow(self) -> None:
+        self._read()
         while not self._stop.wait(self.interval):
             self._read()
 

@@ -193,7 +193,7 @@ def test_the_instructors_view_follows_the_log_and_says_when_there_is_none(tmp_pa
     log = classroom.connect(tmp_path / "c.sqlite")
     view = ClassView(log, interval=0.05)
     try:
-        assert "No answers yet" in view.heading.value
+        assert _until(lambda: "No answers yet" in view.heading.value), view.heading.value
         log.record("ana", "exercise:contact-ratio-unity", "1.61", True, attempt="1")
         assert log.settle(30)
         deadline = time.monotonic() + 10
