@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import argparse
 import os
+import shutil
 import statistics
 import tempfile
 import time
@@ -80,6 +81,7 @@ def main() -> None:
         view.close()
         student.close()
         log.close()
+        shutil.rmtree(folder, ignore_errors=True)
     latencies.sort()
     p95 = latencies[min(len(latencies) - 1, round(0.95 * (len(latencies) - 1)))]
     print(f"Check -> instructor's screen over {args.rows} rows, {args.trials} answers: median "
