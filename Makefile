@@ -19,10 +19,13 @@ CLASS_PORT ?= 8867
 # make hub: JupyterHub with configurable-http-proxy (npm, on Debian's nodejs) installed into .hub/
 HUB_PASSWORD ?=
 CHP := .hub/node_modules/.bin/configurable-http-proxy
-# the same flags as gearlab.ui.serve.VOILA_FLAGS (loopback, no tracebacks, idle kernels of closed pages
-# culled, a kernel client that never sleeps through a kernel's reply, each page's messages metered)
+# the same flags as gearlab.ui.serve.VOILA_FLAGS (loopback, no tracebacks, 8 kernels at most, kernels of
+# closed pages culled after 2 idle minutes, a kernel client that never sleeps through a kernel's reply,
+# each page's messages metered)
 VOILA_FLAGS := --no-browser --Voila.ip=127.0.0.1 --show_tracebacks=False --strip_sources=True \
-               --MappingKernelManager.cull_idle_timeout=1800 --MappingKernelManager.cull_interval=120 \
+               --VoilaConfiguration.multi_kernel_manager_class=gearlab.ui.meter.LeanMappingKernelManager \
+               --LeanMappingKernelManager.max_kernels=8 \
+               --MappingKernelManager.cull_idle_timeout=120 --MappingKernelManager.cull_interval=30 \
                --MappingKernelManager.cull_connected=False \
                --KernelManager.client_class=gearlab.ui.serve.RepollingKernelClient \
                --Voila.kernel_websocket_connection_class=gearlab.ui.meter.MeteredConnection

@@ -183,6 +183,36 @@ class LeanMappingKernelManager(AsyncMappingKernelManager):
                                            "kernel of the page closed longest ago, or is refused")
     _had_page = Set()                               # ids of the kernels a page has connected to
 
+    def __init__(self, **kwargs):
+        super().__init__(**kwargs)
+        self._starting = 0                          # kernels being started
+        self._leaving: set = set()                  # ids of the kernels being shut down for a new page
+        if hasattr(type(self), "get_pool_size"):
+            # Voila's pool manager subclasses this one, so its methods would come first: an
+            # instance's attribute comes before both
+            self.get_pool_size = self._ready_pool_size
+
+    def _ready_pool_size(self, notebook_name: str) -> int:
+        """The preheated kernels of ``notebook_name``'s pool ready now, put first in the pool.
+
+        Voila counts a kernel still waiting for its refill (``fill_delay``, then its turn and
+        its preheating) as in the pool, and a page that comes meanwhile waits for it: 13-58 s
+        under load where a kernel of its own takes 4. Counting only the ready ones gives such a
+        page a kernel of its own at once, and Voila takes the first of the pool, now a ready one.
+        A kernel that failed to start (refused at ``max_kernels``) leaves the pool, so that the
+        next refill replaces it.
+        """
+        pool = self._pools.get(notebook_name, [])
+        failed = [t for t in pool if t.done() and (t.cancelled() or t.exception() is not None)]
+        for task in failed:
+            pool.remove(task)
+            self.log.warning("gearlab: a kernel of %s's pool did not start: %s", notebook_name,
+                             "cancelled" if task.cancelled() else task.exception())
+        if failed:
+            self.fill_if_needed(notebook_name=notebook_name)
+        pool.sort(key=lambda task: not task.done())          # (stable: in their order otherwise)
+        return sum(task.done() for task in pool)
+
     def notify_connect(self, kernel_id: str) -> None:
         """Notice a page connecting to kernel ``kernel_id``."""
         super().notify_connect(kernel_id)
@@ -192,25 +222,40 @@ class LeanMappingKernelManager(AsyncMappingKernelManager):
         """Start a kernel (jupyter-server's), first shutting down the one whose page was closed
         longest ago if the server already keeps ``max_kernels``; return its id.
 
+        Kernels still starting count, and one already being shut down for another page does not,
+        so that pages that come together cannot pass the cap.
+
         Raises
         ------
         tornado.web.HTTPError
             503, if the server keeps ``max_kernels`` and every one of them has a page open.
         """
         self._had_page &= set(self.list_kernel_ids())        # (those shut down since)
-        if self.max_kernels and kwargs.get("kernel_id") not in self and len(self) >= self.max_kernels:
-            closed = [k for k in self.list_kernel_ids() if k in self._had_page and not self._kernel_connections.get(k)]
+        oldest = None
+        kept = len(self) - len(self._leaving) + self._starting
+        if self.max_kernels and kwargs.get("kernel_id") not in self and kept >= self.max_kernels:
+            closed = [k for k in self.list_kernel_ids()
+                      if k in self._had_page and k not in self._leaving and not self._kernel_connections.get(k)]
             if not closed:
-                n = len(self)
+                n = kept
                 which = f"{n} are open. Close one of their tabs" if n > 1 else "it is open. Close its tab"
                 message = (f"Too many pages open: this server keeps {n} page{'s' * (n > 1)} of yours running at once, "
                            f"and {which}, then reload this page.")
                 self.log.warning("gearlab: a page refused, %d kernels with their pages open (max_kernels)", n)
                 raise HTTPError(503, message, reason=message)           # (Voila's error page shows the reason)
             oldest = min(closed, key=lambda k: self._kernels[k].last_activity)
-            self.log.info("gearlab: %d kernels (max_kernels): shutting down %s, its page closed", len(self), oldest)
-            await self.shutdown_kernel(oldest)
-        return await super().start_kernel(*args, **kwargs)
+            self._leaving.add(oldest)
+        self._starting += 1
+        try:
+            if oldest is not None:
+                self.log.info("gearlab: %d kernels (max_kernels): shutting down %s, its page closed", kept, oldest)
+                try:
+                    await self.shutdown_kernel(oldest)
+                finally:
+                    self._leaving.discard(oldest)
+            return await super().start_kernel(*args, **kwargs)
+        finally:
+            self._starting -= 1
 
     def start_watching_activity(self, kernel_id: str) -> None:
         """Record the activity of kernel ``kernel_id`` from its IOPub messages."""

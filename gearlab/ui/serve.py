@@ -65,13 +65,15 @@ class RepollingKernelClient(AsyncKernelClient):
     stdin_channel_class = Type(_RepollingChannel)
     control_channel_class = Type(_RepollingChannel)
 
-#: what every gearlab Voila server runs with: loopback only, no tracebacks or sources shown, a
-#: kernel whose page has gone (closed, navigated away) shut down after 30 min idle, as
-#: ``apps/voila.json`` does for ``make serve`` (a page still open keeps its kernel), the
-#: :class:`RepollingKernelClient`, and each page's messages to its kernel metered
-#: (:class:`gearlab.ui.meter.MeteredConnection`)
+#: what every gearlab Voila server runs with: loopback only, no tracebacks or sources shown, at
+#: most 8 kernels (:class:`gearlab.ui.meter.LeanMappingKernelManager`), a kernel whose page has
+#: gone (closed, navigated away) shut down after 2 min idle, as ``apps/voila.json`` does for
+#: ``make serve`` (a page still open keeps its kernel), the :class:`RepollingKernelClient`, and
+#: each page's messages to its kernel metered (:class:`gearlab.ui.meter.MeteredConnection`)
 VOILA_FLAGS = ("--no-browser", "--Voila.ip=127.0.0.1", "--show_tracebacks=False", "--strip_sources=True",
-               "--MappingKernelManager.cull_idle_timeout=1800", "--MappingKernelManager.cull_interval=120",
+               "--VoilaConfiguration.multi_kernel_manager_class=gearlab.ui.meter.LeanMappingKernelManager",
+               "--LeanMappingKernelManager.max_kernels=8",
+               "--MappingKernelManager.cull_idle_timeout=120", "--MappingKernelManager.cull_interval=30",
                "--MappingKernelManager.cull_connected=False",
                "--KernelManager.client_class=gearlab.ui.serve.RepollingKernelClient",
                "--Voila.kernel_websocket_connection_class=gearlab.ui.meter.MeteredConnection")

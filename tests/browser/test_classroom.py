@@ -193,40 +193,99 @@ def test_a_page_that_floods_its_kernel_is_metered_and_the_others_are_not_slowed(
     assert "dropping" in log.read_text()
 
 
+def _kernels(server: psutil.Process) -> list[psutil.Process]:
+    """The kernels server ``server`` runs now."""
+    found = []
+    for child in server.children(recursive=True):
+        try:
+            if "ipykernel" in " ".join(child.cmdline()):
+                found.append(child)
+        except psutil.Error:            # one that has just ended (a zombie, or gone)
+            pass
+    return found
+
+
 def test_the_kernel_of_a_closed_page_is_shut_down_once_idle_and_an_open_one_is_kept():
-    """`make app` and `make lessons` cull as `make serve` does (VOILA_FLAGS), here with seconds
-    instead of 30 minutes: a page that has gone gives its kernel back; one still open keeps it."""
+    """Every gearlab server culls (VOILA_FLAGS, apps/voila.json: after 2 idle minutes), here
+    after 4 s: a page that has gone gives its kernel back within that grace; one still open
+    keeps it."""
     OUTPUT.mkdir(parents=True, exist_ok=True)
+    grace = 4
     proc, url = start_voila(ROOT / "apps" / "explorer.ipynb", OUTPUT / "voila-cull.log",
-                            flags=("--MappingKernelManager.cull_idle_timeout=4",
+                            flags=(f"--MappingKernelManager.cull_idle_timeout={grace}",
                                    "--MappingKernelManager.cull_interval=1"))
     server = psutil.Process(proc.pid)
-
-    def kernels():
-        found = []
-        for child in server.children(recursive=True):
-            try:
-                if "ipykernel" in " ".join(child.cmdline()):
-                    found.append(child)
-            except psutil.Error:            # one that has just ended (a zombie, or gone)
-                pass
-        return found
 
     async def visits():
         kept = await DashboardClient.open(url)
         async with await DashboardClient.open(url) as gone:
             assert await gone.wait_for_dashboard("f_m =") and await kept.wait_for_dashboard("f_m =")
-        assert len(kernels()) == 2
-        deadline = time.time() + 40
-        while len(kernels()) > 1 and time.time() < deadline:
-            await asyncio.sleep(0.5)
-        left = len(kernels())
+        closed = time.monotonic()
+        assert len(_kernels(server)) == 2
+        while len(_kernels(server)) > 1 and time.monotonic() - closed < 40:
+            await asyncio.sleep(0.25)
+        left, taken = len(_kernels(server)), time.monotonic() - closed
         kept.close()
-        return left
+        return left, taken
     try:
-        assert in_thread(visits) == 1
+        left, taken = in_thread(visits)
     finally:
         stop(proc)
+    # back within the grace, the culler's interval and a shutdown (the margin is for a loaded machine)
+    assert left == 1 and taken < 40, taken
+
+
+def test_fifty_page_loads_never_hold_more_kernels_than_the_cap(tmp_path):
+    """VOILA_FLAGS cap the kernels of every gearlab server (``max_kernels``, here
+    3): fifty pages loaded in five floods of ten at once, each flood's pages closed before the
+    next, never hold more kernels than the cap. In each flood some pages are served (taking the
+    kernels of the pages closed before), the others refused with the message saying why."""
+    from tornado.httpclient import HTTPClientError
+    OUTPUT.mkdir(parents=True, exist_ok=True)
+    notebook = tmp_path / "page.ipynb"
+    notebook.write_text(json.dumps({"cells": [{"cell_type": "code", "execution_count": None, "metadata": {},
+                                               "outputs": [], "source": "print('drawn')"}],
+                                    "metadata": {"kernelspec": {"name": "python3", "display_name": "Python 3",
+                                                                "language": "python"}},
+                                    "nbformat": 4, "nbformat_minor": 5}))
+    cap = 3
+    proc, url = start_voila(notebook, OUTPUT / "voila-cap.log", flags=(f"--LeanMappingKernelManager.max_kernels={cap}",))
+    server = psutil.Process(proc.pid)
+
+    async def load():
+        try:
+            return await DashboardClient.open(url)
+        except HTTPClientError as exc:
+            return exc
+
+    async def floods():
+        most, served, refused = 0, [], []
+
+        async def count():
+            nonlocal most
+            while True:
+                most = max(most, len(_kernels(server)))
+                await asyncio.sleep(0.05)
+        counting = asyncio.ensure_future(count())
+        try:
+            for _ in range(5):
+                pages = await asyncio.gather(*(load() for _ in range(10)))
+                opened = [p for p in pages if isinstance(p, DashboardClient)]
+                served.append(len(opened))
+                refused += [p for p in pages if not isinstance(p, DashboardClient)]
+                for page in opened:
+                    page.close()
+                await asyncio.sleep(1.0)                # (the server notices the pages have gone)
+        finally:
+            counting.cancel()
+        return most, served, refused
+    try:
+        most, served, refused = in_thread(floods)
+    finally:
+        stop(proc)
+    assert most <= cap and all(1 <= n <= cap for n in served), (most, served)
+    assert len(refused) == 50 - sum(served)
+    assert all(r.code == 503 and "Too many pages open" in r.response.body.decode() for r in refused)
 
 
 def test_a_server_keeps_max_kernels_a_new_page_taking_the_kernel_of_a_closed_one():

@@ -61,3 +61,32 @@ def test_the_lean_manager_records_what_jupyter_servers_own_records():
     assert lean == {"after start": "idle", "kernel info counts as activity": False, "busy while running": True,
                     "after running": "idle", "running counts as activity": True,
                     "the manager's last activity": True}
+
+
+def test_a_page_that_finds_the_pool_refilling_is_not_made_to_wait_for_it():
+    """Voila's pool counts a kernel still waiting for its refill (a minute's ``fill_delay``, then
+    its preheating) as in the pool, and a page that came meanwhile waited for it (13-58 s where a
+    kernel of its own takes 4). Under the lean manager only the ready kernels count, they come
+    first (Voila takes the first), and one that failed to start leaves the pool to be refilled."""
+
+    class Pooled(LeanMappingKernelManager):           # as Voila's pool manager subclasses its base
+        def get_pool_size(self, notebook_name):
+            return len(self._pools.get(notebook_name, []))
+
+        def fill_if_needed(self, notebook_name=None, **_):
+            self.refilled.append(notebook_name)
+
+    async def check():
+        manager = Pooled()
+        manager.refilled = []
+        loop = asyncio.get_running_loop()
+        refilling, ready, failed = loop.create_future(), loop.create_future(), loop.create_future()
+        ready.set_result({"kernel_id": "ready"})
+        failed.set_exception(RuntimeError("refused at max_kernels"))
+        manager._pools = {"a.ipynb": [refilling, failed, ready], "b.ipynb": [loop.create_future()]}
+        sizes = {name: manager.get_pool_size(name) for name in ("a.ipynb", "b.ipynb", "c.ipynb")}
+        return sizes, manager._pools["a.ipynb"], (refilling, ready), manager.refilled
+
+    sizes, pool, (refilling, ready), refilled = in_thread(check)
+    assert sizes == {"a.ipynb": 1, "b.ipynb": 0, "c.ipynb": 0}
+    assert pool == [ready, refilling] and refilled == ["a.ipynb"]
