@@ -8,7 +8,7 @@ PORT   ?= 8866
 # make serve: which app, and the address to bind (0.0.0.0 to let a classroom reach it)
 APP    ?= explorer
 HOST   ?= 127.0.0.1
-# preheated kernels (apps/voila.json has 8): set POOL to the class size
+# preheated kernels (apps/voila.py: 8): set POOL to the class size
 POOL   ?=
 CHROMIUM := /usr/bin/chromium
 # the class log's PostgreSQL, for its tests (Debian's; SQLite needs nothing)
@@ -19,16 +19,10 @@ CLASS_PORT ?= 8867
 # make hub: JupyterHub with configurable-http-proxy (npm, on Debian's nodejs) installed into .hub/
 HUB_PASSWORD ?=
 CHP := .hub/node_modules/.bin/configurable-http-proxy
-# the same flags as gearlab.ui.serve.VOILA_FLAGS (loopback, no tracebacks, 8 kernels at most, kernels of
-# closed pages culled after 2 idle minutes, a kernel client that never sleeps through a kernel's reply,
-# each page's messages metered)
-VOILA_FLAGS := --no-browser --Voila.ip=127.0.0.1 --show_tracebacks=False --strip_sources=True \
-               --VoilaConfiguration.multi_kernel_manager_class=gearlab.ui.meter.LeanMappingKernelManager \
-               --LeanMappingKernelManager.max_kernels=8 \
-               --MappingKernelManager.cull_idle_timeout=120 --MappingKernelManager.cull_interval=30 \
-               --MappingKernelManager.cull_connected=False \
-               --KernelManager.client_class=gearlab.ui.serve.RepollingKernelClient \
-               --Voila.kernel_websocket_connection_class=gearlab.ui.meter.MeteredConnection
+# every server's settings are gearlab.serving.settings' table: a personal server's as flags (loopback, no
+# tracebacks, 8 kernels at most, kernels of closed pages culled after 2 idle minutes, the repolling kernel
+# client, each page's messages metered); make serve's from apps/voila.py
+SETTINGS = $(abspath $(PY)) -m gearlab.serving.settings --flags
 
 LAB    := $(VENV)/.lab
 # the servers run in apps/ and lessons/, so a relative SQLite path is made absolute (a URL is kept)
@@ -56,13 +50,13 @@ $(CHP):
 
 app: $(STAMP)
 	@echo "gearlab explorer: open http://127.0.0.1:$(PORT)/ (Ctrl-C stops it)"
-	$(VENV)/bin/voila apps/explorer.ipynb --port=$(PORT) $(VOILA_FLAGS)
+	$(VENV)/bin/voila apps/explorer.ipynb --port=$(PORT) $$($(SETTINGS) app)
 
 noise: $(STAMP)
 	@echo "gearlab noise dashboard: open http://127.0.0.1:$(PORT)/ (Ctrl-C stops it)"
-	$(VENV)/bin/voila apps/noise.ipynb --port=$(PORT) $(VOILA_FLAGS)
+	$(VENV)/bin/voila apps/noise.ipynb --port=$(PORT) $$($(SETTINGS) app)
 
-# one server for a class: apps/voila.json preheats a pool of kernels, culls abandoned ones,
+# one server for a class: apps/voila.py preheats a pool of kernels, culls abandoned ones,
 # hides tracebacks and sources (see docs/classroom.md for sizing and JupyterHub)
 serve: $(STAMP)
 	@case "$(HOST)" in 127.0.0.1|localhost|::1) ;; *) \
@@ -76,13 +70,13 @@ serve: $(STAMP)
 
 lessons: $(STAMP)
 	@echo "gearlab lessons: open http://127.0.0.1:$(PORT)/voila/render/00_index.ipynb (Ctrl-C stops it)"
-	cd lessons && $(LOGGING) ../$(VENV)/bin/voila --port=$(PORT) $(VOILA_FLAGS)
+	cd lessons && $(LOGGING) ../$(VENV)/bin/voila --port=$(PORT) $$($(SETTINGS) app)
 
 # the instructor's live view of CLASS_LOG, on its own port: serve it to the instructor only
 class: $(STAMP)
 	@test -n "$(CLASS_LOG)" || { echo "make class needs CLASS_LOG=<SQLite file or postgresql:// URL>, the log make serve/lessons write"; exit 2; }
 	@echo "gearlab class view of $(CLASS_LOG): open http://127.0.0.1:$(CLASS_PORT)/ (Ctrl-C stops it)"
-	GEARLAB_CLASS_LOG=$(CLASS_LOG) $(VENV)/bin/voila apps/class.ipynb --port=$(CLASS_PORT) $(VOILA_FLAGS)
+	GEARLAB_CLASS_LOG=$(CLASS_LOG) $(VENV)/bin/voila apps/class.ipynb --port=$(CLASS_PORT) $$($(SETTINGS) app)
 
 # JupyterHub on this machine (deploy/jupyterhub_config.py): students log in at http://127.0.0.1:8000/
 # with any name and HUB_PASSWORD, each gets a server of their own with the lessons and dashboards

@@ -2,7 +2,7 @@
 
 Run: ``.venv/bin/python benchmarks/load_test.py [--students 5 10 20] [--duration 60]``.
 Loopback only, bounded in students and time. For each N it serves ``apps/explorer.ipynb`` as
-``make serve`` does (``apps/voila.json``: preheated kernel pool, here of N kernels), waits for the
+``make serve`` does (``gearlab.serving.settings``' class server: preheated kernel pool, here of N kernels), waits for the
 pool, then starts N students together. Each student is a :class:`tests/client.py DashboardClient`
 speaking the widget protocol over the kernel websocket, as a page does, but without a browser
 (so the figures are the server's, not Chromium's rendering). Every 1.5–2.5 s (seeded jitter) a
@@ -23,7 +23,7 @@ widget sends them (ipywidgets keeps one message pending per widget), never waiti
 process of its own, as on a machine of its own, reading only the kernel's idle statuses of what it
 sends. The script then first runs one student alone and prints the others' p95 against the one
 student's, the figure a hammering page must not double. ``--share S`` serves the pool's kernels
-with ``GEARLAB_MAX_SHARE=S`` instead of ``apps/voila.json``'s, to size a class's share of a core.
+with ``GEARLAB_MAX_SHARE=S`` instead of the class server's, to size a class's share of a core.
 """
 
 from __future__ import annotations
@@ -45,6 +45,8 @@ import psutil
 sys.path.insert(0, str(pathlib.Path(__file__).resolve().parents[1] / "tests"))  # the serving helpers
 from client import DashboardClient
 from serving import start_voila, stop
+
+from gearlab.serving.settings import config as server_config
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
 
@@ -201,7 +203,7 @@ def run(n: int, duration: float, hammers: int = 0, flood: bool = False, share: s
         config.mkdir()
         notebook = config / "explorer.ipynb"
         notebook.write_text((ROOT / "apps" / "explorer.ipynb").read_text())
-        settings = json.loads((ROOT / "apps" / "voila.json").read_text())
+        settings = server_config("serve")
         settings["VoilaConfiguration"]["default_pool_size"] = n
         if share is not None:
             settings["VoilaKernelManager"]["default_env_variables"]["GEARLAB_MAX_SHARE"] = share
@@ -238,7 +240,7 @@ def main():
                     help="how many of the students drag a slider as fast as the widget protocol allows "
                          "(first: one student alone)")
     ap.add_argument("--share", help="each kernel's share of a core while changes keep coming (the pool's "
-                                    "GEARLAB_MAX_SHARE; by default apps/voila.json's)")
+                                    "GEARLAB_MAX_SHARE; by default the class server's)")
     ap.add_argument("--flood", action="store_true",
                     help="the hammering students send a change every 10 ms without waiting for the kernel")
     args = ap.parse_args()

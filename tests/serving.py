@@ -14,7 +14,7 @@ import urllib.request
 
 from typing import Callable
 
-from gearlab.ui.serve import VOILA_FLAGS
+from gearlab.serving.settings import VOILA_FLAGS
 
 __all__ = ["VOILA_FLAGS", "CHROMIUM", "CHROMIUM_FLAGS", "DRAWN_JS", "free_port", "start_voila", "stop",
            "start_postgres"]
@@ -45,7 +45,8 @@ def start_voila(notebook, log_path, port: int | None = None, env: dict | None = 
 
     ``notebook`` may be a directory: Voila then serves every notebook in it, each at
     ``voila/render/NAME.ipynb``, as ``make lessons`` does. ``classroom=True`` serves it as
-    ``make serve`` does, with the ``voila.json`` beside it (preheated kernel pool, culling).
+    ``make serve`` does, with the configuration beside it (``voila.py`` or ``voila.json``: the
+    preheated kernel pool, culling) and no :data:`VOILA_FLAGS`.
 
     Voila's output goes to ``log_path``; ``env`` adds environment variables (for example
     ``NUMBA_CACHE_DIR``) to the server and so to its kernels; ``flags`` replace the
@@ -58,7 +59,8 @@ def start_voila(notebook, log_path, port: int | None = None, env: dict | None = 
         target, cwd = [], notebook
     else:
         target, cwd = ([notebook.name], notebook.parent) if classroom else ([str(notebook)], None)
-    options = {f.split("=")[0]: f for f in (*VOILA_FLAGS, *flags)}       # the later of the same option
+    defaults = () if classroom else VOILA_FLAGS
+    options = {f.split("=")[0]: f for f in (*defaults, *flags)}       # the later of the same option
     proc = subprocess.Popen([str(voila), *target, f"--port={port}", *options.values()],
                             stdout=open(log_path, "w"), stderr=subprocess.STDOUT, cwd=cwd,
                             env={**os.environ, **(env or {})})

@@ -81,7 +81,7 @@ def _share() -> float:
 #: most when the cores are busy; not the time on the clock, which grows with every kernel sharing
 #: the cores and would hold back every student of a busy server, not the one sending too much;
 #: and never more than :data:`MAX_WAIT`.) 1 on a personal server; a shared one sets
-#: ``GEARLAB_MAX_SHARE`` for its kernels (``apps/voila.json`` and the hub: 0.1, twenty students on
+#: ``GEARLAB_MAX_SHARE`` for its kernels (a class server and the hub: 0.1, twenty students on
 #: two cores), so a page sending changes as fast as it can leaves the cores to the others.
 MAX_SHARE = _share()
 #: the most RK4 steps one dashboard run may take, a student's share of a served machine (about

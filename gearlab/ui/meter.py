@@ -1,7 +1,7 @@
 """The server's end of a page's kernel websocket, metered: one page cannot flood its kernel and
 the server that carries every student's messages. A server-side module (it subclasses
 jupyter-server's connection, which a kernel never imports); the served settings name it
-(``gearlab.ui.serve.VOILA_FLAGS``, ``apps/voila.json``, the hub's single-user servers)."""
+(:mod:`gearlab.serving.settings`)."""
 
 from __future__ import annotations
 

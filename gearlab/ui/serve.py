@@ -17,6 +17,8 @@ from jupyter_client.asynchronous import AsyncKernelClient
 from jupyter_client.channels import AsyncZMQSocketChannel
 from traitlets import Type
 
+from ..serving import settings as _settings
+
 if TYPE_CHECKING:
     from .base import App
 
@@ -65,18 +67,8 @@ class RepollingKernelClient(AsyncKernelClient):
     stdin_channel_class = Type(_RepollingChannel)
     control_channel_class = Type(_RepollingChannel)
 
-#: what every gearlab Voila server runs with: loopback only, no tracebacks or sources shown, at
-#: most 8 kernels (:class:`gearlab.ui.meter.LeanMappingKernelManager`), a kernel whose page has
-#: gone (closed, navigated away) shut down after 2 min idle, as ``apps/voila.json`` does for
-#: ``make serve`` (a page still open keeps its kernel), the :class:`RepollingKernelClient`, and
-#: each page's messages to its kernel metered (:class:`gearlab.ui.meter.MeteredConnection`)
-VOILA_FLAGS = ("--no-browser", "--Voila.ip=127.0.0.1", "--show_tracebacks=False", "--strip_sources=True",
-               "--VoilaConfiguration.multi_kernel_manager_class=gearlab.ui.meter.LeanMappingKernelManager",
-               "--LeanMappingKernelManager.max_kernels=8",
-               "--MappingKernelManager.cull_idle_timeout=120", "--MappingKernelManager.cull_interval=30",
-               "--MappingKernelManager.cull_connected=False",
-               "--KernelManager.client_class=gearlab.ui.serve.RepollingKernelClient",
-               "--Voila.kernel_websocket_connection_class=gearlab.ui.meter.MeteredConnection")
+#: what a personal gearlab Voila server runs with (``make app``; :mod:`gearlab.serving.settings`)
+VOILA_FLAGS = _settings.VOILA_FLAGS
 
 
 def wait_for_request() -> None:
@@ -237,7 +229,7 @@ def harden_served_kernel() -> bool:
 
 def limit_served_memory() -> int | None:
     """In a kernel Voila serves (:func:`served`), cap the memory it may allocate at ``GEARLAB_KERNEL_MEMORY``
-    (bytes, or with a suffix K, M or G; ``apps/voila.json`` sets 1500M for a class): past it an
+    (bytes, or with a suffix K, M or G; a class server sets 1500M, :data:`gearlab.serving.settings.KERNEL_ENV`): past it an
     allocation raises ``MemoryError`` in that kernel (shown on its page as any error) instead of the
     machine running out under every student. The limit is the process's data size (``RLIMIT_DATA``:
     heap and private mappings; a served explorer kernel uses about 480 MB of it). Anywhere else, or

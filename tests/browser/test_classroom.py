@@ -9,6 +9,7 @@ import time
 import psutil
 
 from client import DashboardClient
+from gearlab.serving.settings import config
 from serving import start_voila, stop
 from helpers import OUTPUT as _OUT, in_thread
 
@@ -18,13 +19,14 @@ OUTPUT = _OUT / "browser"
 
 
 def test_the_shipped_configuration_serves_a_class_safely():
-    cfg = json.loads((ROOT / "apps" / "voila.json").read_text())
+    cfg = config("serve")
     vc = cfg["VoilaConfiguration"]
     assert vc["preheat_kernel"] and vc["default_pool_size"] >= 1
     assert vc["show_tracebacks"] is False and vc["strip_sources"] is True
     assert cfg["Voila"]["ip"] == "127.0.0.1"
     cull = cfg["MappingKernelManager"]
-    assert 0 < cull["cull_idle_timeout"] and cull["cull_connected"] is False   # open pages are kept
+    assert 0 < cull["cull_idle_timeout"] <= 300 and cull["cull_connected"] is False   # open pages are kept
+    assert cfg["LeanMappingKernelManager"]["max_kernels"] > vc["default_pool_size"]
     assert cfg["VoilaKernelManager"]["fill_delay"] >= 10     # refill after the rush, not during it
     assert cfg["KernelManager"]["transport"] == "ipc"        # kernels on Unix sockets, not TCP ports
 
@@ -32,12 +34,12 @@ def test_the_shipped_configuration_serves_a_class_safely():
 def test_a_preheated_kernel_still_starts_from_the_students_url(tmp_path):
     """With the pool, the notebook runs before anyone asks; it waits for the request, so
     ?preset=unity still reaches the dashboard. The kernel is served as a page's is: its memory
-    capped at apps/voila.json's GEARLAB_KERNEL_MEMORY (it imported gearlab.ui before any request)."""
+    capped at the class server's GEARLAB_KERNEL_MEMORY (it imported gearlab.ui before any request)."""
     OUTPUT.mkdir(parents=True, exist_ok=True)
     apps = tmp_path / "apps"
     apps.mkdir()
     (apps / "explorer.ipynb").write_text((ROOT / "apps" / "explorer.ipynb").read_text())
-    cfg = json.loads((ROOT / "apps" / "voila.json").read_text())
+    cfg = config("serve")
     cfg["VoilaConfiguration"]["default_pool_size"] = 1
     (apps / "voila.json").write_text(json.dumps(cfg))
     proc, url = start_voila(apps / "explorer.ipynb", OUTPUT / "voila-classroom.log", classroom=True)
@@ -71,7 +73,7 @@ def autogroup_nice(pid) -> int:
 
 
 def test_the_pools_kernels_preheat_one_at_a_time_and_yield_the_cores_to_the_server(tmp_path):
-    """gearlab.ui.meter.YieldingKernelManager (apps/voila.json): a pool kernel launches once the
+    """gearlab.ui.meter.YieldingKernelManager (a class server's): a pool kernel launches once the
     one before it has done its preheating (one at a time, as on two cores), and each kernel's
     session (Linux autogroup) has the lowest priority while the server keeps its own, so that a
     pool refilling during a class cannot take the cores from the students' kernels (twenty
@@ -80,7 +82,7 @@ def test_the_pools_kernels_preheat_one_at_a_time_and_yield_the_cores_to_the_serv
     apps = tmp_path / "apps"
     apps.mkdir()
     (apps / "explorer.ipynb").write_text((ROOT / "apps" / "explorer.ipynb").read_text())
-    cfg = json.loads((ROOT / "apps" / "voila.json").read_text())
+    cfg = config("serve")
     assert cfg["MappingKernelManager"]["kernel_manager_class"] == "gearlab.ui.meter.YieldingKernelManager"
     cfg["VoilaConfiguration"]["default_pool_size"] = 3
     cfg["YieldingKernelManager"] = {"turns": 1}             # as on two cores, whatever this machine has
@@ -206,7 +208,7 @@ def _kernels(server: psutil.Process) -> list[psutil.Process]:
 
 
 def test_the_kernel_of_a_closed_page_is_shut_down_once_idle_and_an_open_one_is_kept():
-    """Every gearlab server culls (VOILA_FLAGS, apps/voila.json: after 2 idle minutes), here
+    """Every gearlab server culls (gearlab.serving.settings: after 2 idle minutes), here
     after 4 s: a page that has gone gives its kernel back within that grace; one still open
     keeps it."""
     OUTPUT.mkdir(parents=True, exist_ok=True)
@@ -236,7 +238,7 @@ def test_the_kernel_of_a_closed_page_is_shut_down_once_idle_and_an_open_one_is_k
 
 
 def test_fifty_page_loads_never_hold_more_kernels_than_the_cap(tmp_path):
-    """VOILA_FLAGS cap the kernels of every gearlab server (``max_kernels``, here
+    """gearlab.serving.settings caps the kernels of every gearlab server (``max_kernels``, here
     3): fifty pages loaded in five floods of ten at once, each flood's pages closed before the
     next, never hold more kernels than the cap. In each flood some pages are served (taking the
     kernels of the pages closed before), the others refused with the message saying why."""

@@ -49,7 +49,7 @@ def test_a_served_kernel_sends_no_traceback_or_versions(monkeypatch, served):
 
 
 def test_a_served_kernel_gets_the_memory_cap_the_server_sets():
-    """GEARLAB_KERNEL_MEMORY (apps/voila.json: 1500M) caps a served kernel's data size: an
+    """GEARLAB_KERNEL_MEMORY (a class server's: 1500M) caps a served kernel's data size: an
     allocation past it is a MemoryError in that kernel, one under it works; a bad size is refused
     naming the variable; outside Voila nothing is capped."""
     import subprocess

@@ -44,23 +44,6 @@ def test_the_core_installs_and_simulates_without_the_extras(tmp_path):
     assert rep.returncode == 2 and "pip install 'gearlab[plot]'" in rep.stderr
 
 
-def test_the_makefile_serves_with_the_same_flags_as_the_library():
-    """`make app` and `make lessons` run Voila with gearlab.ui.serve.VOILA_FLAGS (loopback, no
-    tracebacks, culling): the Makefile's copy must not drift from it."""
-    import pathlib
-    import re
-    import shlex
-
-    from gearlab.ui.serve import VOILA_FLAGS
-    text = (pathlib.Path(__file__).resolve().parents[2] / "Makefile").read_text().replace("\\\n", " ")
-    line = re.search(r"^VOILA_FLAGS\s*:=(.*)$", text, re.M).group(1)
-    assert tuple(shlex.split(line)) == VOILA_FLAGS
-    options = dict(f.lstrip("-").split("=", 1) for f in VOILA_FLAGS if "=" in f)
-    assert float(options["MappingKernelManager.cull_idle_timeout"]) > 0            # idle kernels are culled
-    assert options["MappingKernelManager.cull_connected"] == "False"                # open pages are kept
-    assert options["Voila.ip"] == "127.0.0.1" and options["show_tracebacks"] == "False"
-
-
 def _serve_banner(host: str) -> str:
     """What `make serve HOST=host` prints before Voila starts (then it is stopped)."""
     import os
