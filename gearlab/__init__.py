@@ -14,7 +14,7 @@ import sys
 import types
 
 #: what ``gearlab`` exports, and the module each comes from (``None``: the module itself).
-#: Imported on first use, so that ``import gearlab.ui.meter`` in a Jupyter or Voila server (the
+#: Imported on first use, so that ``import gearlab.serving.meter`` in a Jupyter or Voila server (the
 #: served settings name it) does not load numpy, scipy and numba into every student's server.
 EXPORTS = {
     "acoustics": None, "analysis": None, "presets": None,

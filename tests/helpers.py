@@ -33,16 +33,17 @@ def in_thread(coro_fn):
     return box["value"]
 
 
-def execute_notebook(nb, timeout: float, path=None):
+def execute_notebook(nb, timeout: float, path=None, extra_arguments=()):
     """Run ``nb`` top to bottom in a fresh kernel as the servers do: through gearlab's
-    :class:`~gearlab.ui.serve.RepollingKernelClient` (a missed wake-up once held a notebook for its
-    whole time limit); ``path`` is the folder it runs in. Returns the executed notebook."""
+    :class:`~gearlab.serving.client.RepollingKernelClient` (a missed wake-up once held a notebook for its
+    whole time limit); ``path`` is the folder it runs in, ``extra_arguments`` are added to the
+    kernel's command line. Returns the executed notebook."""
     from nbclient import NotebookClient
     from traitlets.config import Config
-    config = Config({"KernelManager": {"client_class": "gearlab.ui.serve.RepollingKernelClient"}})
+    config = Config({"KernelManager": {"client_class": "gearlab.serving.client.RepollingKernelClient"}})
     resources = {"metadata": {"path": str(path)}} if path else {}
     return NotebookClient(nb, timeout=timeout, kernel_name="python3", resources=resources,
-                          config=config).execute()
+                          extra_arguments=list(extra_arguments), config=config).execute()
 
 
 #: where tests leave what a person should look at (screenshots, logs)

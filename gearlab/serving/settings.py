@@ -22,8 +22,8 @@ __all__ = ["KINDS", "TABLE", "KERNEL_ENV", "config", "flags", "configure", "kern
 #: machine (``make serve``), and a hub student's single-user server (Voila as an extension)
 KINDS = ("app", "serve", "hub")
 
-_LEAN = "gearlab.ui.meter.LeanMappingKernelManager"
-_METER = "gearlab.ui.meter.MeteredConnection"
+_LEAN = "gearlab.serving.managers.LeanMappingKernelManager"
+_METER = "gearlab.serving.meter.MeteredConnection"
 
 #: option → its value on each of :data:`KINDS` (None: left to Voila's or jupyter-server's default)
 TABLE: dict[str, tuple[Any, Any, Any]] = {
@@ -43,15 +43,15 @@ TABLE: dict[str, tuple[Any, Any, Any]] = {
     "MappingKernelManager.cull_interval": (30, 30, 30),
     "MappingKernelManager.cull_connected": (False, False, False),
     # a class's pool preheats a kernel at a time, each yielding the cores to the server
-    "MappingKernelManager.kernel_manager_class": (None, "gearlab.ui.meter.YieldingKernelManager", None),
-    "KernelManager.client_class": ("gearlab.ui.serve.RepollingKernelClient",) * 3,
+    "MappingKernelManager.kernel_manager_class": (None, "gearlab.serving.managers.YieldingKernelManager", None),
+    "KernelManager.client_class": ("gearlab.serving.client.RepollingKernelClient",) * 3,
     "KernelManager.transport": (None, "ipc", None),        # Unix sockets, not TCP ports
     # each page's messages to its kernel metered; a shared server's to 5 a second after a burst
     "Voila.kernel_websocket_connection_class": (_METER, _METER, None),
     "ServerApp.kernel_websocket_connection_class": (None, None, _METER),
     "MeteredConnection.rate": (None, 5, 5),
     # a hub student's server shows the course's files read-only
-    "ServerApp.contents_manager_class": (None, None, "gearlab.ui.contents.ReadOnlyContents"),
+    "ServerApp.contents_manager_class": (None, None, "gearlab.serving.contents.ReadOnlyContents"),
     # a class's pool: 8 kernels ready before anyone asks, refilled a minute after a rush
     "VoilaConfiguration.preheat_kernel": (None, True, None),
     "VoilaConfiguration.default_pool_size": (None, 8, None),

@@ -3,15 +3,11 @@
 ``exercise`` and ``predict`` the course's answer widgets.
 
 They are imported on first use (about two seconds of widgets, plots and scipy's signal
-package): a served kernel of the pool loads them with :func:`gearlab.ui.serve.preheat`, at
-the lowest CPU priority, before its student comes.
+package): a served kernel of the pool loads them with :func:`gearlab.serving.kernel.preheat`,
+at the lowest CPU priority, before its student comes. Importing this package changes nothing in
+the kernel (a served kernel is hardened at its start: :mod:`gearlab.serving.kernel`).
 """
 import importlib
-
-from .serve import harden_served_kernel, limit_served_memory
-
-harden_served_kernel()          # a page Voila serves gets no tracebacks or versions (see there)
-limit_served_memory()           # and its kernel a memory cap where the server sets one
 
 #: what this package exports, and the module of each
 EXPORTS = {"Dashboard": "dashboard", "Settings": "dashboard", "TRACE_POINTS": "dashboard",

@@ -28,7 +28,7 @@ from ..params import ImplausibleWarning
 from ..simulate import InstabilityWarning
 from ..plot import Panel
 from ..plot.views import POINTS as TRACE_POINTS
-from .serve import served
+from ..serving.kernel import served
 from .session import RESTORED, SessionGuard, settings_query
 
 __all__ = ["App", "TRACE_POINTS", "MAX_SHARE", "MAX_RUN_STEPS", "close_widgets"]

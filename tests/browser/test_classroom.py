@@ -73,7 +73,7 @@ def autogroup_nice(pid) -> int:
 
 
 def test_the_pools_kernels_preheat_one_at_a_time_and_yield_the_cores_to_the_server(tmp_path):
-    """gearlab.ui.meter.YieldingKernelManager (a class server's): a pool kernel launches once the
+    """gearlab.serving.managers.YieldingKernelManager (a class server's): a pool kernel launches once the
     one before it has done its preheating (one at a time, as on two cores), and each kernel's
     session (Linux autogroup) has the lowest priority while the server keeps its own, so that a
     pool refilling during a class cannot take the cores from the students' kernels (twenty
@@ -83,7 +83,7 @@ def test_the_pools_kernels_preheat_one_at_a_time_and_yield_the_cores_to_the_serv
     apps.mkdir()
     (apps / "explorer.ipynb").write_text((ROOT / "apps" / "explorer.ipynb").read_text())
     cfg = config("serve")
-    assert cfg["MappingKernelManager"]["kernel_manager_class"] == "gearlab.ui.meter.YieldingKernelManager"
+    assert cfg["MappingKernelManager"]["kernel_manager_class"] == "gearlab.serving.managers.YieldingKernelManager"
     cfg["VoilaConfiguration"]["default_pool_size"] = 3
     cfg["YieldingKernelManager"] = {"turns": 1}             # as on two cores, whatever this machine has
     (apps / "voila.json").write_text(json.dumps(cfg))
@@ -299,7 +299,7 @@ def test_a_server_keeps_max_kernels_a_new_page_taking_the_kernel_of_a_closed_one
     OUTPUT.mkdir(parents=True, exist_ok=True)
     proc, url = start_voila(ROOT / "apps" / "explorer.ipynb", OUTPUT / "voila-max-kernels.log",
                             flags=("--VoilaConfiguration.multi_kernel_manager_class="
-                                   "gearlab.ui.meter.LeanMappingKernelManager",
+                                   "gearlab.serving.managers.LeanMappingKernelManager",
                                    "--LeanMappingKernelManager.max_kernels=2"))
     server = psutil.Process(proc.pid)
 

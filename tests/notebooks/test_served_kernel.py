@@ -1,12 +1,14 @@
-"""A kernel as Voila serves it (SERVER_SOFTWARE=voila/…): an exception in a widget callback
-reaches the page as one line, never a traceback with server paths, and kernel_info names no
-versions; the same kernel outside Voila is left alone."""
+"""A kernel as Voila serves it (SERVER_SOFTWARE=voila/…), started as gearlab's servers start
+every kernel (gearlab.serving.kernel.KERNEL_ARGUMENTS): an exception in a widget callback reaches
+the page as one line, never a traceback with server paths, and kernel_info names no versions; the
+same kernel outside Voila is left alone, and importing gearlab changes nothing in a kernel."""
 
 import os
 
 import nbformat
 import pytest
 
+from gearlab.serving.kernel import KERNEL_ARGUMENTS
 from helpers import execute_notebook
 
 CELLS = ["""import gearlab.ui, ipywidgets as W
@@ -23,12 +25,13 @@ print('VERSION', repr(k.kernel_info['implementation_version']), repr(k.kernel_in
 SERVED = {"a page": ("SERVER_SOFTWARE", "voila/test"), "the pool": ("VOILA_PREHEAT", "True"), None: None}
 
 
-def _outputs(monkeypatch, served):
+def _outputs(monkeypatch, served, started=KERNEL_ARGUMENTS):
     for name in ("SERVER_SOFTWARE", "VOILA_PREHEAT"):
         monkeypatch.delenv(name, raising=False)
     if served:
         monkeypatch.setenv(*SERVED[served])
-    nb = execute_notebook(nbformat.v4.new_notebook(cells=[nbformat.v4.new_code_cell(c) for c in CELLS]), 120)
+    nb = execute_notebook(nbformat.v4.new_notebook(cells=[nbformat.v4.new_code_cell(c) for c in CELLS]), 120,
+                          extra_arguments=started)
     return [" ".join(str(o.get(k, "")) for k in ("text", "traceback", "ename", "evalue")) for o in nb.cells[0].outputs], \
         "".join(o.get("text", "") for o in nb.cells[1].outputs)
 
@@ -36,7 +39,7 @@ def _outputs(monkeypatch, served):
 @pytest.mark.parametrize("served", list(SERVED))
 def test_a_served_kernel_sends_no_traceback_or_versions(monkeypatch, served):
     """Served as a page's kernel, or as one of the pool's (whose page's environment comes after
-    it has imported gearlab.ui), it is hardened; outside Voila it is not."""
+    its start), it is hardened from its start; outside Voila it is not."""
     first, second = _outputs(monkeypatch, served)
     text = " ".join(first)
     if served:
@@ -48,13 +51,20 @@ def test_a_served_kernel_sends_no_traceback_or_versions(monkeypatch, served):
         assert "VERSION ''" not in second
 
 
+def test_importing_gearlab_changes_nothing_in_a_kernel(monkeypatch):
+    """Hardening is the server's doing at a kernel's start: a kernel started otherwise that
+    imports gearlab.ui keeps its tracebacks and versions, served or not."""
+    first, second = _outputs(monkeypatch, "a page", started=())
+    assert "secret /srv/path" in " ".join(first) and "VERSION ''" not in second
+
+
 def test_a_served_kernel_gets_the_memory_cap_the_server_sets():
     """GEARLAB_KERNEL_MEMORY (a class server's: 1500M) caps a served kernel's data size: an
     allocation past it is a MemoryError in that kernel, one under it works; a bad size is refused
     naming the variable; outside Voila nothing is capped."""
     import subprocess
     import sys
-    code = ("import gearlab.ui, numpy\n"
+    code = ("from gearlab.serving import kernel\nkernel.load_ipython_extension(None)\nimport numpy\n"   # its start
             "a = numpy.ones(20_000_000)\n"                          # 160 MB: fine
             "try:\n    numpy.empty(400_000_000)\nexcept MemoryError:\n    print('REFUSED')\n"   # 3.2 GB
             "else:\n    print('ALLOWED')\n")
@@ -81,7 +91,7 @@ def test_preheat_loads_the_page_at_the_lowest_priority_and_leaves_the_kernel_at_
     script = """
 import os, sys
 import gearlab
-from gearlab.ui import serve
+from gearlab.serving import kernel as serve
 heavy = ("gearlab.ui.dashboard", "gearlab.ui.noise", "gearlab.ui.question", "scipy.signal", "bqplot")
 before = [m for m in heavy if m in sys.modules]
 seen = []
@@ -95,7 +105,7 @@ print(before, seen, os.getpriority(os.PRIO_PROCESS, 0), [m for m in heavy if m n
 
 
 def test_a_preheated_kernel_takes_its_students_request_from_voilas_socket(monkeypatch):
-    """gearlab.ui.serve.wait_for_request reads the request Voila's own handler hands a preheated
+    """gearlab.serving.kernel.wait_for_request reads the request Voila's own handler hands a preheated
     kernel (voila.request_info_handler, as Voila's app routes it), without importing Voila into
     the kernel; with no server to answer it warns and the page keeps its defaults."""
     import asyncio
@@ -106,7 +116,7 @@ def test_a_preheated_kernel_takes_its_students_request_from_voilas_socket(monkey
     from tornado.web import Application
     from voila.request_info_handler import RequestInfoSocketHandler
 
-    from gearlab.ui import serve
+    from gearlab.serving import kernel as serve
     from serving import free_port
 
     kernel_id, port = str(uuid.uuid4()), free_port()

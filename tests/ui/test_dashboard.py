@@ -121,7 +121,7 @@ def test_query_string_chooses_the_start_and_ignores_bad_values():
                                    "evil=1", "speed_rpm=3000&__restored__=1", "preset=unity&torque=45.2"])
 def test_a_dashboard_built_first_then_given_the_address_ends_as_one_built_from_it(query):
     """A preheated kernel builds its dashboard before its student comes and then follows their
-    address (gearlab.ui.serve.served_dashboard): the same settings, defaults (what reset returns
+    address (gearlab.serving.kernel.served_dashboard): the same settings, defaults (what reset returns
     to) and page message as a dashboard built from the address; no second run for the plain one."""
     from gearlab.ui.session import RESTORED
     query = query.replace("__restored__", RESTORED)

@@ -1,4 +1,4 @@
-"""gearlab.ui.meter.LeanMappingKernelManager records a kernel's activity as jupyter-server's own
+"""gearlab.serving.managers.LeanMappingKernelManager records a kernel's activity as jupyter-server's own
 manager does (what the idle culler goes by), from real kernels' messages."""
 
 import asyncio
@@ -6,7 +6,7 @@ import time
 
 from jupyter_server.services.kernels.kernelmanager import AsyncMappingKernelManager
 
-from gearlab.ui.meter import LeanMappingKernelManager
+from gearlab.serving.managers import LeanMappingKernelManager
 from helpers import in_thread
 
 
@@ -90,3 +90,26 @@ def test_a_page_that_finds_the_pool_refilling_is_not_made_to_wait_for_it():
     sizes, pool, (refilling, ready), refilled = in_thread(check)
     assert sizes == {"a.ipynb": 1, "b.ipynb": 0, "c.ipynb": 0}
     assert pool == [ready, refilling] and refilled == ["a.ipynb"]
+
+
+def test_the_lean_manager_starts_every_kernel_hardened_if_it_is_served():
+    """Every gearlab server starts its kernels through the lean manager, which loads
+    gearlab.serving.kernel at their start: a kernel Voila serves names no versions from its first
+    reply (whatever its notebook imports); one the same manager starts outside Voila does."""
+    import os
+
+    async def info(served: bool) -> str:
+        manager = LeanMappingKernelManager()
+        env = {k: v for k, v in os.environ.items() if k not in ("SERVER_SOFTWARE", "VOILA_PREHEAT")}
+        kid = await manager.start_kernel(env={**env, "SERVER_SOFTWARE": "voila/test"} if served else env)
+        client = manager.get_kernel(kid).client()
+        client.start_channels()
+        try:
+            await client.wait_for_ready(timeout=60)
+            reply = await client.kernel_info(reply=True, timeout=30)
+            return reply["content"]["implementation_version"]
+        finally:
+            client.stop_channels()
+            await manager.shutdown_kernel(kid, now=True)
+    assert in_thread(lambda: info(True)) == ""
+    assert in_thread(lambda: info(False)) != ""

@@ -10,7 +10,7 @@ import zmq.asyncio
 from jupyter_client.channels import AsyncZMQSocketChannel
 from jupyter_client.session import Session
 
-from gearlab.ui.serve import REPOLL, RepollingKernelClient
+from gearlab.serving.client import REPOLL, RepollingKernelClient
 from helpers import in_thread
 
 

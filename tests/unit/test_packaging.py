@@ -93,12 +93,13 @@ print(sorted(m for m in sys.modules if m.startswith(heavy)))
 
 def test_the_servers_settings_load_no_numerics_and_the_package_keeps_its_names():
     """A Jupyter or Voila server (every student's under the hub) imports the classes its settings
-    name, ``gearlab.ui.meter``, ``.contents`` and ``.serve``: they must not load numpy, scipy or
+    name (:mod:`gearlab.serving`, and the old names deploy/ still uses): they must not load numpy, scipy or
     numba into it (75 MB of every student's server). ``gearlab``'s names come on first use, and
     ``gearlab.simulate`` stays the function once its module of the same name is loaded."""
     script = """
 import sys, types
-import gearlab.ui.meter, gearlab.ui.contents, gearlab.ui.serve
+import gearlab.serving.settings, gearlab.serving.managers, gearlab.serving.meter, gearlab.serving.client
+import gearlab.serving.contents, gearlab.ui.meter, gearlab.ui.contents, gearlab.ui.serve
 print(sorted(m for m in ("numpy", "scipy", "numba") if m in sys.modules))
 import gearlab
 from gearlab import Response                       # loads the module gearlab.simulate

@@ -1,0 +1,221 @@
+"""The kernel managers of gearlab's servers: :class:`LeanMappingKernelManager` (every server's:
+a cap on its kernels, a lean reading of their activity, a pool that never makes a page wait for
+its refill, each kernel started hardened) and :class:`YieldingKernelManager` (a class server's
+kernels: the pool preheats a few at a time, each kernel yields the cores to the server).
+A server-side module: the settings name them (:mod:`gearlab.serving.settings`)."""
+
+from __future__ import annotations
+
+import asyncio
+import os
+import time
+
+from jupyter_server._tz import utcnow
+from jupyter_server.services.kernels.kernelmanager import AsyncMappingKernelManager, ServerKernelManager
+from tornado.web import HTTPError
+from traitlets import Float, Int, Set
+
+from .kernel import KERNEL_ARGUMENTS
+
+__all__ = ["YieldingKernelManager", "LeanMappingKernelManager"]
+
+
+def _cpu_seconds(pid: int) -> float | None:
+    """The CPU time process ``pid`` has used (user and system), s; None if it is gone (or this
+    system has no ``/proc``)."""
+    try:
+        with open(f"/proc/{pid}/stat") as stat:
+            fields = stat.read().rsplit(")", 1)[1].split()
+    except (OSError, IndexError):
+        return None
+    return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
+
+
+class YieldingKernelManager(ServerKernelManager):
+    """jupyter-server's kernel manager, whose kernels yield the cores to the server, and whose
+    pool kernels preheat one at a time.
+
+    Linux shares the cores out per session (autogroups), and every kernel is a session of its
+    own: each kernel's session is given the lowest priority when it starts
+    (``/proc/<pid>/autogroup``, which a process may always raise for its own user), so the one
+    server process that carries every student's messages takes what it needs first.
+
+    Voila refills its pool all at once a minute after a class has come: twenty kernels starting
+    and preheating together took 1.3-1.9 of the two cores for 40 s, and a student's kernel, one
+    session among twenty, answered in 0.5-0.7 s instead of 0.05 (measured on 2 cores). So a
+    kernel of the pool (Voila's ``VOILA_PREHEAT``) launches only once fewer than ``turns`` of the
+    pool kernels launched before it are still at work: a pool kernel is at work until it has used
+    less than ``quiet`` s of CPU over a second (preheated, it waits for its student) or ``settle``
+    s have passed since its launch. A refill then takes one core at most,
+    its kernels ready one after another, the first within seconds; the kernel a student's page
+    asks for when the pool is empty launches at once.
+    """
+
+    turns = Int(0, config=True, help="pool kernels preheating at once (0: a quarter of the cores, at least one)")
+    settle = Float(30.0, config=True, help="the longest a pool kernel counts as at work after its launch, s")
+    quiet = Float(0.05, config=True, help="CPU seconds a second below which a pool kernel has done its work")
+    _launching: asyncio.Lock | None = None         # one pool kernel's turn awaited at a time, shared by the server
+    _at_work: list = []                           # [pid, launched, [(when, CPU s) over the last second]]
+
+    async def _async_launch_kernel(self, kernel_cmd, **kw):
+        cls = YieldingKernelManager
+        if kw.get("env", {}).get("VOILA_PREHEAT") != "True":
+            await super()._async_launch_kernel(kernel_cmd, **kw)
+        else:
+            if cls._launching is None:
+                cls._launching = asyncio.Lock()
+            async with cls._launching:
+                turns = self.turns or max(1, (os.cpu_count() or 1) // 4)
+                while len(cls._at_work) >= turns and not self._one_done():
+                    await asyncio.sleep(0.25)
+                await super()._async_launch_kernel(kernel_cmd, **kw)
+                cls._at_work.append([getattr(self.provisioner, "pid", None), time.monotonic(), []])
+        pid = getattr(self.provisioner, "pid", None)
+        try:
+            with open(f"/proc/{pid}/autogroup", "w") as group:
+                group.write("19")
+        except OSError as exc:                      # no autogroups here, or the kernel already gone
+            self.log.debug("gearlab: kernel %s keeps its priority (%s)", pid, exc)
+
+    def _one_done(self) -> bool:
+        """Look at the pool kernels at work once more; True if one of them has done its work."""
+        now, before = time.monotonic(), len(YieldingKernelManager._at_work)
+        kept = []
+        for pid, launched, seen in YieldingKernelManager._at_work:
+            cpu = _cpu_seconds(pid) if pid is not None else None
+            seen.append((now, cpu))
+            while now - seen[0][0] > 1.0:
+                seen.pop(0)
+            done = cpu is None or now - launched > self.settle or (
+                now - seen[0][0] >= 0.75 and cpu - seen[0][1] < self.quiet * (now - seen[0][0]))
+            if not done:
+                kept.append([pid, launched, seen])
+        YieldingKernelManager._at_work = kept
+        return len(kept) < before
+
+
+class LeanMappingKernelManager(AsyncMappingKernelManager):
+    """jupyter-server's manager of a server's kernels, reading a kernel's activity (what the idle
+    culler goes by) from the headers of its IOPub messages alone.
+
+    The server reads every message each kernel publishes to record when it was last active and
+    whether it is busy; jupyter-server's own reading checks each message's signature and parses
+    its dates, and parses a status message twice. With twenty students it was the largest share
+    of the one server process's time after relaying the messages themselves (30 % with two
+    pages sending changes nonstop, measured with py-spy). Here the header, the parent's header
+    and a status message's content are unpacked and nothing else; what is recorded, and when, is
+    jupyter-server's (``untracked_message_types``, a busy kernel active throughout, a status
+    after start read as idle).
+
+    Every kernel starts with :data:`gearlab.serving.kernel.KERNEL_ARGUMENTS`: hardened if it is
+    served (no tracebacks or versions sent to its page, its memory capped).
+
+    ``max_kernels`` caps the kernels the server keeps (each page Voila renders starts one, ~250
+    MB): a page opened past the cap takes the place of the kernel whose page was closed longest
+    ago (the culler would keep it for ``cull_idle_timeout``), and with every kernel's page still
+    open it is refused with a message saying so. Kernels no page has ever connected to (Voila's
+    preheated pool) are never taken.
+    """
+
+    max_kernels = Int(0, config=True, help="kernels kept at most (0: no cap); past it a new page takes the "
+                                           "kernel of the page closed longest ago, or is refused")
+    _had_page = Set()                               # ids of the kernels a page has connected to
+
+    def __init__(self, **kwargs):
+        super().__init__(**kwargs)
+        self._starting = 0                          # kernels being started
+        self._leaving: set = set()                  # ids of the kernels being shut down for a new page
+        if hasattr(type(self), "get_pool_size"):
+            # Voila's pool manager subclasses this one, so its methods would come first: an
+            # instance's attribute comes before both
+            self.get_pool_size = self._ready_pool_size
+
+    def _ready_pool_size(self, notebook_name: str) -> int:
+        """The preheated kernels of ``notebook_name``'s pool ready now, put first in the pool.
+
+        Voila counts a kernel still waiting for its refill (``fill_delay``, then its turn and
+        its preheating) as in the pool, and a page that comes meanwhile waits for it: 13-58 s
+        under load where a kernel of its own takes 4. Counting only the ready ones gives such a
+        page a kernel of its own at once, and Voila takes the first of the pool, now a ready one.
+        A kernel that failed to start (refused at ``max_kernels``) leaves the pool, so that the
+        next refill replaces it.
+        """
+        pool = self._pools.get(notebook_name, [])
+        failed = [t for t in pool if t.done() and (t.cancelled() or t.exception() is not None)]
+        for task in failed:
+            pool.remove(task)
+            self.log.warning("gearlab: a kernel of %s's pool did not start: %s", notebook_name,
+                             "cancelled" if task.cancelled() else task.exception())
+        if failed:
+            self.fill_if_needed(notebook_name=notebook_name)
+        pool.sort(key=lambda task: not task.done())          # (stable: in their order otherwise)
+        return sum(task.done() for task in pool)
+
+    def notify_connect(self, kernel_id: str) -> None:
+        """Notice a page connecting to kernel ``kernel_id``."""
+        super().notify_connect(kernel_id)
+        self._had_page.add(kernel_id)
+
+    async def start_kernel(self, *args, **kwargs) -> str:
+        """Start a kernel (jupyter-server's, hardened), first shutting down the one whose page was closed
+        longest ago if the server already keeps ``max_kernels``; return its id.
+
+        Kernels still starting count, and one already being shut down for another page does not,
+        so that pages that come together cannot pass the cap.
+
+        Raises
+        ------
+        tornado.web.HTTPError
+            503, if the server keeps ``max_kernels`` and every one of them has a page open.
+        """
+        self._had_page &= set(self.list_kernel_ids())        # (those shut down since)
+        oldest = None
+        kept = len(self) - len(self._leaving) + self._starting
+        if self.max_kernels and kwargs.get("kernel_id") not in self and kept >= self.max_kernels:
+            closed = [k for k in self.list_kernel_ids()
+                      if k in self._had_page and k not in self._leaving and not self._kernel_connections.get(k)]
+            if not closed:
+                n = kept
+                which = f"{n} are open. Close one of their tabs" if n > 1 else "it is open. Close its tab"
+                message = (f"Too many pages open: this server keeps {n} page{'s' * (n > 1)} of yours running at once, "
+                           f"and {which}, then reload this page.")
+                self.log.warning("gearlab: a page refused, %d kernels with their pages open (max_kernels)", n)
+                raise HTTPError(503, message, reason=message)           # (Voila's error page shows the reason)
+            oldest = min(closed, key=lambda k: self._kernels[k].last_activity)
+            self._leaving.add(oldest)
+        self._starting += 1
+        try:
+            if oldest is not None:
+                self.log.info("gearlab: %d kernels (max_kernels): shutting down %s, its page closed", kept, oldest)
+                try:
+                    await self.shutdown_kernel(oldest)
+                finally:
+                    self._leaving.discard(oldest)
+            kwargs["extra_arguments"] = [*kwargs.get("extra_arguments", []), *KERNEL_ARGUMENTS]   # hardened
+            return await super().start_kernel(*args, **kwargs)
+        finally:
+            self._starting -= 1
+
+    def start_watching_activity(self, kernel_id: str) -> None:
+        """Record the activity of kernel ``kernel_id`` from its IOPub messages."""
+        kernel = self._kernels[kernel_id]
+        kernel.reason = ""
+        kernel.last_activity = utcnow()
+        kernel._activity_stream = kernel.connect_iopub()
+        session = kernel.session
+
+        def record_activity(msg_list: list) -> None:
+            _, parts = session.feed_identities(msg_list)      # signature, header, parent, metadata, content
+            msg_type = session.unpack(parts[1]).get("msg_type")
+            parent_type = session.unpack(parts[2]).get("msg_type")
+            if self.track_message_type(msg_type) or self.track_message_type(parent_type) \
+                    or kernel.execution_state == "busy":
+                self.last_kernel_activity = kernel.last_activity = utcnow()
+            if msg_type == "status":
+                state = session.unpack(parts[4])["execution_state"]
+                if self.track_message_type(parent_type):
+                    kernel.execution_state = state
+                elif kernel.execution_state == "starting" and state != "starting":
+                    kernel.execution_state = "idle"
+
+        kernel._activity_stream.on_recv(record_activity)
