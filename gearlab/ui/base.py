@@ -31,7 +31,7 @@ from ..plot.views import POINTS as TRACE_POINTS
 from ..serving.kernel import served
 from .session import RESTORED, SessionGuard, settings_query
 
-__all__ = ["App", "TRACE_POINTS", "MAX_SHARE", "MAX_RUN_STEPS", "close_widgets"]
+__all__ = ["App", "TRACE_POINTS", "MAX_SHARE", "MAX_RUN_STEPS", "SharePacing", "close_widgets"]
 
 log = logging.getLogger(__name__)
 
@@ -74,47 +74,87 @@ def _share() -> float:
     return share
 
 
-#: the largest share of a core one kernel (one student's page) takes while changes keep coming:
-#: a run starts once the kernel's CPU time since the last run started (its computing, drawing and
-#: messages) is at most this share of the time on the clock since then, however the changes are
-#: spaced, and a change after a pause starts at once. (CPU time, stretched by :data:`STRETCH` at
-#: most when the cores are busy; not the time on the clock, which grows with every kernel sharing
-#: the cores and would hold back every student of a busy server, not the one sending too much;
-#: and never more than :data:`MAX_WAIT`.) 1 on a personal server; a shared one sets
-#: ``GEARLAB_MAX_SHARE`` for its kernels (a class server and the hub: 0.1, twenty students on
-#: two cores), so a page sending changes as fast as it can leaves the cores to the others.
+#: the largest share of a core one kernel (one student's page) takes while changes keep coming,
+#: ``GEARLAB_MAX_SHARE``: 1 on a personal server (no pacing); a shared one sets it for its kernels
+#: (a class server and the hub: 0.1, twenty students on two cores), and its runs are paced by a
+#: :class:`SharePacing` of that share
 MAX_SHARE = _share()
 #: the most RK4 steps one dashboard run may take, a student's share of a served machine (about
 #: 40 ms of a core): above the longest run the controls can ask for (1 s of the unity pair at
 #: 35000 rpm, 114 333 steps; a test keeps it so), so it bites only on a run the controls'
 #: limits let through by mistake. The library's own cap is far higher.
 MAX_RUN_STEPS = 150_000
-#: the longest the share may hold a run back, s from the last run's start: a one-off cost (the
-#: solver compiling on a server without preheating, seconds of CPU) must not hold a student's next
-#: change for ten times as long
-MAX_WAIT = 1.0
-#: when the cores are busy, the most the share scales the kernel's CPU time by: the last run's
-#: computing took longer on the clock than on a core (it waited for one), so the CPU time since
-#: it started counts that many times over, up to this. A page sending changes nonstop then
-#: yields more when the cores are scarce (two of them on one free core took 0.04 of a core each
-#: instead of 0.09, and the other 18 students' p95 fell by a quarter: benchmarks/load_test.py),
-#: while a change after a pause still starts at once. (A personal server, share 1, is never held.)
-STRETCH = 4.0
+
+
+class SharePacing:
+    """A shared server's pacing of one kernel's back-to-back runs: a run starts once the kernel's
+    CPU time since the last run started (its computing, drawing and messages) is at most
+    ``share`` of the time on the clock since then, however the changes are spaced; a change after
+    a pause starts at once.
+
+    CPU time, not the clock's, which grows with every kernel sharing the cores and would hold
+    back every student of a busy server, not the one sending too much; but when the last run's
+    computing took longer on the clock than on a core (it waited for one), the CPU time counts
+    that many times over, up to ``stretch``, so that a page sending changes nonstop yields more
+    when the cores are scarce. Never longer than ``max_wait`` after the last run's start: a
+    one-off cost (the solver compiling, seconds of CPU) must not hold the next change for ten
+    times as long.
+
+    Parameters
+    ----------
+    share : float
+        The share of a core, in (0, 1).
+    max_wait : float
+        The longest a run is held back, s from the last run's start.
+    stretch : float
+        The most the CPU time is scaled by when the cores are busy, dimensionless (at least 1).
+    clock, cpu, thread_cpu : callable
+        The time on the clock, the process's CPU time and the running thread's, s (injectable
+        for tests).
+    """
+
+    def __init__(self, share: float, max_wait: float = 1.0, stretch: float = 4.0, clock=time.monotonic,
+                 cpu=time.process_time, thread_cpu=time.thread_time):
+        if not 0 < share < 1:
+            raise ValueError(f"share = {share!r}: the share of a core paced is in (0, 1)")
+        self.share, self.max_wait, self.stretch = share, max_wait, stretch
+        self._clock, self._cpu_time, self._thread_cpu = clock, cpu, thread_cpu
+        self._start, self._cpu, self._computing = -math.inf, 0.0, 0.0   # the last run's start
+        self._scale = 1.0                                # the last run's computing: clock over CPU time
+
+    @classmethod
+    def from_environment(cls) -> SharePacing | None:
+        """The pacing of :data:`MAX_SHARE` (``GEARLAB_MAX_SHARE``), or None on a personal server
+        (a share of 1)."""
+        return cls(MAX_SHARE) if MAX_SHARE < 1 else None
+
+    def delay(self) -> float:
+        """How long the next run must wait now, s (0: it may start)."""
+        held = (self._cpu_time() - self._cpu) * self._scale / self.share
+        return max(0.0, self._start + min(held, self.max_wait) - self._clock())
+
+    def started(self) -> None:
+        """Note that a run starts now (in the thread that computes it)."""
+        self._start, self._cpu, self._computing = self._clock(), self._cpu_time(), self._thread_cpu()
+
+    def ended(self) -> None:
+        """Note that the run started last has ended (in the same thread)."""
+        computed = self._thread_cpu() - self._computing
+        if computed > 1e-3:                               # (a run that computed)
+            self._scale = min(self.stretch, max(1.0, (self._clock() - self._start) / computed))
 
 
 class _Runner:
     """One worker thread for every dashboard of the process, running while there is work and
     ending when there is none. Each dashboard has at most one queued request: a newer one
-    replaces it, so a slider storm costs one run, not one per position; back-to-back runs are
-    spaced so that they take at most :data:`MAX_SHARE` of a core (of its time on the clock, when
-    the cores are busy: :data:`STRETCH`)."""
+    replaces it, so a slider storm costs one run, not one per position. ``pacing`` (a
+    :class:`SharePacing`, or None: runs back to back) may space the runs out."""
 
-    def __init__(self):
+    def __init__(self, pacing: SharePacing | None = None, sleep=time.sleep):
         self._lock = threading.Lock()
         self._queue = collections.OrderedDict()          # id(app) -> (app, generation, job)
         self._thread = None
-        self._start, self._cpu = -math.inf, 0.0          # the last run's start: clock and process CPU time, s
-        self._stretch = 1.0                              # the last run's computing: clock over CPU time
+        self.pacing, self._sleep = pacing, sleep
 
     def submit(self, app, generation: int, job) -> None:
         with self._lock:
@@ -130,23 +170,20 @@ class _Runner:
                 if not self._queue:
                     self._thread = None
                     return
-            # the kernel's CPU time since the last run started (stretched), over MAX_SHARE, must have
-            # passed on the clock (re-read after each wait: the drawing and the messages go on meanwhile)
-            until = self._start + MAX_WAIT
-            while (wait := min((time.process_time() - self._cpu) * self._stretch / MAX_SHARE + self._start,
-                               until) - time.monotonic()) > 0:
-                time.sleep(wait)
+            # (re-asked after each wait: the drawing and the messages go on meanwhile)
+            while self.pacing is not None and (wait := self.pacing.delay()) > 0:
+                self._sleep(wait)
             with self._lock:
                 _, (app, generation, job) = self._queue.popitem(last=False)
-            self._start, self._cpu, computed = time.monotonic(), time.process_time(), time.thread_time()
+            if self.pacing is not None:
+                self.pacing.started()
             app._run_job(generation, job)
-            computed = time.thread_time() - computed
-            if computed > 1e-3 and MAX_SHARE < 1:        # (a shared server; a run that computed)
-                self._stretch = min(STRETCH, max(1.0, (time.monotonic() - self._start) / computed))
+            if self.pacing is not None:
+                self.pacing.ended()
             del app, job
 
 
-RUNNER = _Runner()
+RUNNER = _Runner(SharePacing.from_environment())
 
 
 def close_widgets(widget) -> None:

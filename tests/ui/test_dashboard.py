@@ -296,98 +296,156 @@ def test_the_longest_run_the_controls_allow_fits_a_students_share_and_more_is_re
     d.close()
 
 
-def _burn(seconds: float) -> None:
-    """Use ``seconds`` of this thread's CPU time."""
-    cpu = time.thread_time()
-    while time.thread_time() - cpu < seconds:
-        pass
+class _Machine:
+    """A fake clock and CPU times for :class:`gearlab.ui.base.SharePacing`, and a kernel whose runs
+    each compute ``cpu`` s and take ``wall`` s on the clock (at least ``cpu``: the rest waiting
+    for a core)."""
+
+    def __init__(self, cpu: float, wall: float | None = None):
+        self.now, self.process, self.thread = 100.0, 5.0, 1.0
+        self.run_cpu, self.run_wall = cpu, cpu if wall is None else wall
+        self.started = []
+
+    def pacing(self, share: float):
+        from gearlab.ui.base import SharePacing
+        return SharePacing(share, clock=lambda: self.now, cpu=lambda: self.process, thread_cpu=lambda: self.thread)
+
+    def wait(self, seconds: float) -> None:
+        self.now += seconds
+
+    def run(self, pacing) -> None:
+        """Wait as the runner does (asking again after each wait), then run once."""
+        while (wait := pacing.delay()) > 0:
+            self.wait(wait)
+        pacing.started()
+        self.started.append(self.now)
+        self.now += self.run_wall
+        self.process += self.run_cpu
+        self.thread += self.run_cpu
+        pacing.ended()
 
 
-class _Runs:
-    """A dashboard whose runs each take ``cpu`` s of CPU and then ``wait`` s on the clock."""
-
-    def __init__(self, cpu: float, wait: float = 0.0):
-        self.cpu, self.wait, self.started, self.ended = cpu, wait, [], []
-
-    def _run_job(self, generation, job):
-        self.started.append(time.perf_counter())
-        _burn(self.cpu)
-        time.sleep(self.wait)
-        self.ended.append(time.perf_counter())
-
-    def next_start(self, runner, timeout: float = 5.0) -> float:
-        """Submit a change; the seconds until its run starts."""
-        n, asked = len(self.started), time.perf_counter()
-        runner.submit(self, 0, None)
-        deadline = asked + timeout
-        while len(self.started) == n and time.perf_counter() < deadline:
-            time.sleep(0.001)
-        return self.started[n] - asked
+def test_a_page_sending_changes_nonstop_gets_its_share_of_a_core():
+    """A hammering page on a shared server (a quarter of a core, runs of 50 ms): a run every
+    0.2 s, so its kernel's CPU time is a quarter of the time; a change after a pause starts at once."""
+    machine = _Machine(cpu=0.05)
+    pacing = machine.pacing(0.25)
+    t0, cpu0 = machine.now, machine.process
+    for _ in range(20):
+        machine.run(pacing)
+    spacing = [b - a for a, b in zip(machine.started, machine.started[1:])]
+    assert spacing == pytest.approx([0.2] * 19)
+    assert (machine.process - cpu0) / (machine.started[-1] + 0.2 - t0) == pytest.approx(0.25)
+    machine.wait(0.5)                                             # a pause past 50 ms / 0.25
+    assert pacing.delay() == 0
 
 
-@pytest.mark.parametrize("every", [0.005, 0.07])
-def test_a_page_sending_changes_nonstop_gets_its_share_of_a_core(monkeypatch, every):
-    """A hammering page on a shared server (a quarter of a core): its kernel's CPU time stays
-    within MAX_SHARE of the time, whether its changes come during a run or each a little after
-    one (the runner idle between them), while a single change after a pause starts at once."""
-    from gearlab.ui import base
-    monkeypatch.setattr(base, "MAX_SHARE", 0.25)
-    app, runner = _Runs(cpu=0.05), base._Runner()
-    t0, cpu = time.perf_counter(), time.process_time()
-    while time.perf_counter() - t0 < 2.0:                        # a change every 5 or 70 ms for 2 s
-        runner.submit(app, 0, None)
-        time.sleep(every)
-    while runner._thread is not None:
-        time.sleep(0.01)
-    share = (time.process_time() - cpu) / (time.perf_counter() - t0)
-    assert 0.15 < share <= 0.25 + 0.04
-    time.sleep(0.5)                                              # a pause past 50 ms / 0.25
-    assert app.next_start(runner) < 0.02
+def test_what_the_kernel_computes_between_runs_counts_for_the_share():
+    """The drawing and the messages (CPU time outside the runs) count: 50 ms of them after a run
+    of 50 ms hold the next run twice as long."""
+    machine = _Machine(cpu=0.05)
+    pacing = machine.pacing(0.25)
+    machine.run(pacing)
+    machine.process += 0.05
+    assert pacing.delay() == pytest.approx(0.4 - 0.05)
 
 
-def test_when_the_cores_are_scarce_a_page_sending_changes_nonstop_yields_more(monkeypatch):
-    """Runs that take three times as long on the clock as on a core (the kernel waiting for
-    one: 50 ms computing, 100 ms waiting) count for the share as their time on the clock: a
-    hammering page at a quarter of a core then takes a third of that, a run every 0.6 s or more
-    (never more than MAX_WAIT apart)."""
-    from gearlab.ui import base
-    monkeypatch.setattr(base, "MAX_SHARE", 0.25)
-    app, runner = _Runs(cpu=0.05, wait=0.1), base._Runner()
-    t0, cpu = time.perf_counter(), time.process_time()
-    while time.perf_counter() - t0 < 3.0:
-        runner.submit(app, 0, None)
-        time.sleep(0.005)
-    while runner._thread is not None:
-        time.sleep(0.01)
-    took = time.perf_counter() - t0
-    assert 0.04 < (time.process_time() - cpu) / took <= 0.25 / 3 + 0.02
-    spacing = [b - a for a, b in zip(app.started, app.started[1:])]
-    assert 0.05 * 3 / 0.25 - 0.05 < min(spacing) and max(spacing) < base.MAX_WAIT + 0.05
+def test_when_the_cores_are_scarce_a_page_sending_changes_nonstop_yields_more():
+    """Runs that take three times as long on the clock as on a core (50 ms computing, 100 ms
+    waiting for a core) count for the share as their time on the clock: a run every 0.6 s, a
+    third of the share; and never more than STRETCH times over, nor past MAX_WAIT."""
+    machine = _Machine(cpu=0.05, wall=0.15)
+    pacing = machine.pacing(0.25)
+    for _ in range(5):
+        machine.run(pacing)
+    assert [b - a for a, b in zip(machine.started, machine.started[1:])] == pytest.approx([0.6] * 4)
+    slow = _Machine(cpu=0.01, wall=1.0)                           # 100 times: counted 4 times over
+    paced = slow.pacing(0.1)
+    slow.run(paced)
+    slow.now = slow.started[0]                                    # (as if asked at the run's start)
+    assert paced.delay() == pytest.approx(0.01 * paced.stretch / 0.1)
 
 
-def test_on_a_busy_server_a_student_changing_now_and_then_is_not_held_back(monkeypatch):
+def test_on_a_busy_server_a_student_changing_now_and_then_is_not_held_back():
     """The share counts CPU time: a run that takes long on the clock because the cores are
-    shared (here 0.3 s, of which 10 ms computing) does not hold back the student's next change a
+    shared (0.3 s, of which 10 ms computing) does not hold back the student's next change a
     second later, as spacing by the clock (3 s at a tenth of a core) would."""
-    from gearlab.ui import base
-    monkeypatch.setattr(base, "MAX_SHARE", 0.1)
-    app, runner = _Runs(cpu=0.01, wait=0.29), base._Runner()
-    app.next_start(runner)
-    time.sleep(1.0)
-    assert app.next_start(runner) < 0.02
+    machine = _Machine(cpu=0.01, wall=0.3)
+    pacing = machine.pacing(0.1)
+    machine.run(pacing)
+    machine.wait(0.7)
+    assert pacing.delay() == 0
 
 
-def test_a_one_off_cost_holds_the_next_change_back_at_most_max_wait(monkeypatch):
+def test_a_one_off_cost_holds_the_next_change_back_at_most_max_wait():
     """A run that took 0.3 s of CPU (the solver compiling) at a tenth of a core would hold the
-    next change for 3 s; it starts MAX_WAIT after that run's start, and not sooner."""
+    next change for 3 s; it starts max_wait after that run's start, and not sooner."""
+    machine = _Machine(cpu=0.3)
+    pacing = machine.pacing(0.1)
+    machine.run(pacing)
+    machine.run(pacing)
+    assert machine.started[1] - machine.started[0] == pytest.approx(pacing.max_wait)
+
+
+def test_the_runner_keeps_each_dashboards_newest_request_and_asks_its_pacing_before_each_run():
+    """One queue per process: a dashboard's requests that come while a run is under way make one
+    run, of the newest; another dashboard's request is kept beside it. The runner sleeps what its
+    pacing asks before each run (and runs back to back without one)."""
+    import threading
     from gearlab.ui import base
-    monkeypatch.setattr(base, "MAX_SHARE", 0.1)
-    app, runner = _Runs(cpu=0.3), base._Runner()
-    app.next_start(runner)
-    while not app.ended:
+
+    class Pacing:
+        def __init__(self):
+            self.asked, self.calls = [0.25, 0.0], []
+
+        def delay(self):
+            self.calls.append("delay")
+            return self.asked.pop(0) if self.asked else 0.0
+
+        def started(self):
+            self.calls.append("started")
+
+        def ended(self):
+            self.calls.append("ended")
+
+    class App:
+        def __init__(self, gate=None):
+            self.jobs, self.gate = [], gate
+
+        def _run_job(self, generation, job):
+            self.jobs.append(job)
+            if self.gate is not None:
+                self.gate.wait(5)
+
+    slept, gate = [], threading.Event()
+    pacing = Pacing()
+    runner = base._Runner(pacing, sleep=slept.append)
+    first, second = App(gate), App()
+    runner.submit(first, 1, "a")
+    while not first.jobs:
         time.sleep(0.001)
-    app.next_start(runner)
-    assert app.started[1] - app.started[0] == pytest.approx(base.MAX_WAIT, abs=0.05)
+    for job in ("b", "c", "d"):
+        runner.submit(first, 2, job)
+    runner.submit(second, 1, "x")
+    gate.set()
+    while runner._thread is not None:
+        time.sleep(0.001)
+    assert first.jobs == ["a", "d"] and second.jobs == ["x"]
+    assert slept == [0.25]
+    assert pacing.calls[:4] == ["delay", "delay", "started", "ended"]
+    assert pacing.calls.count("started") == pacing.calls.count("ended") == 3
+    plain = base._Runner(sleep=slept.append)
+    plain.submit(second, 2, "y")
+    while plain._thread is not None:
+        time.sleep(0.001)
+    assert second.jobs == ["x", "y"] and slept == [0.25]
+
+
+def test_a_personal_server_is_never_paced_and_a_paced_share_is_checked():
+    from gearlab.ui import base
+    assert (base.SharePacing.from_environment() is None) == (base.MAX_SHARE == 1)
+    with pytest.raises(ValueError, match=r"share = 1: the share of a core paced is in \(0, 1\)"):
+        base.SharePacing(1)
 
 
 @pytest.mark.parametrize("value", ["0", "-1", "2", "half", "nan"])
