@@ -157,8 +157,8 @@ class LeanMappingKernelManager(AsyncMappingKernelManager):
         self._had_page.add(kernel_id)
 
     async def start_kernel(self, *args, **kwargs) -> str:
-        """Start a kernel (jupyter-server's, hardened), first shutting down the one whose page was closed
-        longest ago if the server already keeps ``max_kernels``; return its id.
+        """Start a kernel (jupyter-server's, hardened), first shutting down the one whose page
+        was closed longest ago if the server already keeps ``max_kernels``; return its id.
 
         Kernels still starting count, and one already being shut down for another page does not,
         so that pages that come together cannot pass the cap.
