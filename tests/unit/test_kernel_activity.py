@@ -1,4 +1,4 @@
-"""gearlab.ui.meter.LeanMappingKernelManager records a kernel's activity as jupyter-server's own
+"""gearlab.serving.managers.LeanMappingKernelManager records a kernel's activity as jupyter-server's own
 manager does (what the idle culler goes by), from real kernels' messages."""
 
 import asyncio
@@ -6,7 +6,7 @@ import time
 
 from jupyter_server.services.kernels.kernelmanager import AsyncMappingKernelManager
 
-from gearlab.ui.meter import LeanMappingKernelManager
+from gearlab.serving.managers import LeanMappingKernelManager
 from helpers import in_thread
 
 
@@ -61,3 +61,55 @@ def test_the_lean_manager_records_what_jupyter_servers_own_records():
     assert lean == {"after start": "idle", "kernel info counts as activity": False, "busy while running": True,
                     "after running": "idle", "running counts as activity": True,
                     "the manager's last activity": True}
+
+
+def test_a_page_that_finds_the_pool_refilling_is_not_made_to_wait_for_it():
+    """Voila's pool counts a kernel still waiting for its refill (a minute's ``fill_delay``, then
+    its preheating) as in the pool, and a page that came meanwhile waited for it (13-58 s where a
+    kernel of its own takes 4). Under the lean manager only the ready kernels count, they come
+    first (Voila takes the first), and one that failed to start leaves the pool to be refilled."""
+
+    class Pooled(LeanMappingKernelManager):           # as Voila's pool manager subclasses its base
+        def get_pool_size(self, notebook_name):
+            return len(self._pools.get(notebook_name, []))
+
+        def fill_if_needed(self, notebook_name=None, **_):
+            self.refilled.append(notebook_name)
+
+    async def check():
+        manager = Pooled()
+        manager.refilled = []
+        loop = asyncio.get_running_loop()
+        refilling, ready, failed = loop.create_future(), loop.create_future(), loop.create_future()
+        ready.set_result({"kernel_id": "ready"})
+        failed.set_exception(RuntimeError("refused at max_kernels"))
+        manager._pools = {"a.ipynb": [refilling, failed, ready], "b.ipynb": [loop.create_future()]}
+        sizes = {name: manager.get_pool_size(name) for name in ("a.ipynb", "b.ipynb", "c.ipynb")}
+        return sizes, manager._pools["a.ipynb"], (refilling, ready), manager.refilled
+
+    sizes, pool, (refilling, ready), refilled = in_thread(check)
+    assert sizes == {"a.ipynb": 1, "b.ipynb": 0, "c.ipynb": 0}
+    assert pool == [ready, refilling] and refilled == ["a.ipynb"]
+
+
+def test_the_lean_manager_starts_every_kernel_hardened_if_it_is_served():
+    """Every gearlab server starts its kernels through the lean manager, which loads
+    gearlab.serving.kernel at their start: a kernel Voila serves names no versions from its first
+    reply (whatever its notebook imports); one the same manager starts outside Voila does."""
+    import os
+
+    async def info(served: bool) -> str:
+        manager = LeanMappingKernelManager()
+        env = {k: v for k, v in os.environ.items() if k not in ("SERVER_SOFTWARE", "VOILA_PREHEAT")}
+        kid = await manager.start_kernel(env={**env, "SERVER_SOFTWARE": "voila/test"} if served else env)
+        client = manager.get_kernel(kid).client()
+        client.start_channels()
+        try:
+            await client.wait_for_ready(timeout=60)
+            reply = await client.kernel_info(reply=True, timeout=30)
+            return reply["content"]["implementation_version"]
+        finally:
+            client.stop_channels()
+            await manager.shutdown_kernel(kid, now=True)
+    assert in_thread(lambda: info(True)) == ""
+    assert in_thread(lambda: info(False)) != ""
