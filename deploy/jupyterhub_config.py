@@ -5,18 +5,21 @@ local spawner and configurable-http-proxy; ``docs/classroom.md`` says how to run
 
 Everything a site changes is an environment variable (``make hub`` sets them from its own):
 
-=========================  ==========================================================  ==============
-variable                   what                                                        default
-=========================  ==========================================================  ==============
-GEARLAB_HUB_IP, _PORT      where students connect                                      127.0.0.1 8000
-GEARLAB_HUB_STATE          the hub's database, cookie secret and the students' homes   ../.hub/state
-GEARLAB_HUB_AUTH           ``shared-password`` (a test or workshop: any name, one      shared-password
-                           password) or ``lti13`` (a course platform: Moodle, Canvas…)
-GEARLAB_HUB_PASSWORD       the shared password (required with ``shared-password``)
-GEARLAB_HUB_ADMIN          the instructor's user name: admin, may open the class view  instructor
-GEARLAB_HUB_IDLE           a student's server idle this long is stopped, s             1800
-GEARLAB_CLASS_LOG          the class log every student's kernels write to              (none)
-=========================  ==========================================================  ==============
+==========================  ==========================================================  ==============
+variable                    what                                                        default
+==========================  ==========================================================  ==============
+GEARLAB_HUB_IP, _PORT       where students connect                                      127.0.0.1 8000
+GEARLAB_HUB_STATE           the hub's database and cookie secret (mode 0700)            ../.hub/state
+GEARLAB_HUB_HOMES           the students' homes, each of a system user of its own       ../.hub/homes
+GEARLAB_HUB_AUTH            ``shared-password`` (a test or workshop: any name, one      shared-password
+                            password) or ``lti13`` (a course platform: Moodle, Canvas…)
+GEARLAB_HUB_PASSWORD        the students' shared password (``shared-password``)
+GEARLAB_HUB_ADMIN           the instructor's user name: admin, may open the class view  instructor
+GEARLAB_HUB_ADMIN_PASSWORD  the instructor's own password (``shared-password``; the     (none: no
+                            class's never logs the instructor in)                       admin login)
+GEARLAB_HUB_IDLE            a student's server idle this long is stopped, s             1800
+GEARLAB_CLASS_LOG           the class log every student's kernels write to              (none)
+==========================  ==========================================================  ==============
 """
 
 import os
@@ -24,13 +27,16 @@ import pathlib
 import shutil
 import sys
 
+from gearlab.hubauth import ClassAuthenticator, normalize
 from gearlab.ui.serve import VOILA_FLAGS
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
-STATE = pathlib.Path(os.environ.get("GEARLAB_HUB_STATE", ROOT / ".hub" / "state")).resolve()
-STATE.mkdir(parents=True, exist_ok=True)
-BIN = pathlib.Path(sys.executable).parent
 env = os.environ.get
+STATE = pathlib.Path(env("GEARLAB_HUB_STATE", ROOT / ".hub" / "state")).resolve()
+STATE.mkdir(parents=True, exist_ok=True)
+STATE.chmod(0o700)              # the database and the cookie secret: the hub's alone
+HOMES = pathlib.Path(env("GEARLAB_HUB_HOMES", ROOT / ".hub" / "homes")).resolve()
+BIN = pathlib.Path(sys.executable).parent
 c = get_config()  # noqa: F821 (JupyterHub's config loader defines it)
 
 # --- where it listens, and its state -------------------------------------------------------------
@@ -46,15 +52,19 @@ c.ConfigurableHTTPProxy.command = [str(proxy) if proxy.exists() else shutil.whic
                                    or "configurable-http-proxy"]
 
 # --- who may log in --------------------------------------------------------------------------------
-admin = env("GEARLAB_HUB_ADMIN", "instructor")
+admin = normalize(env("GEARLAB_HUB_ADMIN", "instructor"))
 c.Authenticator.admin_users = {admin}
 auth = env("GEARLAB_HUB_AUTH", "shared-password")
 if auth == "shared-password":
     if not env("GEARLAB_HUB_PASSWORD"):
         sys.exit("GEARLAB_HUB_PASSWORD is not set: the shared-password login needs one "
                  "(make hub HUB_PASSWORD=…), or set GEARLAB_HUB_AUTH=lti13 for a course platform")
-    c.JupyterHub.authenticator_class = "dummy"
-    c.DummyAuthenticator.password = env("GEARLAB_HUB_PASSWORD")
+    if env("GEARLAB_HUB_ADMIN_PASSWORD") == env("GEARLAB_HUB_PASSWORD"):
+        sys.exit("GEARLAB_HUB_ADMIN_PASSWORD is the class's password: the instructor's must be their own")
+    # students: any name and the class password; the instructor: their own; throttled (gearlab.hubauth)
+    c.JupyterHub.authenticator_class = ClassAuthenticator
+    c.ClassAuthenticator.class_password = env("GEARLAB_HUB_PASSWORD")
+    c.ClassAuthenticator.admin_password = env("GEARLAB_HUB_ADMIN_PASSWORD", "")
     c.Authenticator.allow_all = True
 elif auth == "lti13":
     # pip install jupyterhub-ltiauthenticator; the platform's values come from its LTI tool registration
@@ -68,18 +78,31 @@ elif auth == "lti13":
 else:
     sys.exit(f"GEARLAB_HUB_AUTH = {auth!r}: it is one of shared-password, lti13")
 
+# logging out stops the student's server and ends every session of theirs (gearlab.hubauth); a
+# login lasts a class day
+c.JupyterHub.shutdown_on_logout = True
+c.JupyterHub.cookie_max_age_days = 1
+
 # --- each student's server: the dashboards and lessons through Voila -------------------------------
-# The local spawner runs every student's server as this machine's user, each with a home of its
-# own; on a cluster, KubeSpawner (deploy/z2jh-values.yaml) runs each in a container of its own.
-c.JupyterHub.spawner_class = "simple"
-c.SimpleLocalProcessSpawner.home_dir_template = str(STATE / "users" / "{username}")
+# Each student's server runs as a system user of its own (gearlab-<name>, made on the first login,
+# as The Littlest JupyterHub does), with a home of its own; on a cluster, KubeSpawner
+# (deploy/z2jh-values.yaml) runs each in a container of its own as uid 1000.
+c.JupyterHub.spawner_class = "gearlab.hubauth.ClassSpawner"
+HOMES.mkdir(parents=True, exist_ok=True)
+HOMES.chmod(0o755)
+c.ClassSpawner.homes = str(HOMES)
 c.Spawner.cmd = [str(BIN / "jupyterhub-singleuser")]
 c.Spawner.notebook_dir = str(ROOT)
 c.Spawner.default_url = "/voila/render/lessons/00_index.ipynb"
 kernel_flags = [f for f in VOILA_FLAGS if f.startswith(("--MappingKernelManager.", "--KernelManager."))]
 c.Spawner.args = ["--VoilaConfiguration.show_tracebacks=False", "--VoilaConfiguration.strip_sources=True",
-                  # no shell for a student: jupyter-server would open terminals to its REST API
+                  # Voila only: no shell, no kernel started, no code run from the REST API, and on a
+                  # page's kernel connection only the widgets' messages (as Voila's own server)
                   "--ServerApp.terminals_enabled=False",
+                  "--ServerApp.authorizer_class=gearlab.hubauth.VoilaOnlyAuthorizer",
+                  *(f"--MappingKernelManager.allowed_message_types={t}" for t in
+                    ("comm_open", "comm_close", "comm_msg", "comm_info_request", "kernel_info_request",
+                     "shutdown_request")),
                   # each page's messages to its kernel metered (gearlab.ui.meter), to 5 a second
                   # after a burst: more than a page's runs at its share of a core can use
                   "--ServerApp.kernel_websocket_connection_class=gearlab.ui.meter.MeteredConnection",
@@ -91,11 +114,9 @@ c.Spawner.args = ["--VoilaConfiguration.show_tracebacks=False", "--VoilaConfigur
                   "--LeanMappingKernelManager.max_kernels=3",
                   # the files every student's server shares (the local spawner: the repository) read-only
                   "--ServerApp.contents_manager_class=gearlab.ui.contents.ReadOnlyContents",
-                  *kernel_flags,
-                  # the local spawner runs the servers as the hub's user, root on a bare machine
-                  *(["--allow-root"] if os.geteuid() == 0 else [])]
+                  *kernel_flags]
+# (NUMBA_CACHE_DIR: ClassSpawner gives each student's its own)
 c.Spawner.environment = {k: v for k, v in {"GEARLAB_CLASS_LOG": env("GEARLAB_CLASS_LOG"),
-                                            "NUMBA_CACHE_DIR": env("NUMBA_CACHE_DIR"),
                                             # a page sending changes nonstop takes a tenth of a core
                                             "GEARLAB_MAX_SHARE": "0.1",
                                             # a page is alone on its kernel: no echo of its own changes

@@ -7,6 +7,9 @@ hub:
     JupyterHub:
       authenticator_class: ltiauthenticator.lti13.auth.LTI13Authenticator
       implicit_spawn_seconds: 1
+      # logging out stops the student's server; a login lasts a class day
+      shutdown_on_logout: true
+      cookie_max_age_days: 1
     LTI13Authenticator:
       issuer: https://moodle.example.edu              # the platform's, from its LTI registration
       client_id: ["REPLACE-WITH-CLIENT-ID"]
@@ -15,13 +18,21 @@ hub:
       username_key: sub                               # opaque: the class log stays pseudonymous
     Authenticator:
       allow_all: true
-      admin_users: [instructor]
+      # the instructor logs in through the platform with their own account: the admin is their
+      # LTI id (sub), never a name anyone could claim; names are lower-cased (JupyterHub's
+      # normalisation) and then must be plain (no spaces, control characters or look-alikes)
+      admin_users: [REPLACE-WITH-THE-INSTRUCTORS-LTI-SUB]
+      username_pattern: '^[a-z0-9][a-z0-9_-]{0,63}$'
 singleuser:
   image:
     # built from binder/ (its postBuild warms the numba cache into the image)
     name: registry.example.edu/gearlab
     tag: "0.2.1"
   defaultUrl: /voila/render/lessons/00_index.ipynb
+  # never root: the image's user (jovyan), no way up
+  uid: 1000
+  fsGid: 100
+  allowPrivilegeEscalation: false
   extraEnv:
     # every student's kernels write to the class view's log
     GEARLAB_CLASS_LOG: postgresql://gearlab@class-log.example.edu/class
@@ -32,7 +43,16 @@ singleuser:
     - jupyterhub-singleuser
     - --VoilaConfiguration.show_tracebacks=False
     - --VoilaConfiguration.strip_sources=True
+    # Voila only: no shell, no kernel started or code run from the REST API, and on a page's
+    # kernel connection only the widgets' messages (gearlab.hubauth.VoilaOnlyAuthorizer)
     - --ServerApp.terminals_enabled=False
+    - --ServerApp.authorizer_class=gearlab.hubauth.VoilaOnlyAuthorizer
+    - --MappingKernelManager.allowed_message_types=comm_open
+    - --MappingKernelManager.allowed_message_types=comm_close
+    - --MappingKernelManager.allowed_message_types=comm_msg
+    - --MappingKernelManager.allowed_message_types=comm_info_request
+    - --MappingKernelManager.allowed_message_types=kernel_info_request
+    - --MappingKernelManager.allowed_message_types=shutdown_request
     - --ServerApp.kernel_websocket_connection_class=gearlab.ui.meter.MeteredConnection
     - --MeteredConnection.rate=5
     - --ServerApp.kernel_manager_class=gearlab.ui.meter.LeanMappingKernelManager
