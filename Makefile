@@ -82,11 +82,14 @@ class: $(STAMP)
 	GEARLAB_CLASS_LOG=$(CLASS_LOG) $(VENV)/bin/voila apps/class.ipynb --port=$(CLASS_PORT) $(VOILA_FLAGS)
 
 # JupyterHub on this machine (deploy/jupyterhub_config.py): students log in at http://127.0.0.1:8000/
-# with any name and HUB_PASSWORD, each gets a server of their own with the lessons and dashboards
+# with any name and HUB_PASSWORD, the instructor with HUB_ADMIN_PASSWORD; each student's server runs as
+# a system user of its own (gearlab-<name>), which takes root
 hub: $(STAMP) $(CHP)
 	@test -n "$(HUB_PASSWORD)" || { echo "make hub needs HUB_PASSWORD=<the class's shared password> (or see docs/classroom.md for LTI)"; exit 2; }
+	@test -n "$(HUB_ADMIN_PASSWORD)" || echo "make hub: no HUB_ADMIN_PASSWORD=<the instructor's own password>: no one logs in as the instructor"
+	@test "$$(id -u)" = 0 || { echo "make hub runs each student's server as a system user of its own: run it as root"; exit 2; }
 	@echo "gearlab hub: open http://127.0.0.1:8000/ (Ctrl-C stops it)"
-	$(LOGGING) GEARLAB_HUB_PASSWORD=$(HUB_PASSWORD) $(VENV)/bin/jupyterhub -f deploy/jupyterhub_config.py
+	$(LOGGING) GEARLAB_HUB_PASSWORD=$(HUB_PASSWORD) GEARLAB_HUB_ADMIN_PASSWORD=$(HUB_ADMIN_PASSWORD) $(VENV)/bin/jupyterhub -f deploy/jupyterhub_config.py
 
 # the lessons in JupyterLab (JupyterLab is installed for this target only: the [lab] extra)
 $(LAB): $(STAMP)

@@ -17,6 +17,8 @@ GEARLAB_HUB_PASSWORD        the students' shared password (``shared-password``)
 GEARLAB_HUB_ADMIN           the instructor's user name: admin, may open the class view  instructor
 GEARLAB_HUB_ADMIN_PASSWORD  the instructor's own password (``shared-password``; the     (none: no
                             class's never logs the instructor in)                       admin login)
+GEARLAB_HUB_PYTHON          the Python the students' servers run (their system users      the hub's
+                            must be able to run it and read its packages)
 GEARLAB_HUB_IDLE            a student's server idle this long is stopped, s             1800
 GEARLAB_CLASS_LOG           the class log every student's kernels write to              (none)
 ==========================  ==========================================================  ==============
@@ -91,7 +93,9 @@ c.JupyterHub.spawner_class = "gearlab.hubauth.ClassSpawner"
 HOMES.mkdir(parents=True, exist_ok=True)
 HOMES.chmod(0o755)
 c.ClassSpawner.homes = str(HOMES)
-c.Spawner.cmd = [str(BIN / "jupyterhub-singleuser")]
+# the Python the students' servers run: every student's system user must be able to run it and read
+# its packages (the hub's own, unless it lives where they cannot reach, e.g. under /root)
+c.Spawner.cmd = [env("GEARLAB_HUB_PYTHON", sys.executable), "-m", "jupyterhub.singleuser"]
 c.Spawner.notebook_dir = str(ROOT)
 c.Spawner.default_url = "/voila/render/lessons/00_index.ipynb"
 kernel_flags = [f for f in VOILA_FLAGS if f.startswith(("--MappingKernelManager.", "--KernelManager."))]

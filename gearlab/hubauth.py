@@ -147,24 +147,32 @@ class ClassSpawner(LocalProcessSpawner):
 
     homes = Unicode(config=True, help="the folder of the students' homes (readable by all, mode 0755)")
 
+    #: every student's system user is in it: what a class log on this machine is shared with
+    GROUP = "gearlab-class"
+
     @property
     def system_user(self) -> str:
         return f"gearlab-{self.user.name}"
+
+    @property
+    def home(self) -> Path:
+        return Path(self.homes) / self.user.name
 
     async def start(self):
         if os.geteuid() != 0:
             raise RuntimeError("ClassSpawner runs each student's server as a system user of its own: "
                                "the hub must run as root")
-        home = Path(self.homes) / self.user.name
+        home = self.home
         try:
             account = pwd.getpwnam(self.system_user)
         except KeyError:
-            adding = await asyncio.create_subprocess_exec(
-                "useradd", "--system", "--user-group", "--home-dir", str(home),
-                "--shell", "/usr/sbin/nologin", "--comment", f"gearlab student {self.user.name}",
-                self.system_user)
-            if await adding.wait():
-                raise RuntimeError(f"useradd {self.system_user} failed (exit {adding.returncode})")
+            for command in (["groupadd", "--force", "--system", self.GROUP],
+                            ["useradd", "--system", "--user-group", "--groups", self.GROUP, "--home-dir",
+                             str(home), "--shell", "/usr/sbin/nologin", "--comment",
+                             f"gearlab student {self.user.name}", self.system_user]):
+                done = await asyncio.create_subprocess_exec(*command)
+                if await done.wait():
+                    raise RuntimeError(f"{' '.join(command)} failed (exit {done.returncode})")
             account = pwd.getpwnam(self.system_user)
             self.log.info("system user %s (uid %d) made for %s", self.system_user, account.pw_uid,
                           self.user.name)
@@ -187,12 +195,11 @@ class ClassSpawner(LocalProcessSpawner):
             shutil.copy2(file, target)
 
     def make_preexec_fn(self, name):
-        return set_user_setuid(self.system_user)
+        return set_user_setuid(self.system_user, chdir=False)   # the server goes to its notebook_dir
 
     def user_env(self, env: dict) -> dict:
-        account = pwd.getpwnam(self.system_user)
-        env.update(USER=self.system_user, HOME=account.pw_dir, SHELL=account.pw_shell,
-                   NUMBA_CACHE_DIR=str(Path(account.pw_dir) / ".numba"))
+        env.update(USER=self.system_user, HOME=str(self.home), SHELL="/usr/sbin/nologin",
+                   NUMBA_CACHE_DIR=str(self.home / ".numba"))
         return env
 
 

@@ -1,18 +1,28 @@
-"""JupyterHub for real (``make hub``'s deploy/jupyterhub_config.py, the local spawner, the real
+"""JupyterHub for real (``make hub``'s deploy/jupyterhub_config.py, its spawner, the real
 configurable-http-proxy): three students log in, each gets a server of their own and works the
-explorer through the hub; no one can open another's server; the culler stops idle servers."""
+explorer through the hub; no one can open another's server; the culler stops idle servers. And
+its doors (gearlab.hubauth), tried as a student would: the class password never makes an admin,
+guessing is locked out, a student's token reaches nothing of the hub's nor another's, a
+student's server runs no code it is sent and as an unprivileged user, and logout kills the
+cookies."""
 
+import asyncio
 import json
 import os
+import pwd
+import shutil
 import subprocess
 import sys
+import tempfile
 import time
 import urllib.error
 import urllib.parse
 import urllib.request
+import uuid
 
 import psutil
 import pytest
+import requests
 
 from helpers import OUTPUT, hub_config
 from serving import DRAWN_JS, free_port
@@ -21,19 +31,52 @@ ROOT = OUTPUT.parent
 OUT = OUTPUT / "browser"
 IDLE = 20          # s: the culler's idle time here (a class's is 1800)
 PASSWORD = "gear-pair-2026"
+ADMIN_PASSWORD = "her-own-7f3a-long"
 CHP = ROOT / ".hub" / "node_modules" / ".bin" / "configurable-http-proxy"
+
+
+def _students_python(folder):
+    """The Python the students' servers can run: this one, or if an unprivileged user cannot run
+    it (here pyenv's, under /root), the system's of the same version with this one's packages
+    and Jupyter configuration, in a venv in ``folder``."""
+    try:
+        if subprocess.run([sys.executable, "-c", ""], user=65534, group=65534, extra_groups=[]).returncode == 0:
+            return sys.executable
+    except PermissionError:
+        pass
+    venv = os.path.join(folder, ".python")
+    subprocess.run([f"/usr/bin/python{sys.version_info.major}.{sys.version_info.minor}", "-m", "venv",
+                    "--without-pip", venv], check=True)
+    site = next(p for p in sys.path if p.endswith("site-packages") and p.startswith(sys.prefix))
+    shim = os.path.join(venv, "lib", f"python{sys.version_info.major}.{sys.version_info.minor}",
+                        "site-packages", "gearlab-hub.pth")
+    with open(shim, "w") as f:
+        f.write(f"import site; site.addsitedir({site!r})\n")
+    for data in ("etc/jupyter", "share/jupyter"):             # the extensions enabled, their templates
+        os.makedirs(os.path.dirname(os.path.join(venv, data)), exist_ok=True)
+        os.symlink(os.path.join(sys.prefix, data), os.path.join(venv, data))
+    return os.path.join(venv, "bin", "python")
 
 
 @pytest.fixture(scope="module")
 def hub(tmp_path_factory):
-    """(URL, hub process) of the hub as `make hub` runs it, with a short idle time."""
+    """(URL, hub process, state folder) of the hub as `make hub` runs it (as root, the numba
+    kernels compiled), with a short idle time; the system users it makes are removed after."""
     if not CHP.exists():
         pytest.fail(f"{CHP} is missing: `make test` installs configurable-http-proxy (npm)")
+    if os.geteuid() != 0:
+        pytest.fail("make hub runs each student as a system user of their own: the hub tests need root")
+    subprocess.run([sys.executable, "-c", "import gearlab; gearlab.warmup()"], check=True, cwd=ROOT)
+    users_before = {p.pw_name for p in pwd.getpwall()}
+    homes = tempfile.mkdtemp(prefix="gearlab-hub-homes-")     # outside pytest's folder (mode 0700)
+    os.chmod(homes, 0o755)
     port = free_port()
-    env = {**os.environ, "GEARLAB_HUB_STATE": str(tmp_path_factory.mktemp("hub")),
-           "GEARLAB_HUB_PASSWORD": PASSWORD, "GEARLAB_HUB_PORT": str(port),
+    state = tmp_path_factory.mktemp("hub")
+    env = {**os.environ, "GEARLAB_HUB_STATE": str(state), "GEARLAB_HUB_HOMES": homes,
+           "GEARLAB_HUB_PASSWORD": PASSWORD, "GEARLAB_HUB_ADMIN_PASSWORD": ADMIN_PASSWORD,
+           "GEARLAB_HUB_PORT": str(port),
            "GEARLAB_HUB_API_PORT": str(free_port()), "GEARLAB_HUB_PROXY_API_PORT": str(free_port()),
-           "GEARLAB_HUB_IDLE": str(IDLE)}
+           "GEARLAB_HUB_IDLE": str(IDLE), "GEARLAB_HUB_PYTHON": _students_python(homes)}
     OUT.mkdir(parents=True, exist_ok=True)
     hub_bin = os.path.join(os.path.dirname(sys.executable), "jupyterhub")
     proc = subprocess.Popen([hub_bin, "-f", str(ROOT / "deploy" / "jupyterhub_config.py")], env=env,
@@ -49,12 +92,16 @@ def hub(tmp_path_factory):
                 proc.kill()
                 raise RuntimeError(f"the hub did not start; see {OUT / 'hub.log'}") from None
             time.sleep(0.5)
-    yield url, proc
+    yield url, proc, state
     proc.terminate()
     try:
         proc.wait(30)
     except subprocess.TimeoutExpired:
         proc.kill()
+    for name in {p.pw_name for p in pwd.getpwall()} - users_before:
+        if name.startswith("gearlab-"):
+            subprocess.run(["userdel", name], check=False)
+    shutil.rmtree(homes, ignore_errors=True)
 
 
 def _servers(hub_proc):
@@ -62,7 +109,7 @@ def _servers(hub_proc):
     found = {}
     for child in psutil.Process(hub_proc.pid).children(recursive=True):
         try:
-            if "jupyterhub-singleuser" in " ".join(child.cmdline()):
+            if any(part.endswith(("jupyterhub-singleuser", "jupyterhub.singleuser")) for part in child.cmdline()):
                 found[child.environ().get("JUPYTERHUB_USER")] = child
         except psutil.Error:
             pass
@@ -83,7 +130,7 @@ def _log_in(browser, url, name, then):
 
 @pytest.mark.slow  # ~175 s: the real hub and three students; CI runs it
 def test_three_students_each_get_their_own_server_and_work_the_explorer(hub, browser):
-    url, proc = hub
+    url, proc, _ = hub
     students = ["ana", "ben", "chloe"]
     times, pages = {}, {}
     for name in students:
@@ -136,3 +183,169 @@ def test_three_students_each_get_their_own_server_and_work_the_explorer(hub, bro
     assert not _servers(proc), "idle servers still running"
     (OUT / "hub_times.json").write_text(json.dumps({"login_to_drawn_explorer_s": times,
                                                      "student_rss_mb": student_mb}, indent=1))
+
+
+# --- the doors, tried as a student would (without a browser: what a script sends) ----------------
+
+def _cookie(session, name):
+    return next((c.value for c in session.cookies if c.name == name), None)
+
+
+def _login(url, name, password):
+    """(session, status) of a POST of the hub's login form: 302 logged in, 403 refused."""
+    session = requests.Session()
+    session.get(url + "hub/login", timeout=60)
+    response = session.post(url + "hub/login", allow_redirects=False, timeout=60,
+                            data={"username": name, "password": password, "_xsrf": _cookie(session, "_xsrf")})
+    return session, response.status_code
+
+
+def _token(url, session, name):
+    """A token of the logged-in ``name``'s, made as their browser would make it."""
+    response = session.post(url + f"hub/api/users/{name}/tokens", json={"note": "test"}, timeout=60,
+                            headers={"X-XSRFToken": _cookie(session, "_xsrf")})
+    assert response.status_code == 201, response.text
+    return response.json()["token"]
+
+
+def _api(url, token, method, path, **kw):
+    return requests.request(method, url + path, headers={"Authorization": f"token {token}"}, timeout=120, **kw)
+
+
+def _start_server(url, token, name):
+    response = _api(url, token, "POST", f"hub/api/users/{name}/server")
+    assert response.status_code in (201, 202), response.text
+    deadline = time.time() + 180
+    while not _api(url, token, "GET", f"hub/api/users/{name}").json()["servers"].get("", {}).get("ready"):
+        assert time.time() < deadline, f"{name}'s server did not start; see {OUT / 'hub.log'}"
+        time.sleep(1)
+
+
+def test_the_class_password_never_makes_an_admin(hub):
+    url = hub[0]
+    admin, status = _login(url, "instructor", ADMIN_PASSWORD)
+    assert status == 302
+    assert _api(url, _token(url, admin, "instructor"), "GET", "hub/api/users").status_code == 200
+    for name in ("instructor", "Instructor", " instructor", "INSTRUCTOR", "instructor\t",
+                 "\uff49\uff4e\uff53\uff54\uff52\uff55\uff43\uff54\uff4f\uff52"):           # full-width
+        session, status = _login(url, name, PASSWORD)
+        assert status == 403 and _cookie(session, "jupyterhub-hub-login") is None, repr(name)
+
+
+def test_guessing_a_password_is_locked_out_and_logged(hub):
+    from gearlab.hubauth import ClassAuthenticator
+    url = hub[0]
+    for _ in range(ClassAuthenticator.failures_allowed.default_value):
+        assert _login(url, "dora", "guess")[1] == 403
+    assert _login(url, "dora", PASSWORD)[1] == 403                 # the right password, within the window
+    assert _login(url, "ivy", PASSWORD)[1] == 302                  # another name is not locked
+    log = (OUT / "hub.log").read_text()
+    assert "login of 'dora' from 127.0.0.1 refused: too many failed logins" in log
+
+
+def test_a_students_token_reaches_nothing_of_the_hubs_nor_anothers(hub):
+    url = hub[0]
+    session, status = _login(url, "gina", PASSWORD)
+    assert status == 302 and _login(url, "hal", PASSWORD)[1] == 302
+    token = _token(url, session, "gina")
+    assert _api(url, token, "GET", "hub/api/user").json()["name"] == "gina"
+    for method, path, body in [("GET", "hub/api/users", None), ("GET", "hub/api/users/hal", None),
+                               ("POST", "hub/api/users/hal/tokens", {}),
+                               ("POST", "hub/api/users/gina/tokens", {"scopes": ["admin:users"]}),
+                               ("PATCH", "hub/api/users/gina", {"admin": True}),
+                               ("POST", "hub/api/users/hal/server", None), ("DELETE", "hub/api/users/hal/server", None),
+                               ("POST", "hub/api/users/mallory", None), ("GET", "hub/api/proxy", None)]:
+        response = _api(url, token, method, path, json=body)
+        assert response.status_code in (400, 403, 404), (method, path, response.status_code, response.text[:200])
+    assert _api(url, token, "GET", "hub/api/user").json()["admin"] is False
+
+
+async def _shell_replies(ws_url, token, sent):
+    """The types of the shell replies to ``sent`` ((type, content) each) on a kernel's websocket,
+    read until the last one's (a kernel_info_request's) reply: one sent before it that was run
+    would have been answered first."""
+    from datetime import datetime, timezone
+
+    from tornado.httpclient import HTTPRequest
+    from tornado.websocket import websocket_connect
+    connection = await websocket_connect(HTTPRequest(ws_url, headers={"Authorization": f"token {token}"},
+                                                     connect_timeout=60))
+    session = uuid.uuid4().hex
+    for msg_type, content in sent:
+        connection.write_message(json.dumps({
+            "header": {"msg_id": uuid.uuid4().hex, "msg_type": msg_type, "username": "eve", "session": session,
+                       "date": datetime.now(timezone.utc).isoformat(), "version": "5.3"},
+            "parent_header": {}, "metadata": {}, "content": content, "channel": "shell", "buffers": []}))
+    got = []
+    while got.count("kernel_info_reply") < 2:
+        raw = await asyncio.wait_for(connection.read_message(), 120)
+        assert raw is not None, f"the websocket closed after {got}"
+        if isinstance(raw, str) and (msg := json.loads(raw))["channel"] == "shell":
+            got.append(msg["header"]["msg_type"])
+    connection.close()
+    return got
+
+
+def test_a_students_server_runs_no_code_sent_to_it_and_not_as_root(hub):
+    url, proc, state = hub
+    session, _ = _login(url, "eve", PASSWORD)
+    token = _token(url, session, "eve")
+    _start_server(url, token, "eve")
+    base = "user/eve/"
+    assert _api(url, token, "GET", base + "api/status").status_code == 200
+    page = _api(url, token, "GET", base + "voila/render/lessons/00_index.ipynb")   # Voila starts its kernel
+    assert page.status_code == 200 and "Traceback" not in page.text
+    kernel = _api(url, token, "GET", base + "api/kernels").json()[0]["id"]
+    for method, path in [("POST", "api/kernels"), ("POST", "api/sessions"), ("GET", "api/sessions"),
+                         ("POST", f"api/kernels/{kernel}/restart"), ("POST", f"api/kernels/{kernel}/interrupt"),
+                         ("GET", "api/contents/deploy/jupyterhub_config.py"), ("GET", "files/deploy/jupyterhub_config.py"),
+                         ("PUT", "api/contents/mine.ipynb"), ("GET", "api/terminals")]:
+        response = _api(url, token, method, base + path, json={})
+        assert response.status_code in (403, 404), (method, path, response.status_code, response.text[:200])
+
+    # the page's kernel connection carries the widgets' messages only: code sent to it is not run
+    marker = os.path.join(tempfile.gettempdir(), f"gearlab-hub-ran-{uuid.uuid4().hex}")
+    ws_url = url.replace("http", "ws", 1) + base + f"api/kernels/{kernel}/channels"
+    code = f"open({marker!r}, 'w').close()"
+    replies = asyncio.run(_shell_replies(ws_url, token, [
+        ("kernel_info_request", {}),
+        ("execute_request", {"code": code, "silent": False, "store_history": False, "user_expressions": {},
+                             "allow_stdin": False, "stop_on_error": True}),
+        ("kernel_info_request", {})]))
+    assert replies == ["kernel_info_reply", "kernel_info_reply"] and not os.path.exists(marker)
+
+    # it, and its kernels, run as her system user, which cannot read the hub's secrets
+    account = pwd.getpwnam("gearlab-eve")
+    server = _servers(proc)["eve"]
+    processes = [server, *server.children(recursive=True)]
+    assert len(processes) > 1 and account.pw_uid != 0
+    assert all(set(p.uids()) == {account.pw_uid} and set(p.gids()) == {account.pw_gid} for p in processes)
+    home = os.stat(server.environ()["HOME"])
+    assert home.st_uid == account.pw_uid and home.st_mode & 0o077 == 0
+    for secret in ("jupyterhub_cookie_secret", "jupyterhub.sqlite"):
+        read = subprocess.run(["cat", str(state / secret)], user=account.pw_uid, group=account.pw_gid,
+                              extra_groups=[], capture_output=True)
+        assert read.returncode != 0 and b"Permission denied" in read.stderr, secret
+    assert _api(url, token, "DELETE", "hub/api/users/eve/server").status_code in (202, 204)
+
+
+def test_logout_ends_every_session_server_side(hub):
+    url, proc, _ = hub
+    session, _ = _login(url, "fay", PASSWORD)
+    token = _token(url, session, "fay")
+    _start_server(url, token, "fay")
+    assert session.get(url + "user/fay/voila/tree", timeout=120).status_code == 200   # her server's cookie
+    assert _cookie(session, "jupyterhub-user-fay")
+    other_browser, _ = _login(url, "fay", PASSWORD)
+    copied = requests.Session()
+    copied.cookies.update(session.cookies)
+    assert copied.get(url + "hub/home", allow_redirects=False, timeout=60).status_code == 200
+
+    session.get(url + "hub/logout", timeout=120)
+    for browser in (copied, other_browser):
+        response = browser.get(url + "hub/home", allow_redirects=False, timeout=60)
+        assert response.status_code == 302 and "/hub/login" in response.headers["Location"]
+        response = browser.get(url + "user/fay/voila/tree", timeout=120)
+        assert "/hub/login" in response.url, response.url
+    assert _api(url, token, "GET", "hub/api/user").status_code == 403
+    assert "fay" not in _servers(proc)
