@@ -66,11 +66,11 @@ class ClassAuthenticator(Authenticator):
     max_lockout = Float(900.0, config=True, help="the longest lockout, s")
     clock = Callable(time.monotonic, help="the time, s (a test passes its own)")
 
+    username_pattern = Unicode(NAME_PATTERN, config=True)
+
     def __init__(self, **kwargs):
         super().__init__(**kwargs)
         self._failures: dict[tuple[str, str], tuple[int, float]] = {}
-
-    username_pattern = Unicode(NAME_PATTERN, config=True)
 
     def normalize_username(self, username: str) -> str:
         return normalize(username)
@@ -98,18 +98,19 @@ class ClassAuthenticator(Authenticator):
         now = self.clock()
         wait = max(self._locked_for(key, now) for key in keys)
         if wait:
-            self.log.warning("login of %r from %s refused: too many failed logins, %.0f s to wait",
+            self.log.warning("login of %.40r from %s refused: too many failed logins, %.0f s to wait",
                              name, client, wait)
             return None
+        valid = self.validate_username(name)
         expected = self.admin_password if name in self.admin_users else self.class_password
         given = data.get("password", "")
-        if self.validate_username(name) and expected and hmac.compare_digest(given.encode(), expected.encode()):
+        if valid and expected and hmac.compare_digest(given.encode(), expected.encode()):
             self._failures.pop(keys[0], None)
             return name
-        for key in keys:
+        for key in keys if valid else keys[1:]:     # a name that can never log in counts for its client
             self._failed(key, now)
-        self.log.warning("login of %r from %s refused: %s", name, client,
-                         "wrong password" if self.validate_username(name) else "not a valid user name")
+        self.log.warning("login of %.40r from %s refused: %s", name, client,
+                         "wrong password" if valid else "not a valid user name")
         return None
 
     def get_handlers(self, app) -> list:
