@@ -149,7 +149,7 @@ class ClassSpawner(LocalProcessSpawner):
     homes = Unicode(config=True, help="the folder of the students' homes (readable by all, mode 0755)")
 
     #: every student's system user is in it: what a class log on this machine is shared with
-    GROUP = "gearlab-class"
+    GROUP = "gearlab_class"            # not gearlab-<a name>: no student's user group
 
     @property
     def system_user(self) -> str:
