@@ -7,6 +7,7 @@ student's server runs no code it is sent and as an unprivileged user, and logout
 cookies."""
 
 import asyncio
+import grp
 import json
 import os
 import pwd
@@ -61,13 +62,15 @@ def _students_python(folder):
 @pytest.fixture(scope="module")
 def hub(tmp_path_factory):
     """(URL, hub process, state folder) of the hub as `make hub` runs it (as root, the numba
-    kernels compiled), with a short idle time; the system users it makes are removed after."""
+    kernels compiled), with a short idle time; the system users and groups it makes are removed
+    after."""
     if not CHP.exists():
         pytest.fail(f"{CHP} is missing: `make test` installs configurable-http-proxy (npm)")
     if os.geteuid() != 0:
         pytest.fail("make hub runs each student as a system user of their own: the hub tests need root")
     subprocess.run([sys.executable, "-c", "import gearlab; gearlab.warmup()"], check=True, cwd=ROOT)
     users_before = {p.pw_name for p in pwd.getpwall()}
+    groups_before = {g.gr_name for g in grp.getgrall()}
     homes = tempfile.mkdtemp(prefix="gearlab-hub-homes-")     # outside pytest's folder (mode 0700)
     os.chmod(homes, 0o755)
     port = free_port()
@@ -101,6 +104,9 @@ def hub(tmp_path_factory):
     for name in {p.pw_name for p in pwd.getpwall()} - users_before:
         if name.startswith("gearlab-"):
             subprocess.run(["userdel", name], check=False)
+    for name in {g.gr_name for g in grp.getgrall()} - groups_before:
+        if name.startswith("gearlab"):
+            subprocess.run(["groupdel", name], check=False)
     shutil.rmtree(homes, ignore_errors=True)
 
 
@@ -298,7 +304,8 @@ def test_a_students_server_runs_no_code_sent_to_it_and_not_as_root(hub):
     kernel = _api(url, token, "GET", base + "api/kernels").json()[0]["id"]
     for method, path in [("POST", "api/kernels"), ("POST", "api/sessions"), ("GET", "api/sessions"),
                          ("POST", f"api/kernels/{kernel}/restart"), ("POST", f"api/kernels/{kernel}/interrupt"),
-                         ("GET", "api/contents/deploy/jupyterhub_config.py"), ("GET", "files/deploy/jupyterhub_config.py"),
+                         ("GET", "api/contents/deploy/jupyterhub_config.py"),
+                         ("GET", "files/deploy/jupyterhub_config.py"),
                          ("PUT", "api/contents/mine.ipynb"), ("GET", "api/terminals")]:
         response = _api(url, token, method, base + path, json={})
         assert response.status_code in (403, 404), (method, path, response.status_code, response.text[:200])
