@@ -50,8 +50,14 @@ TABLE: dict[str, tuple[Any, Any, Any]] = {
     "Voila.kernel_websocket_connection_class": (_METER, _METER, None),
     "ServerApp.kernel_websocket_connection_class": (None, None, _METER),
     "MeteredConnection.rate": (None, 5, 5),
-    # a hub student's server shows the course's files read-only
+    # a hub student's server shows the course's files read-only, and serves Voila only: no
+    # terminal, no kernel started nor code run from the REST API (gearlab.hubauth), and on a
+    # page's kernel connection only the widgets' messages (as Voila's own server)
     "ServerApp.contents_manager_class": (None, None, "gearlab.serving.contents.ReadOnlyContents"),
+    "ServerApp.terminals_enabled": (None, None, False),
+    "ServerApp.authorizer_class": (None, None, "gearlab.hubauth.VoilaOnlyAuthorizer"),
+    "MappingKernelManager.allowed_message_types": (None, None, [
+        "comm_open", "comm_close", "comm_msg", "comm_info_request", "kernel_info_request", "shutdown_request"]),
     # a class's pool: 8 kernels ready before anyone asks, refilled a minute after a rush
     "VoilaConfiguration.preheat_kernel": (None, True, None),
     "VoilaConfiguration.default_pool_size": (None, 8, None),
@@ -100,18 +106,19 @@ def config(kind: str) -> dict[str, dict[str, Any]]:
 
 def flags(kind: str) -> tuple[str, ...]:
     """The settings of a server of ``kind`` (one of :data:`KINDS`) as command-line options
-    (``--Class.trait=value``). The kernels' environment is not among them (:func:`kernel_env`).
+    (``--Class.trait=value``, a list's once for each of its items). The kernels' environment is
+    not among them (:func:`kernel_env`).
 
     Raises
     ------
     ValueError
-        If ``kind`` is not one of :data:`KINDS`, or one of its settings is not a plain value.
+        If ``kind`` is not one of :data:`KINDS`, or one of its settings is a mapping.
     """
     out = []
     for name, value in _column(TABLE, kind).items():
-        if isinstance(value, (dict, list)):
+        if isinstance(value, dict):
             raise ValueError(f"{name} of kind {kind!r} is not a command-line value: use config({kind!r})")
-        out.append(f"--{name}={value}")
+        out.extend(f"--{name}={item}" for item in (value if isinstance(value, list) else [value]))
     return tuple(out)
 
 

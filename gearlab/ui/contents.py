@@ -1,3 +1,0 @@
-"""Moved to :mod:`gearlab.serving`: only ``deploy/`` still names this module (its settings and the
-hub's configuration); remove it once they name :mod:`gearlab.serving`."""
-from gearlab.serving.contents import ReadOnlyContents  # noqa: F401
