@@ -24,8 +24,11 @@ def test_the_flags_are_the_tables_column(kind):
     printed = subprocess.run([sys.executable, "-m", "gearlab.serving.settings", "--flags", kind],
                              capture_output=True, text=True, check=True, cwd=ROOT).stdout.split()
     assert tuple(printed) == settings.flags(kind)
-    parsed = dict(f[2:].split("=", 1) for f in printed)
-    assert parsed == {name: str(value) for name, value in _column(kind).items()}
+    parsed = {}
+    for name, value in (f[2:].split("=", 1) for f in printed):      # a list: its name once per item
+        parsed.setdefault(name, []).append(value)
+    assert parsed == {name: [str(v) for v in (value if isinstance(value, list) else [value])]
+                      for name, value in _column(kind).items()}
     assert settings.kernel_env(kind) == {k: v[settings.KINDS.index(kind)] for k, v in settings.KERNEL_ENV.items()
                                          if v[settings.KINDS.index(kind)] is not None}
 
