@@ -113,3 +113,33 @@ def test_the_lean_manager_starts_every_kernel_hardened_if_it_is_served():
             await manager.shutdown_kernel(kid, now=True)
     assert in_thread(lambda: info(True)) == ""
     assert in_thread(lambda: info(False)) != ""
+
+
+def test_a_pool_kernel_is_at_work_until_its_cpu_goes_quiet_or_it_settles(monkeypatch):
+    """YieldingKernelManager's turn-taking on a fake clock and fake CPU times: a pool kernel
+    using its core is at work; one that used less than ``quiet`` CPU s a second over the last
+    second has done its preheating; one still busy ``settle`` s after its launch counts as done
+    anyway (a kernel that never goes quiet cannot hold the pool back)."""
+    from gearlab.serving import managers
+    clock, cpu = [100.0], {7: 0.0}
+    monkeypatch.setattr(managers.time, "monotonic", lambda: clock[0])
+    monkeypatch.setattr(managers, "_cpu_seconds", lambda pid: cpu.get(pid))
+    cls = managers.YieldingKernelManager
+    monkeypatch.setattr(cls, "_at_work", [[7, clock[0], []]])
+    manager = cls.__new__(cls)                      # the traits' defaults: quiet 0.05, settle 30
+    manager._trait_values = {"quiet": 0.05, "settle": 30.0}
+
+    def tick(seconds, used):
+        for _ in range(int(seconds / 0.25)):
+            clock[0] += 0.25
+            cpu[7] += used * 0.25
+            if manager._one_done():
+                return True
+        return False
+
+    assert not tick(5.0, used=0.9)                  # preheating: a core's worth
+    assert tick(2.0, used=0.01) and cls._at_work == []     # quiet over a second: done
+    monkeypatch.setattr(cls, "_at_work", [[7, clock[0], []]])
+    assert not tick(29.0, used=0.9) and tick(2.0, used=0.9)  # busy past settle: done all the same
+    monkeypatch.setattr(cls, "_at_work", [[8, clock[0], []]])
+    assert manager._one_done()                      # a kernel gone (no CPU time to read): done
