@@ -349,10 +349,17 @@ def sound_pressure_levels(response: "Response", transfer_functions: TransferFunc
         raise TypeError("sound_pressure_levels transfer_functions must be gearlab.acoustics."
                         f"TransferFunctions, got {type(tf).__name__}")
     f_m = response.mesh_frequency
+    h = response.t[1] - response.t[0]
+    nyquist = 0.5 / h
+    if harmonics * f_m >= nyquist:
+        fit = math.ceil(nyquist / f_m) - 1
+        raise ValueError(f"sound_pressure_levels harmonics = {harmonics}: harmonic {harmonics} of the mesh frequency "
+                         f"is {harmonics * f_m:.0f} Hz, at or above the run's Nyquist frequency {nyquist:.0f} Hz; "
+                         + (f"ask for at most {fit} (--harmonics) or " if fit else "")
+                         + "record the run at a higher sample_rate (the [run] table of a configuration)")
     orders = np.arange(1, harmonics + 1)
     gamma_h = tf(orders * f_m)                    # raises if a harmonic is outside the table
     n = _record_length(response, len(response.t))
-    h = response.t[1] - response.t[0]
     freqs = np.fft.rfftfreq(n, h)
     keep = (freqs > 0) & (freqs <= (harmonics + 0.5) * f_m) & tf.covers(freqs)
     line_f = freqs[keep]

@@ -47,6 +47,10 @@ from .sweep import speed_sweep, speed_sweeps_both_ways
 
 __all__ = ["main"]
 
+#: a speed sweep's defaults (``--from``, ``--to``, ``--points``) and its most points
+_SWEEP = {"start": 500.0, "stop": 8000.0, "points": 41}
+MAX_POINTS = 10_000
+
 
 #: flags under their old names (deprecated, removed in 0.3) → the Scenario field they set
 _OLD_FLAGS = {"model": "mesh_model"}
@@ -113,9 +117,9 @@ def _parser() -> argparse.ArgumentParser:
     cmp_.add_argument("--json", action="store_true", help="print the tables as JSON")
     sw = sub.add_parser("sweep", help="speed sweep: RMS DTE and accelerations against mesh frequency")
     _base_flags(sw)
-    sw.add_argument("--from", dest="start", type=float, default=500.0, help="first pinion speed, rpm")
-    sw.add_argument("--to", dest="stop", type=float, default=8000.0, help="last pinion speed, rpm")
-    sw.add_argument("--points", type=int, default=41, help="number of speeds")
+    sw.add_argument("--from", dest="start", type=float, help=f"first pinion speed, rpm (default {_SWEEP['start']:g})")
+    sw.add_argument("--to", dest="stop", type=float, help=f"last pinion speed, rpm (default {_SWEEP['stop']:g})")
+    sw.add_argument("--points", type=int, help=f"number of speeds, 2 to {MAX_POINTS} (default {_SWEEP['points']})")
     sw.add_argument("--workers", type=int, help="processes (all cores by default)")
     sw.add_argument("--scheduler", help="run on Dask: 'local' for an embedded LocalCluster, or a scheduler address")
     sw.add_argument("--checkpoint", help="append each finished point to this file; resume from it if it exists")
@@ -214,9 +218,22 @@ def _ensemble(args, run) -> int:
 def _sweep(args) -> int:
     run = _run_config(args)
     if args.monte_carlo is not None:
+        # an ensemble keeps no checkpoint and writes no table: refused rather than ignored
+        given = [flag for flag, value in (("--checkpoint", args.checkpoint), ("--out", args.out),
+                                          ("--from", args.start), ("--to", args.stop), ("--points", args.points))
+                 if value is not None] + (["--direction"] if args.direction != "independent" else [])
+        if given:
+            raise ValueError(f"{', '.join(given)}: only for a speed sweep; a Monte Carlo run (--monte-carlo N) "
+                             "keeps no checkpoint and prints its means (--json for a machine-readable copy)")
         return _ensemble(args, run)
-    if args.points < 2:
-        raise ValueError(f"--points {args.points} is out of range: must be at least 2")
+    for name, default in _SWEEP.items():
+        if getattr(args, name) is None:
+            setattr(args, name, default)
+    if not 2 <= args.points <= MAX_POINTS:
+        raise ValueError(f"--points {args.points} is out of range: must be in [2, {MAX_POINTS}]")
+    if args.direction == "both" and (args.checkpoint or args.scheduler):
+        raise ValueError("--direction both runs its two sweeps in order, here: it takes no --checkpoint or "
+                         "--scheduler")
     if args.out and not args.out.endswith(".csv"):
         raise ValueError(f"--out {args.out!r}: the file name must end in .csv")
     speeds = np.linspace(args.start, args.stop, args.points)

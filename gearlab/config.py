@@ -81,22 +81,37 @@ def save_config(path, config: RunConfig) -> None:
     _atomic_write(path, lambda fh: fh.write(text))
 
 
+#: the most bytes a configuration file may hold (one is about 2 kB)
+MAX_CONFIG_BYTES = 1_000_000
+
+_RUN_KEYS = ("duration", "dt", "transient", "sample_rate")
+
+
 def load_config(path) -> RunConfig:
     """Read and validate a TOML configuration; errors name the file and what is wrong."""
     name = os.fspath(path)
     try:
         with open(path, "rb") as fh:
-            data = tomllib.load(fh)
+            raw = fh.read(MAX_CONFIG_BYTES + 1)           # bounded: a device or a huge file is refused
+        if len(raw) > MAX_CONFIG_BYTES:
+            raise ValueError(f"configuration {name!r}: larger than {MAX_CONFIG_BYTES // 1000} kB; "
+                             "a run configuration is about 2 kB")
+        data = tomllib.loads(raw.decode("utf-8"))
     except OSError as exc:
         raise ValueError(f"configuration {name!r}: cannot read it ({exc.strerror})") from None
     except (tomllib.TOMLDecodeError, UnicodeDecodeError) as exc:
         raise ValueError(f"configuration {name!r}: not valid TOML ({exc})") from None
+    except RecursionError:
+        raise ValueError(f"configuration {name!r}: nested too deeply; a run configuration has tables two "
+                         "levels deep ([pair.pinion]) and arrays of numbers at most") from None
     try:
         pair, operating, scenario = parameters_from_config(data)
-        run = dict(data.get("run", {}))
-        unknown = set(run) - {"duration", "dt", "transient", "sample_rate"}
+        run = data.get("run", {})
+        if not isinstance(run, dict):
+            raise ValueError(f"[run] must be a table of {', '.join(_RUN_KEYS)}, got {type(run).__name__}")
+        unknown = set(run) - set(_RUN_KEYS)
         if unknown:
-            raise ValueError(f"unknown [run] keys {sorted(unknown)}")
+            raise ValueError(f"unknown [run] keys {sorted(unknown)}; it takes {', '.join(_RUN_KEYS)}")
         return RunConfig(pair, operating, scenario, **run)
     except (ValueError, TypeError) as exc:
         raise ValueError(f"configuration {name!r}: {exc}") from None

@@ -38,14 +38,40 @@ def config_of(response) -> dict:
             "unstable": response.unstable, "start": response.start}
 
 
+def _table(cls, table, where: str) -> dict:
+    """The keyword arguments of ``cls`` that the configuration table ``where`` holds: a table
+    with every field ``cls`` needs and none it does not know."""
+    if table is None:
+        raise ValueError(f"the table [{where}] is missing")
+    if not isinstance(table, dict):
+        raise ValueError(f"[{where}] must be a table, got {type(table).__name__} {table!r:.40}")
+    fields = dataclasses.fields(cls)
+    unknown = sorted(set(table) - {f.name for f in fields})
+    if unknown:
+        raise ValueError(f"[{where}] has unknown keys {unknown}; {cls.__name__} takes "
+                         f"{', '.join(f.name for f in fields)}")
+    missing = [f.name for f in fields if f.default is dataclasses.MISSING
+               and f.default_factory is dataclasses.MISSING and f.name not in table]
+    if missing:
+        raise ValueError(f"[{where}] lacks {missing}")
+    return dict(table)
+
+
 def parameters_from_config(config: dict) -> tuple[GearPair, Operating, Scenario]:
-    """Rebuild (and so re-validate) the parameter objects of a saved configuration."""
-    try:
-        pair = dict(config["pair"])
-        pair["pinion"], pair["gear"] = Gear(**pair["pinion"]), Gear(**pair["gear"])
-        return GearPair(**pair), Operating(**config["operating"]), Scenario(**config["scenario"])
-    except (KeyError, TypeError) as exc:
-        raise ValueError(f"configuration is incomplete or has unknown fields ({exc})") from None
+    """Rebuild (and so re-validate) the parameter objects of a saved configuration.
+
+    Raises
+    ------
+    ValueError
+        Naming the table that is missing, not a table, or has keys the parameters do not
+        know; or (``TypeError`` too) the parameter whose value is out of range or of the
+        wrong type.
+    """
+    pair = _table(GearPair, config.get("pair"), "pair")
+    pair["pinion"] = Gear(**_table(Gear, pair.get("pinion"), "pair.pinion"))
+    pair["gear"] = Gear(**_table(Gear, pair.get("gear"), "pair.gear"))
+    return (GearPair(**pair), Operating(**_table(Operating, config.get("operating"), "operating")),
+            Scenario(**_table(Scenario, config.get("scenario"), "scenario")))
 
 
 def _umask() -> int:
@@ -150,6 +176,28 @@ def _check_arrays(name: str, data: dict, config: dict) -> None:
             bad(f"{key} is not {shape} finite numbers")
 
 
+def _check_array_headers(archive: zipfile.ZipFile) -> None:
+    """Each array's header against the bytes the archive holds for it, read before any array
+    is allocated: a header may claim any shape (2**40 floats, 8 TiB, in a file of a few bytes)."""
+    from numpy.lib import format as npy
+    readers = {(1, 0): npy.read_array_header_1_0, (2, 0): npy.read_array_header_2_0}
+    for info in archive.infolist():
+        if not info.filename.endswith(".npy"):
+            continue
+        array = info.filename[:-4]
+        with archive.open(info) as fh:
+            try:
+                version = npy.read_magic(fh)
+                shape, _, dtype = readers[version](fh)
+            except (KeyError, ValueError, SyntaxError):
+                raise ValueError(f"its array {array!r} has no readable .npy header (version 1.0 or 2.0)") from None
+            held = info.file_size - fh.tell()
+        claimed = math.prod(shape) * dtype.itemsize
+        if claimed > held:
+            raise ValueError(f"its array {array!r} claims shape {shape} of {dtype} ({claimed:.3g} bytes) but the "
+                             f"file holds {held} bytes for it")
+
+
 def load_response(path: str | os.PathLike) -> "Response":
     """Read the response that :func:`save_response` wrote; its parameters are re-validated.
 
@@ -164,9 +212,10 @@ def load_response(path: str | os.PathLike) -> "Response":
     try:
         with zipfile.ZipFile(path) as archive:         # refuse a zip bomb before expanding it
             size = sum(info.file_size for info in archive.infolist())
-        if size > MAX_RESPONSE_BYTES:
-            raise ValueError(f"it would expand to {size / 1e9:.1f} GB, past the {MAX_RESPONSE_BYTES / 1e9:g} GB "
-                             "a response can hold")
+            if size > MAX_RESPONSE_BYTES:
+                raise ValueError(f"it would expand to {size / 1e9:.1f} GB, past the {MAX_RESPONSE_BYTES / 1e9:g} GB "
+                                 "a response can hold")
+            _check_array_headers(archive)
         with np.load(path, allow_pickle=False) as z:
             data = {k: z[k] for k in z.files}
         config = json.loads(str(data["config"]))
@@ -175,16 +224,20 @@ def load_response(path: str | os.PathLike) -> "Response":
     except (OSError, ValueError, KeyError, EOFError, zipfile.BadZipFile, RecursionError) as exc:
         raise ValueError(f"{name!r} is not a gearlab response file ({exc})") from None
     _check_arrays(name, data, config)
-    pair, operating, scenario = parameters_from_config(config)
-    return Response(
-        t=data["t"], dt=config["dt"], displacement=Coordinates(data["displacement"]),
-        velocity=Coordinates(data["velocity"]), acceleration=Coordinates(data["acceleration"]),
-        dte=data["dte"], te=data["te"], mu=data["mu"], mesh_force=data["mesh_force"],
-        # files from 0.1 have no interval averages: the point samples stand in for them
-        average_mesh_force=data.get("average_mesh_force", data["mesh_force"]),
-        pair_loads=data["pair_loads"], pair=pair, operating=operating, scenario=scenario,
-        mesh=MeshTable(data["mesh_breakpoints"], data["mesh_coefficients"], data["mesh_signs"]),
-        transient=config["transient"], stability_limit=config["stability_limit"],
-        limiting_mode=config["limiting_mode"], version=config["gearlab_version"],
-        unstable=bool(config.get("unstable", False)), start=str(config.get("start", "")),
-        acceleration_std=data.get("acceleration_std"))
+    try:
+        pair, operating, scenario = parameters_from_config(config)
+        return Response(
+            t=data["t"], dt=config["dt"], displacement=Coordinates(data["displacement"]),
+            velocity=Coordinates(data["velocity"]), acceleration=Coordinates(data["acceleration"]),
+            dte=data["dte"], te=data["te"], mu=data["mu"], mesh_force=data["mesh_force"],
+            # files from 0.1 have no interval averages: the point samples stand in for them
+            average_mesh_force=data.get("average_mesh_force", data["mesh_force"]),
+            pair_loads=data["pair_loads"], pair=pair, operating=operating, scenario=scenario,
+            mesh=MeshTable(data["mesh_breakpoints"], data["mesh_coefficients"], data["mesh_signs"]),
+            transient=config["transient"], stability_limit=config["stability_limit"],
+            limiting_mode=config["limiting_mode"], version=config["gearlab_version"],
+            unstable=bool(config.get("unstable", False)), start=str(config.get("start", "")),
+            acceleration_std=data.get("acceleration_std"))
+    except (KeyError, TypeError, ValueError) as exc:
+        what = f"it lacks {exc}" if isinstance(exc, KeyError) else str(exc)
+        raise ValueError(f"{name!r} is not a gearlab response file ({what})") from None

@@ -98,3 +98,35 @@ def test_noise_with_a_bad_transfer_file_exits_2_with_one_line(tmp_path):
     assert p.returncode == 2 and p.stderr.count("\n") == 1 and "increase strictly" in p.stderr
     p = run("noise", "--preset", "unity", "--waviness", "wobbly")
     assert p.returncode == 2 and "wobbly" in p.stderr
+
+
+@pytest.mark.parametrize("args,words", [
+    (["noise", "--preset", "unity", "--speed", "30000", "--duration", "0.02"],
+     "harmonic 5 of the mesh frequency is 70000 Hz, at or above the run's Nyquist frequency 56000 Hz; "
+     "ask for at most 3 (--harmonics)"),
+    (["sweep", "--monte-carlo", "3", "--checkpoint", "mc.jsonl"], "--checkpoint: only for a speed sweep"),
+    (["sweep", "--monte-carlo", "3", "--out", "mc.csv", "--points", "5"], "--out, --points: only for a speed sweep"),
+    (["sweep", "--direction", "both", "--checkpoint", "both.jsonl"], "it takes no --checkpoint"),
+    (["sweep", "--points", "100000000"], "--points 100000000 is out of range: must be in [2, 10000]"),
+    (["simulate", "--config", "/dev/zero"], "larger than 1000 kB"),
+])
+def test_what_crashed_or_was_ignored_exits_2_with_one_line(args, words, tmp_path):
+    res = subprocess.run([sys.executable, "-m", "gearlab.cli", *args], capture_output=True, text=True,
+                         timeout=120, cwd=tmp_path)
+    lines = res.stderr.strip().splitlines()
+    assert res.returncode == 2 and len(lines) == 1 and lines[0].startswith("gearlab: error:"), res.stderr[-800:]
+    assert words in lines[0]
+    assert not list(tmp_path.iterdir())                     # nothing was started, nothing written
+
+
+def test_a_deeply_nested_configuration_exits_2_with_one_line(tmp_path):
+    path = tmp_path / "deep.toml"
+    path.write_text("pair = " + "[" * 5000 + "]" * 5000 + "\n")
+    res = run("simulate", "--config", str(path))
+    assert res.returncode == 2 and res.stderr.count("\n") == 1 and "nested too deeply" in res.stderr
+
+
+def test_fewer_harmonics_at_that_speed_run(capsys):
+    assert main(["noise", "--preset", "unity", "--speed", "30000", "--duration", "0.02", "--harmonics", "3",
+                 "--json"]) == 0
+    assert json.loads(capsys.readouterr().out)["frequencies_Hz"] == pytest.approx([14000, 28000, 42000])

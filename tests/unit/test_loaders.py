@@ -9,6 +9,7 @@ import numpy as np
 import pytest
 
 from gearlab import io as gio
+import gearlab
 from gearlab import load_stiffness_csv, load_te_csv, presets, save_stiffness_csv, simulate
 
 PAIR, OP = presets.unity_pair(), presets.unity_operating()
@@ -83,3 +84,76 @@ def test_a_zip_that_is_not_an_npz(tmp_path):
         z.writestr("hello.txt", "hello")
     with pytest.raises(ValueError, match="is not a gearlab response file"):
         gio.load_response(path)
+
+
+def _npy(shape, body: bytes, descr: str = "<f8") -> bytes:
+    """An .npy file whose header claims ``shape`` whatever ``body`` holds."""
+    import struct
+    header = "{'descr': '%s', 'fortran_order': False, 'shape': %r, }" % (descr, shape)
+    header += " " * ((64 - (11 + len(header)) % 64) % 64) + "\n"
+    return b"\x93NUMPY\x01\x00" + struct.pack("<H", len(header)) + header.encode() + body
+
+
+def test_an_array_header_claiming_more_than_the_file_holds_is_refused_before_allocating(saved, tmp_path):
+    """A header may claim 2**40 floats (8 TiB) over 64 bytes: refused naming the array, the
+    claim and what the file holds, not a MemoryError; a header that is not one is refused too."""
+    with np.load(saved) as z:
+        data = {k: z[k] for k in z.files}
+    for name, member in (("huge", _npy((2 ** 40,), b"\0" * 64)), ("garbled", b"\x93NUMPY\x01\x00\xff\xff" + b"{" * 500)):
+        path = tmp_path / f"{name}.npz"
+        with zipfile.ZipFile(path, "w") as archive:
+            for key, value in data.items():
+                buf = io.BytesIO()
+                np.save(buf, value)
+                archive.writestr(f"{key}.npy", member if key == "t" else buf.getvalue())
+        with pytest.raises(ValueError) as err:
+            gio.load_response(path)
+        message = str(err.value)
+        assert "is not a gearlab response file" in message and "'t'" in message and "\n" not in message
+        if name == "huge":
+            assert "claims shape (1099511627776,) of float64" in message and "holds 64 bytes" in message
+
+
+def test_a_response_whose_configuration_lacks_a_table_names_it(saved, tmp_path):
+    def drop_operating(data):
+        config = json.loads(str(data["config"]))
+        del config["operating"]
+        data["config"] = np.array(json.dumps(config))
+    with pytest.raises(ValueError, match=r"not a gearlab response file \(the table \[operating\] is missing\)"):
+        gio.load_response(_rewrite(saved, tmp_path, drop_operating))
+
+
+@pytest.fixture(scope="module")
+def config_text(tmp_path_factory):
+    from gearlab.config import RunConfig, save_config
+    path = tmp_path_factory.mktemp("c") / "run.toml"
+    save_config(path, RunConfig(PAIR, OP, gearlab.Scenario()))
+    return path.read_text()
+
+
+@pytest.mark.parametrize("change,words", [
+    (lambda t: "a = " + "[" * 5000 + "]" * 5000 + "\n", "nested too deeply"),
+    (lambda t: t.replace("speed_rpm = 4000.0", "speed_rpm = nan"), "Operating.speed_rpm = nan rpm is out of range"),
+    (lambda t: t.replace("mass = ", "mass = -", 1), "Gear.mass = -"),
+    (lambda t: t.replace("[pair.gear]", "[pair.gear]\nwheels = 3"), "[pair.gear] has unknown keys ['wheels']"),
+    (lambda t: t.replace("[operating]", "[operating]\nspeed = 3"), "[operating] has unknown keys ['speed']"),
+    (lambda t: t.replace("seed = 0", "seed = inf"), "Scenario.seed must be an integer, got inf"),
+    (lambda t: t[:t.index("[scenario]")], "the table [scenario] is missing"),
+    (lambda t: "pair = 3\n" + t[t.index("[operating]"):], "[pair] must be a table, got int 3"),
+    (lambda t: t.replace("[run]", "[run]\nsteps = 3"), "unknown [run] keys ['steps']"),
+    (lambda t: t + "x" * 1_000_001, "larger than 1000 kB"),
+])
+def test_a_bad_configuration_is_refused_naming_what_is_wrong(tmp_path, config_text, change, words):
+    from gearlab.config import load_config
+    path = tmp_path / "bad.toml"
+    path.write_text(change(config_text))
+    with pytest.raises(ValueError) as err:
+        load_config(path)
+    assert str(err.value).startswith(f"configuration {str(path)!r}: ") and words in str(err.value)
+
+
+def test_the_configuration_it_writes_loads(tmp_path, config_text):
+    from gearlab.config import load_config
+    path = tmp_path / "good.toml"
+    path.write_text(config_text)
+    assert load_config(path).operating == OP
