@@ -42,7 +42,7 @@ def _table(cls, table, where: str) -> dict:
     """The keyword arguments of ``cls`` that the configuration table ``where`` holds: a table
     with every field ``cls`` needs and none it does not know."""
     if table is None:
-        raise ValueError(f"the table [{where}] is missing")
+        raise ValueError(f"incomplete: the table [{where}] is missing")
     if not isinstance(table, dict):
         raise ValueError(f"[{where}] must be a table, got {type(table).__name__} {table!r:.40}")
     fields = dataclasses.fields(cls)

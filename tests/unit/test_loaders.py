@@ -119,7 +119,7 @@ def test_a_response_whose_configuration_lacks_a_table_names_it(saved, tmp_path):
         config = json.loads(str(data["config"]))
         del config["operating"]
         data["config"] = np.array(json.dumps(config))
-    with pytest.raises(ValueError, match=r"not a gearlab response file \(the table \[operating\] is missing\)"):
+    with pytest.raises(ValueError, match=r"not a gearlab response file \(incomplete: the table \[operating\] is missing\)"):
         gio.load_response(_rewrite(saved, tmp_path, drop_operating))
 
 
