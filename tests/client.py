@@ -74,6 +74,7 @@ class DashboardClient:
         self.session = uuid.uuid4().hex
         self.states: dict[str, dict] = {}          # model id → {"model_name", "state"}
         self._updates: list[tuple[float, str, dict]] = []
+        self.outputs: list[dict] = []              # what the page would show: stream and error messages
         self._idle: set[str] = set()               # ids of the messages the kernel has finished
         self._new = asyncio.Event()
         self._reader = asyncio.ensure_future(self._read())
@@ -115,6 +116,8 @@ class DashboardClient:
             if msg["msg_type"] == "status" and msg["content"].get("execution_state") == "idle":
                 self._idle.add(msg["parent_header"].get("msg_id"))
                 self._new.set()
+            if msg["msg_type"] in ("stream", "error"):
+                self.outputs.append(msg)
             if msg.get("msg_type") != "comm_msg":
                 continue
             content = msg["content"]

@@ -7,9 +7,7 @@ priority) and the wait for a student's request.
 from __future__ import annotations
 
 import os
-import sys
 import time
-import traceback
 from queue import Empty
 from typing import TYPE_CHECKING
 
@@ -197,8 +195,10 @@ def _preheated() -> bool:
 
 def harden_served_kernel() -> bool:
     """In a kernel Voila serves (:func:`served`: a student's page or the pool's), keep what the
-    page is sent to what a student needs: an exception in a widget's callback is shown as one
-    line naming its type, its traceback (server paths, code) goes to the server's log only; and
+    page is sent to what a student needs: an exception anywhere in the kernel (a widget's
+    message or callback, the comm manager, a warning, a thread) is shown as one line naming its
+    type, its traceback (server paths, code) goes to the server's log only
+    (:func:`gearlab._hardening.send_errors_to_server_log`); and
     ``kernel_info`` names no Python, IPython or kernel version. Anywhere else nothing changes.
     ``gearlab.ui`` calls it on import.
 
@@ -218,14 +218,8 @@ def harden_served_kernel() -> bool:
     if shell is None or kernel is None:
         return False
 
-    def showtraceback(*_args, **_kwargs) -> None:
-        kind, error, tb = sys.exc_info()
-        # the kernel process's own stderr, which the server logs (sys.stderr goes to the page)
-        traceback.print_exception(kind, error, tb, file=sys.__stderr__)
-        name = kind.__name__ if kind is not None else "error"
-        print(f"⚠ something went wrong here ({name}); the details are in the server's log", file=sys.stderr)
-
-    shell.showtraceback = showtraceback
+    from .._hardening import send_errors_to_server_log
+    send_errors_to_server_log(shell)
     kernel.implementation_version = ""
     kernel.language_info = {**kernel.language_info, "version": ""}
     shell.banner1 = ""                 # "Python 3.x … IPython x" (and IPython's tip of the day)

@@ -143,3 +143,119 @@ def test_a_preheated_kernel_takes_its_students_request_from_voilas_socket(monkey
     finally:
         stop["loop"].call_soon_threadsafe(stop["event"].set)
         thread.join(10)
+
+
+# -- crafted widget messages to a served explorer: no traceback reaches the page ---------------
+
+#: a cell added to the explorer: a button whose callback raises, one that warns, one that
+#: starts a thread that raises (what a page can make a kernel do with a click)
+_TRAPS = """import threading, warnings
+import ipywidgets as W
+def boom(_):
+    raise RuntimeError('secret /srv/boom.py')
+traps = [W.Button(description=d) for d in ('boom', 'warn', 'thread')]
+traps[0].on_click(boom)
+traps[1].on_click(lambda _: warnings.warn('secret /srv/warn.py'))
+traps[2].on_click(lambda _: threading.Thread(target=lambda: 1 / 0, name='trap').start())
+display(W.HBox(traps))"""
+
+
+@pytest.fixture(scope="module")
+def served_explorer(tmp_path_factory):
+    """(base URL, Voila's log) of the explorer, plus :data:`_TRAPS`, served as ``make app`` does."""
+    import pathlib
+
+    from serving import start_voila, stop
+    root = pathlib.Path(__file__).resolve().parents[2]
+    folder = tmp_path_factory.mktemp("served")
+    nb = nbformat.read(root / "apps" / "explorer.ipynb", as_version=4)
+    nb.cells.append(nbformat.v4.new_code_cell(_TRAPS))
+    nbformat.write(nb, folder / "explorer.ipynb")
+    log = folder / "voila.log"
+    # ipykernel pipes a kernel's stderr descriptor to the page except under pytest, which it
+    # recognises by this variable: without it the kernel is the one a class gets
+    os.environ.pop("PYTEST_CURRENT_TEST", None)
+    proc, url = start_voila(folder / "explorer.ipynb", log, env={"NUMBA_CACHE_DIR": str(root / ".numba-cache")}
+                            if (root / ".numba-cache").is_dir() else None, timeout=120)
+    yield url, log
+    stop(proc)
+
+
+def _crafted(c):
+    """(name, coroutine function sending it, what the server's log must then hold, whether the
+    page gets the one-line notice) for each kind of message a page can craft."""
+    speed = c.find("FloatSliderModel", description="speed (rpm)")
+    preset = c.find("DropdownModel", description="preset")
+    boom, warn, thread = (c.find("ButtonModel", description=d) for d in ("boom", "warn", "thread"))
+    assert None not in (speed, preset, boom, warn, thread)
+
+    def update(model, state, **extra):
+        return lambda: c._send({"comm_id": model, "data": {"method": "update", "state": state,
+                                                             "buffer_paths": [], **extra}}, "comm_msg")
+
+    def raw(content, kind="comm_msg"):
+        return lambda: c._send(content, kind)
+    click = {"method": "custom", "content": {"event": "click"}}
+    return [
+        ("a wrong-type value to the speed slider", update(speed, {"value": "DROP TABLE"}), "TraitError", True),
+        ("an out-of-range value", update(speed, {"value": 1e12}), None, False),
+        ("an unknown trait", update(speed, {"no_such_trait": 3}), None, False),
+        ("an index past the preset's options", update(preset, {"index": 99}), "TraitError", True),
+        ("a state that is not a table", update(speed, "DROP TABLE"), "Traceback", True),
+        ("a buffer path with no buffer", update(speed, {"value": 3000}, buffer_paths=[["value"]]), None, False),
+        ("a message without a method", raw({"comm_id": speed, "data": {}}), "Traceback", True),
+        ("a comm message without a comm", raw({"data": {"method": "update"}}), "Exception in message handler", False),
+        ("a widget the kernel does not have", raw({"comm_id": "x" * 32, "target_name": "jupyter.widget",
+                                                   "data": {"state": {"_model_name": "NoSuchModel"}}}, "comm_open"),
+         "Exception opening comm", False),
+        ("a comm target the kernel does not have", raw({"comm_id": "y" * 32, "target_name": "no.such", "data": {}},
+                                                       "comm_open"), "No such comm target", False),
+        ("a click on a button whose callback raises", raw({"comm_id": boom, "data": click}), "secret /srv/boom.py", True),
+        ("a click on a button that warns", raw({"comm_id": warn, "data": click}), "secret /srv/warn.py", False),
+        ("a click that starts a thread that raises", raw({"comm_id": thread, "data": click}), "ZeroDivisionError",
+         False),
+    ]
+
+
+def test_no_crafted_widget_message_gets_a_traceback_to_the_page(served_explorer):
+    """Every kind of message a page can craft to a served explorer (issue 32's red team): the
+    page gets at most the one line naming the exception's type, never a traceback, a server
+    path or the exception's text; the server's log gets the traceback."""
+    import asyncio
+    import time
+
+    from client import DashboardClient
+    from helpers import in_thread
+    from gearlab._hardening import NOTICE
+
+    url, log = served_explorer
+
+    async def attack():
+        seen = {}
+        async with await DashboardClient.open(url, timeout=300) as c:
+            assert await c.wait_for_dashboard("f_m =", timeout=300)
+            for name, send, logged, notice in _crafted(c):
+                start, mark = len(c.outputs), log.stat().st_size
+                sent = await send()
+                assert await c._until(lambda: sent in c._idle, 30), name
+                deadline = time.monotonic() + 10                # a thread's error comes after idle
+                while logged and logged not in log.read_text()[mark:] and time.monotonic() < deadline:
+                    await asyncio.sleep(0.2)
+                await asyncio.sleep(0.5)
+                lines = [line for o in c.outputs[start:] for line in
+                         (o["content"].get("text", "") + "\n".join(o["content"].get("traceback", []))).splitlines()]
+                seen[name] = lines, log.read_text()[mark:]
+                assert logged is None or logged in seen[name][1], (name, seen[name][1][-2000:])
+                if name == "an out-of-range value":
+                    assert c.value(c.find("FloatSliderModel", description="speed (rpm)")) == 35000   # clamped
+                if notice:
+                    assert len(lines) == 1 and lines[0].startswith(NOTICE.split("(")[0]), (name, lines)
+                else:
+                    assert lines == [], (name, lines)
+        return seen
+
+    seen = in_thread(attack)
+    page = "\n".join(line for lines, _ in seen.values() for line in lines)
+    for leak in ("Traceback", "secret", ".py", "/work", "/srv", "File \""):
+        assert leak not in page, leak
+    assert "TraitError" in page and "RuntimeError" in page           # the type is named
