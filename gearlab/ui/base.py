@@ -30,6 +30,7 @@ from ..plot import Panel
 from ..plot.views import POINTS as TRACE_POINTS
 from .serve import served
 from .session import RESTORED, SessionGuard, settings_query
+from .upload import Upload
 
 __all__ = ["App", "TRACE_POINTS", "MAX_SHARE", "MAX_RUN_STEPS", "close_widgets"]
 
@@ -220,8 +221,7 @@ class App(traitlets.HasTraits):
         self._custom = None                                  # bytes of the uploaded file
         self.upload = None
         if self.upload_spec is not None:
-            self.upload = W.FileUpload(accept=self.upload_spec[3], multiple=False,
-                                       description=self.upload_spec[2])
+            self.upload = Upload(accept=self.upload_spec[3], description=self.upload_spec[2])
             self.upload.observe(self._uploaded, names="value")
         self._build_panels()
         self._building = False
@@ -262,7 +262,7 @@ class App(traitlets.HasTraits):
         files = change["new"]
         if not files:
             return
-        self._custom = bytes(files[0]["content"])[:10_000_000]   # a table is small
+        self._custom = bytes(files[0]["content"])               # at most MAX_UPLOAD_BYTES (Upload)
         setting, value = self.upload_spec[:2]
         self.set(**{setting: value})
 

@@ -157,3 +157,26 @@ def test_the_configuration_it_writes_loads(tmp_path, config_text):
     path = tmp_path / "good.toml"
     path.write_text(config_text)
     assert load_config(path).operating == OP
+
+
+def test_the_upload_takes_a_table_and_refuses_a_file_past_its_limit_saying_how_large_it_may_be(tmp_path):
+    """The dashboards' upload: a file the page refused (past the limit, so never sent: past
+    10 MiB the server drops the websocket) and a file that arrives too large anyway are each
+    said beside the button with the limit; a table is taken into the dashboard."""
+    from gearlab.ui import Dashboard
+    from gearlab.ui.upload import MAX_UPLOAD_BYTES
+
+    dash = Dashboard(preset="unity", duration=0.02, background=False)
+    upload = dash.upload
+    upload._handle_custom_msg({"refused": "big.csv", "size": 12_582_912}, [])
+    assert upload.refusal == "big.csv is 12.6 MB; a file here may be at most 2 MB" and dash._custom is None
+    upload._handle_custom_msg({"name": "crafted.csv"}, [memoryview(b"1" * (MAX_UPLOAD_BYTES + 1))])
+    assert upload.refusal == "crafted.csv is 2.0 MB; a file here may be at most 2 MB" and dash._custom is None
+    upload._handle_custom_msg({"name": "empty.csv"}, [])
+    assert upload.refusal == "empty.csv did not arrive"
+    path = tmp_path / "k.csv"
+    save_stiffness_csv(path, PAIR, 50)
+    upload._handle_custom_msg({"name": "k.csv", "size": path.stat().st_size}, [memoryview(path.read_bytes())])
+    assert upload.refusal == "" and dash._custom == path.read_bytes()
+    assert dash.settings.stiffness == "custom file" and "custom file stiffness" in dash.message.value
+    dash.close()
