@@ -45,7 +45,7 @@ function render({ model, el }) {
       model.send({ refused: file.name, size: file.size });
       return;
     }
-    model.send({ name: file.name, size: file.size }, [await file.arrayBuffer()]);
+    model.send({ name: file.name, size: file.size }, undefined, [await file.arrayBuffer()]);
   });
   label.append(name, input, note);
   el.appendChild(label);
