@@ -50,6 +50,8 @@ __all__ = ["main"]
 #: a speed sweep's defaults (``--from``, ``--to``, ``--points``) and its most points
 _SWEEP = {"start": 500.0, "stop": 8000.0, "points": 41}
 MAX_POINTS = 10_000
+#: the most a speed sweep records at each speed, s
+MAX_SWEEP_DURATION = 0.25
 
 
 #: flags under their old names (deprecated, removed in 0.3) → the Scenario field they set
@@ -237,12 +239,16 @@ def _sweep(args) -> int:
     if args.out and not args.out.endswith(".csv"):
         raise ValueError(f"--out {args.out!r}: the file name must end in .csv")
     speeds = np.linspace(args.start, args.stop, args.points)
+    duration = min(run.duration, MAX_SWEEP_DURATION)
+    if duration < run.duration:
+        print(f"gearlab: warning: a sweep records at most {MAX_SWEEP_DURATION:g} s at each speed; "
+              f"the duration {run.duration:g} s is cut to it", file=sys.stderr)
     directions = ("up", "down") if args.direction == "both" else (args.direction,)
     if args.direction == "both":                  # the two directions side by side, on two processes
         sweeps = list(speed_sweeps_both_ways(run.pair, run.operating.torque, speeds, run.scenario,
-                                             duration=min(run.duration, 0.25), workers=args.workers))
+                                             duration=duration, workers=args.workers))
     else:
-        sweeps = [speed_sweep(run.pair, run.operating.torque, speeds, run.scenario, duration=min(run.duration, 0.25),
+        sweeps = [speed_sweep(run.pair, run.operating.torque, speeds, run.scenario, duration=duration,
                               workers=args.workers, progress=not args.json, scheduler=args.scheduler,
                               checkpoint=args.checkpoint, direction=args.direction)]
     rows = [row for s in sweeps for row in s.rows()]

@@ -130,3 +130,8 @@ def test_fewer_harmonics_at_that_speed_run(capsys):
     assert main(["noise", "--preset", "unity", "--speed", "30000", "--duration", "0.02", "--harmonics", "3",
                  "--json"]) == 0
     assert json.loads(capsys.readouterr().out)["frequencies_Hz"] == pytest.approx([14000, 28000, 42000])
+
+
+def test_a_sweep_says_it_cuts_a_longer_duration(capsys):
+    assert main(["sweep", "--points", "2", "--workers", "1", "--duration", "9000", "--json"]) == 0
+    assert "a sweep records at most 0.25 s at each speed; the duration 9000 s is cut to it" in capsys.readouterr().err
