@@ -349,21 +349,20 @@ def sound_pressure_levels(response: "Response", transfer_functions: TransferFunc
         raise TypeError("sound_pressure_levels transfer_functions must be gearlab.acoustics."
                         f"TransferFunctions, got {type(tf).__name__}")
     f_m = response.mesh_frequency
+    orders = np.arange(1, harmonics + 1)
+    n = _record_length(response, len(response.t))
     h = response.t[1] - response.t[0]
-    nyquist = 0.5 / h
-    if harmonics * f_m >= nyquist:
-        fit = math.ceil(nyquist / f_m) - 1
-        raise ValueError(f"sound_pressure_levels harmonics = {harmonics}: harmonic {harmonics} of the mesh frequency "
-                         f"is {harmonics * f_m:.0f} Hz, at or above the run's Nyquist frequency {nyquist:.0f} Hz; "
+    bins = np.round(orders * f_m * n * h).astype(int)     # the harmonics' lines
+    fit = int(np.count_nonzero(bins <= n // 2))           # the last line is the Nyquist frequency's
+    if fit < harmonics:
+        raise ValueError(f"sound_pressure_levels harmonics = {harmonics}: harmonic {fit + 1} of the mesh frequency is "
+                         f"{(fit + 1) * f_m:.0f} Hz, above the run's Nyquist frequency {0.5 / h:.0f} Hz; "
                          + (f"ask for at most {fit} (--harmonics) or " if fit else "")
                          + "record the run at a higher sample_rate (the [run] table of a configuration)")
-    orders = np.arange(1, harmonics + 1)
     gamma_h = tf(orders * f_m)                    # raises if a harmonic is outside the table
-    n = _record_length(response, len(response.t))
     freqs = np.fft.rfftfreq(n, h)
     keep = (freqs > 0) & (freqs <= (harmonics + 0.5) * f_m) & tf.covers(freqs)
     line_f = freqs[keep]
-    bins = np.round(orders * f_m * n * h).astype(int)     # the harmonics' lines
     rms_sq = {"loa": 0.0, "oloa": 0.0}
     for who in _MEMBERS[member]:
         for direction, coordinate in (("loa", f"{who}_y"), ("oloa", f"{who}_x")):

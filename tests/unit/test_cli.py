@@ -102,8 +102,8 @@ def test_noise_with_a_bad_transfer_file_exits_2_with_one_line(tmp_path):
 
 @pytest.mark.parametrize("args,words", [
     (["noise", "--preset", "unity", "--speed", "30000", "--duration", "0.02"],
-     "harmonic 5 of the mesh frequency is 70000 Hz, at or above the run's Nyquist frequency 56000 Hz; "
-     "ask for at most 3 (--harmonics)"),
+     "harmonic 5 of the mesh frequency is 70000 Hz, above the run's Nyquist frequency 56000 Hz; "
+     "ask for at most 4 (--harmonics)"),
     (["sweep", "--monte-carlo", "3", "--checkpoint", "mc.jsonl"], "--checkpoint: only for a speed sweep"),
     (["sweep", "--monte-carlo", "3", "--out", "mc.csv", "--points", "5"], "--out, --points: only for a speed sweep"),
     (["sweep", "--direction", "both", "--checkpoint", "both.jsonl"], "it takes no --checkpoint"),
