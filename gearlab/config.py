@@ -102,8 +102,8 @@ def load_config(path) -> RunConfig:
     except (tomllib.TOMLDecodeError, UnicodeDecodeError) as exc:
         raise ValueError(f"configuration {name!r}: not valid TOML ({exc})") from None
     except RecursionError:
-        raise ValueError(f"configuration {name!r}: nested too deeply; a run configuration has tables two "
-                         "levels deep ([pair.pinion]) and arrays of numbers at most") from None
+        raise ValueError(f"configuration {name!r}: nested too deeply; a run configuration's tables go two "
+                         "levels deep at most ([pair.pinion])") from None
     try:
         pair, operating, scenario = parameters_from_config(data)
         run = data.get("run", {})
