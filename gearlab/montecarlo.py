@@ -81,25 +81,19 @@ class MonteCarloResult(Plottable):
         return _estimate(100 * (self.samples[changed, :, i] / self.samples[reference, :, i] - 1))
 
 
-#: samples a realisation stores (its statistics are taken over every step by the kernel)
-KEPT_SAMPLES = 1000
-
 #: the most realisations per job: enough that the cost of shipping a job (to a process or a
 #: Dask worker) is small beside it, few enough that progress moves and the load stays balanced
 CHUNK = 10
 
 
 def _chunk(args):
-    """The std tables of a run of realisations, shape (realisations, scenarios, coordinates)."""
-    from .analysis import std_table
-    from .simulate import simulate
+    """The acceleration stds of a run of realisations, shape (realisations, scenarios, coordinates):
+    each over every step of its run, as ``simulate(...).acceleration_std``, without its samples."""
+    from .simulate import acceleration_std
 
     pair, operating, scenarios, seeds, duration = args
-    # the std tables come from the kernel's running moments over every step: a few samples suffice
-    tables = [[std_table(simulate(pair, operating, replace(sc, seed=seed), duration=duration,
-                                  sample_rate=KEPT_SAMPLES / duration)) for sc in scenarios]
-              for seed in seeds]
-    return [[[table[c] for c in COORDINATES] for table in row] for row in tables]
+    return [[acceleration_std(pair, operating, replace(sc, seed=seed), duration) for sc in scenarios]
+            for seed in seeds]
 
 
 def monte_carlo(pair: GearPair, operating: Operating, scenarios: Scenario | Sequence[Scenario],

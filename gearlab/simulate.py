@@ -7,6 +7,7 @@ import math
 import threading
 import warnings
 from collections.abc import Mapping
+from typing import NamedTuple
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -198,6 +199,115 @@ def _positive(name: str, value, hi: float, unit: str) -> float:
     return v
 
 
+class _Setup(NamedTuple):
+    """What :func:`simulate` works out before it integrates (see :func:`_setup`)."""
+
+    scenario: Scenario
+    table: MeshTable
+    P: np.ndarray
+    dt: float
+    mesh_args: tuple
+    teeth: np.ndarray
+    y0: np.ndarray
+    start: str
+    n_tr: int
+    n_rec: int
+    stride: int
+    dt_max: float
+    mode: str
+
+
+def _setup(pair, operating, scenario, duration, dt, transient, sample_rate, initial_state, mesh, te, tabulate,
+           max_steps) -> _Setup:
+    """Check :func:`simulate`'s arguments and work out its run: the step, the kernel's arrays, the
+    start (periodic or after a transient of n_tr steps), the recorded steps and the stride."""
+    for name, value, cls in (("pair", pair, GearPair), ("operating", operating, Operating)):
+        if not isinstance(value, cls):
+            raise TypeError(f"simulate {name} must be a gearlab.{cls.__name__}, got {type(value).__name__}")
+    scenario = Scenario() if scenario is None else scenario
+    if not isinstance(scenario, Scenario):
+        raise TypeError(f"simulate scenario must be a gearlab.Scenario, got {type(scenario).__name__}")
+    duration = _positive("duration", duration, 1e4, "s")
+
+    if mesh is not None and not isinstance(mesh, MeshTable):
+        raise TypeError(f"simulate mesh must be a gearlab.MeshTable, got {type(mesh).__name__}")
+    if te is not None and not isinstance(te, TransmissionErrorTable):
+        raise TypeError(f"simulate te must be a gearlab.TransmissionErrorTable, got {type(te).__name__}")
+    table, k_start, k_mean, k_max, w_max, dt_max, mode, decay = (
+        _pair_analysis(pair) if mesh is None else _analysis(pair, mesh))
+    P = kernel_parameters(pair, operating, scenario, k_mean)
+    t_mesh = P[K.T_MESH]
+    if dt is None:
+        dt = t_mesh / math.ceil(t_mesh * w_max / AUTO_OMEGA_DT)
+    else:
+        dt = _positive("dt", dt, 1.0, "s")
+        if dt > dt_max:
+            raise ValueError(
+                f"simulate dt = {dt:.4g} s is past the RK4 stability limit {dt_max:.4g} s of this "
+                f"model, set by its {mode} at the stiffest mesh instant ({k_max:.3g} N/m); "
+                f"use dt <= {dt_max:.4g} s, or dt=None to choose an accurate step")
+    if transient is not None and (isinstance(transient, bool) or not isinstance(transient, (int, float))
+                                  or not (math.isfinite(transient) and 0 <= transient <= 1e4)):
+        raise ValueError(f"simulate transient = {transient!r} s is out of range: must be in [0, 1e4] s")
+    if isinstance(max_steps, bool) or not isinstance(max_steps, int) or max_steps < 1:
+        raise ValueError(f"max_steps = {max_steps!r}: it must be a whole number of steps ≥ 1")
+    _check_steps(transient or 0.0, duration, dt, t_mesh, max_steps)
+    y0 = static_state(pair, operating, scenario, k_start)
+    if initial_state is not None:
+        given = np.asarray(initial_state, dtype=float)
+        if given.shape != (12,) or not np.all(np.isfinite(given)):
+            raise ValueError(f"simulate initial_state must be 12 finite numbers (displacements in m and rad, then "
+                             f"velocities), got shape {given.shape}")
+        y0 = given.copy()
+    mesh_args = (P, table.breakpoints, table.coefficients, table.signs)
+    teeth = tooth_table(pair, scenario)
+    origin = "the given state" if initial_state is not None else "static equilibrium"
+    if transient is None:
+        try:
+            y0, start = _kept_periodic_state(y0, dt, P, mesh_args, teeth, pair, te, tabulate,
+                                        follow=initial_state is not None)
+            # the random part of a random run starts from rest: let it settle to its stationary variance
+            transient = RANDOM_SETTLE / decay if scenario.is_random and decay > 0 else 0.0
+            if transient:
+                start += f", then {transient * 1e3:.3g} ms for the random excitation to settle"
+        except _NotPeriodic as why:
+            transient = 10.0 / decay if decay > 0 else 0.0
+            transient = min(max(transient, 20 * t_mesh), 1000 * t_mesh)
+            start = f"{origin}, then a {transient * 1e3:.3g} ms transient: {why}"
+    else:
+        start = f"{origin}, then a {transient * 1e3:.3g} ms transient (as asked)"
+    _check_steps(transient, duration, dt, t_mesh, max_steps)
+    n_tr = math.ceil(math.ceil(transient / t_mesh - 1e-9) * t_mesh / dt - 1e-9)  # whole mesh periods
+    stride = 1 if sample_rate is None else max(1, round(1 / (_positive("sample_rate", sample_rate, 1e9, "Hz") * dt)))
+    n_rec = math.ceil(duration / dt)
+    n_out = n_rec // stride + 1
+    if n_out > MAX_SAMPLES:
+        raise ValueError(f"simulate would store {n_out:,} samples (duration {duration:g} s at dt "
+                         f"{dt:.3g} s); the limit is {MAX_SAMPLES:,}: shorten duration or set sample_rate")
+    return _Setup(scenario, table, P, dt, mesh_args, teeth, y0, start, n_tr, n_rec, stride, dt_max, mode)
+
+
+def acceleration_std(pair: GearPair, operating: Operating, scenario: Scenario, duration: float) -> np.ndarray:
+    """The six acceleration standard deviations over every step of ``simulate(pair, operating,
+    scenario, duration)`` (its ``acceleration_std``, bit for bit) without its samples or its
+    :class:`Response`: what an ensemble keeps of a realisation, m/s² (rad/s² for rotations).
+    A run that grows without bound takes :func:`simulate`'s path, and its std over the samples
+    it kept before the stop (as :func:`gearlab.analysis.std_table` gives them)."""
+    _, table, P, dt, mesh_args, teeth, y0, _, n_tr, n_rec, _ = _setup(
+        pair, operating, scenario, duration, None, None, None, None, None, None, True, MAX_STEPS)[:11]
+    # the same excitation as simulate's (a shorter draw of the same streams: its first samples)
+    ext = random_excitation(pair, operating, scenario, table, dt, n_tr + n_rec)
+    try:
+        t0 = 0.0
+        if n_tr:
+            y0 = _run(y0, 0.0, dt, n_tr, n_tr, *mesh_args, ext[: 2 * n_tr + 1], teeth, tail=False)[0][-1]
+            t0 = n_tr * dt
+        return _run(y0, t0, dt, n_rec, n_rec, *mesh_args, ext[2 * n_tr:], teeth, tail=False)[-1]
+    except _Stopped:
+        r = simulate(pair, operating, scenario, duration)
+        return r.acceleration.array.std(axis=0) if r.acceleration_std is None else r.acceleration_std
+
+
 def simulate(pair: GearPair, operating: Operating, scenario: Scenario | None = None,
              duration: float = 0.25, dt: float | None = None, *,
              transient: float | None = None, sample_rate: float | None = None,
@@ -269,70 +379,10 @@ def simulate(pair: GearPair, operating: Operating, scenario: Scenario | None = N
     """
     from . import __version__
 
-    for name, value, cls in (("pair", pair, GearPair), ("operating", operating, Operating)):
-        if not isinstance(value, cls):
-            raise TypeError(f"simulate {name} must be a gearlab.{cls.__name__}, got {type(value).__name__}")
-    scenario = Scenario() if scenario is None else scenario
-    if not isinstance(scenario, Scenario):
-        raise TypeError(f"simulate scenario must be a gearlab.Scenario, got {type(scenario).__name__}")
-    duration = _positive("duration", duration, 1e4, "s")
-
-    if mesh is not None and not isinstance(mesh, MeshTable):
-        raise TypeError(f"simulate mesh must be a gearlab.MeshTable, got {type(mesh).__name__}")
-    if te is not None and not isinstance(te, TransmissionErrorTable):
-        raise TypeError(f"simulate te must be a gearlab.TransmissionErrorTable, got {type(te).__name__}")
-    table, k_start, k_mean, k_max, w_max, dt_max, mode, decay = (
-        _pair_analysis(pair) if mesh is None else _analysis(pair, mesh))
-    P = kernel_parameters(pair, operating, scenario, k_mean)
-    t_mesh = P[K.T_MESH]
-    if dt is None:
-        dt = t_mesh / math.ceil(t_mesh * w_max / AUTO_OMEGA_DT)
-    else:
-        dt = _positive("dt", dt, 1.0, "s")
-        if dt > dt_max:
-            raise ValueError(
-                f"simulate dt = {dt:.4g} s is past the RK4 stability limit {dt_max:.4g} s of this "
-                f"model, set by its {mode} at the stiffest mesh instant ({k_max:.3g} N/m); "
-                f"use dt <= {dt_max:.4g} s, or dt=None to choose an accurate step")
-    if transient is not None and (isinstance(transient, bool) or not isinstance(transient, (int, float))
-                                  or not (math.isfinite(transient) and 0 <= transient <= 1e4)):
-        raise ValueError(f"simulate transient = {transient!r} s is out of range: must be in [0, 1e4] s")
-    if isinstance(max_steps, bool) or not isinstance(max_steps, int) or max_steps < 1:
-        raise ValueError(f"max_steps = {max_steps!r}: it must be a whole number of steps ≥ 1")
-    _check_steps(transient or 0.0, duration, dt, t_mesh, max_steps)
-    y0 = static_state(pair, operating, scenario, k_start)
-    if initial_state is not None:
-        given = np.asarray(initial_state, dtype=float)
-        if given.shape != (12,) or not np.all(np.isfinite(given)):
-            raise ValueError(f"simulate initial_state must be 12 finite numbers (displacements in m and rad, then "
-                             f"velocities), got shape {given.shape}")
-        y0 = given.copy()
-    mesh_args = (P, table.breakpoints, table.coefficients, table.signs)
-    teeth = tooth_table(pair, scenario)
-    origin = "the given state" if initial_state is not None else "static equilibrium"
-    if transient is None:
-        try:
-            y0, start = _kept_periodic_state(y0, dt, P, mesh_args, teeth, pair, te, tabulate,
-                                        follow=initial_state is not None)
-            # the random part of a random run starts from rest: let it settle to its stationary variance
-            transient = RANDOM_SETTLE / decay if scenario.is_random and decay > 0 else 0.0
-            if transient:
-                start += f", then {transient * 1e3:.3g} ms for the random excitation to settle"
-        except _NotPeriodic as why:
-            transient = 10.0 / decay if decay > 0 else 0.0
-            transient = min(max(transient, 20 * t_mesh), 1000 * t_mesh)
-            start = f"{origin}, then a {transient * 1e3:.3g} ms transient: {why}"
-    else:
-        start = f"{origin}, then a {transient * 1e3:.3g} ms transient (as asked)"
-    _check_steps(transient, duration, dt, t_mesh, max_steps)
-    n_tr = math.ceil(math.ceil(transient / t_mesh - 1e-9) * t_mesh / dt - 1e-9)  # whole mesh periods
-    stride = 1 if sample_rate is None else max(1, round(1 / (_positive("sample_rate", sample_rate, 1e9, "Hz") * dt)))
-    n_rec = math.ceil(duration / dt)
+    run = _setup(pair, operating, scenario, duration, dt, transient, sample_rate, initial_state, mesh, te, tabulate,
+                 max_steps)
+    scenario, table, P, dt, mesh_args, teeth, y0, start, n_tr, n_rec, stride, dt_max, mode = run
     n_out = n_rec // stride + 1
-    if n_out > MAX_SAMPLES:
-        raise ValueError(f"simulate would store {n_out:,} samples (duration {duration:g} s at dt "
-                         f"{dt:.3g} s); the limit is {MAX_SAMPLES:,}: shorten duration or set sample_rate")
-
     ext = random_excitation(pair, operating, scenario, table, dt, n_tr + n_rec + stride)  # + the last interval
     if te is not None:
         if not len(ext):

@@ -6,7 +6,7 @@ import math
 import numpy as np
 import pytest
 
-from gearlab import Scenario, iso1328_tolerances, mesh_table, psd, simulate
+from gearlab import Scenario, iso1328_tolerances, mesh_table, monte_carlo, psd, simulate
 from gearlab.excitation import _ou, _per_tooth_te, random_excitation, tooth_errors
 from gearlab.montecarlo import spawn_seeds
 
@@ -174,3 +174,17 @@ def test_per_tooth_errors_put_shaft_order_sidebands_about_the_mesh_frequency(stu
 def test_scenario_rejects(kwargs, field):
     with pytest.raises((ValueError, TypeError), match=rf"Scenario\.{field}"):
         Scenario(**kwargs)
+
+
+def test_an_ensembles_realisation_is_simulates_run_of_its_seed_to_the_bit(study):
+    """monte_carlo keeps only each realisation's six acceleration stds, without its samples: they
+    are those of simulate's response for that realisation's seed, bit for bit, for every noise model."""
+    pair, op = study
+    scenarios = [Scenario(random_error=True, random_friction=True, seed=2),
+                 Scenario(random_error=True, noise_model="step", seed=2),
+                 Scenario(random_error=True, noise_model="per-tooth", seed=2)]
+    mc = monte_carlo(pair, op, scenarios, n=2, duration=0.03, workers=1)
+    for k, scenario in enumerate(scenarios):
+        for i, seed in enumerate(mc.seeds):
+            r = simulate(pair, op, dataclasses.replace(scenario, seed=seed), duration=0.03)
+            assert np.array_equal(mc.samples[k, i], r.acceleration_std), (scenario.noise_model, seed)
