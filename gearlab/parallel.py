@@ -7,7 +7,11 @@ arrives (and resume from what they saved).
 
 * ``scheduler=None``: a local process pool (``workers`` processes, all cores by default; 1 runs
   in this process). A worker that dies (the pool breaks) is replaced and its unfinished jobs
-  are resubmitted.
+  are resubmitted. Its workers are forked by a forkserver (spawned where there is none), never
+  from the calling process itself, which may have threads (a Jupyter kernel's, Dask's); the
+  forkserver loads gearlab's kernels once, so every pool's workers start with them. As with
+  any such start, a script that runs jobs must do so under ``if __name__ == "__main__":``
+  (its workers import it); a notebook need not.
 * ``scheduler="local"``: an embedded Dask ``LocalCluster`` with ``workers`` worker processes.
 * ``scheduler="tcp://host:8786"`` or a ``distributed.Client``: an existing Dask cluster. Its
   workers run gearlab's jobs some 20 % faster when started without Dask's default
@@ -19,6 +23,7 @@ with a ``RuntimeWarning``.
 
 from __future__ import annotations
 
+import multiprocessing
 import os
 import sys
 import warnings
@@ -55,21 +60,45 @@ def progress_bar(total: int, done: int = 0, what: str = "runs") -> Callable[[int
     return update
 
 
-def _die_with_parent(parent: int) -> None:
-    """Pool worker initializer: end this worker when ``parent`` (the process that started it)
-    dies, even by SIGKILL, instead of lingering with its memory (Linux: PR_SET_PDEATHSIG)."""
-    if sys.platform.startswith("linux"):
-        import ctypes
-        import signal
-        ctypes.CDLL(None).prctl(1, signal.SIGTERM)      # PR_SET_PDEATHSIG = 1
-    if os.getppid() != parent:                           # it died before the request took hold
+def _die_with_parent(owner: int) -> None:
+    """Pool worker initializer: end this worker when ``owner`` (the process that started the
+    pool) dies, even by SIGKILL, instead of lingering with its memory. Nothing else would tell it:
+    it holds both ends of its own queues, and its parent is the forkserver, which in turn lives
+    as long as a worker does. A daemon thread waits for the owner (on a pidfd where there is one)."""
+    import select
+    import threading
+    import time
+
+    def watch():
+        try:
+            select.select([os.pidfd_open(owner)], [], [])      # readable once it has ended
+        except (AttributeError, OSError):                     # no pidfds here (or it is gone already)
+            try:
+                while True:
+                    os.kill(owner, 0)
+                    time.sleep(0.5)
+            except OSError:
+                pass
         os._exit(1)
+
+    threading.Thread(target=watch, name="gearlab-owner-watch", daemon=True).start()
+
+
+def _context() -> multiprocessing.context.BaseContext:
+    """The local pools' start method: a fork of a process with threads can hold a lock one of them
+    had taken, and hang; a forkserver (preloading :mod:`gearlab._preload`) has none."""
+    if "forkserver" not in multiprocessing.get_all_start_methods():
+        return multiprocessing.get_context("spawn")
+    context = multiprocessing.get_context("forkserver")
+    context.set_forkserver_preload(["gearlab._preload"])
+    return context
 
 
 def _local(fn, jobs: dict, workers: int, retries: int) -> Iterator:
     attempts = Counter()
     while jobs:
-        pool = ProcessPoolExecutor(max_workers=workers, initializer=_die_with_parent, initargs=(os.getpid(),))
+        pool = ProcessPoolExecutor(max_workers=workers, mp_context=_context(), initializer=_die_with_parent,
+                                   initargs=(os.getpid(),))
         futures = {pool.submit(fn, job): i for i, job in jobs.items()}
         try:
             for future in as_completed(futures):

@@ -4,6 +4,7 @@ import dataclasses
 import json
 import multiprocessing
 import os
+import pathlib
 import signal
 
 import numpy as np
@@ -148,14 +149,25 @@ def test_pool_workers_end_when_their_parent_is_killed(tmp_path):
                       "                        gearlab.Scenario(random_error=True), n=400, duration=1.0, workers=2)\n")
     parent = subprocess.Popen([sys.executable, str(script)])
     try:
-        deadline = time.monotonic() + 60
-        while len(psutil.Process(parent.pid).children()) < 2 and time.monotonic() < deadline:
+        deadline = time.monotonic() + 120
+        workers = []                                       # forked by the pool's forkserver, not by the parent
+        while len(workers) < 2 and time.monotonic() < deadline:
             time.sleep(0.2)
-        workers = psutil.Process(parent.pid).children()
+            workers = [p for p in psutil.Process(parent.pid).children(recursive=True) if p.ppid() != parent.pid]
         assert len(workers) == 2
+        everything = psutil.Process(parent.pid).children(recursive=True)   # the forkserver's too
         time.sleep(1.0)                                    # working
     finally:
         parent.send_signal(signal.SIGKILL)
         parent.wait()
-    gone, alive = psutil.wait_procs(workers, timeout=10)
+    gone, alive = psutil.wait_procs(everything, timeout=10)
     assert not alive, [p.pid for p in alive]
+
+
+def test_local_pools_fork_their_workers_from_a_forkserver_not_from_the_caller():
+    """A fork of a process with threads (a Jupyter kernel's, Dask's) can inherit a lock one of them
+    held, and hang: the workers' parent is the pool's forkserver, not this (threaded) process."""
+    stat = pathlib.Path("/proc/self/stat")
+    lines = dict(run_jobs(pathlib.Path.read_text, [stat, stat], workers=2))
+    parents = {int(line.rsplit(")", 1)[1].split()[1]) for line in lines.values()}
+    assert os.getpid() not in parents and len(parents) == 1
