@@ -7,7 +7,8 @@ stiffness, no sub-steps, no options, storing the state of every step as the kern
 compiled here, for this measurement only. Printed per case: ns per step of the kernel's
 tabulated path, of its reference path (the mesh geometry worked out at every stage, as before
 the tabulation), and their ratios to the baseline (targets: ≤ 3× with every option off, ≤ 5×
-with all on).
+with all on). Then ``simulate`` of 1 s end to end (setup, tables, shooting, output) against the
+baseline's second (target: ≤ 3×), and a dashboard-size 0.2 s run.
 """
 
 from __future__ import annotations
@@ -20,13 +21,22 @@ import numpy as np
 from numba import njit
 
 import gearlab
-from bench_random import best_of              # (this directory is on the path of a script run from it)
 from gearlab import _kernels as K
 from gearlab.excitation import random_excitation, tooth_table
 from gearlab.model import kernel_parameters, mesh_table, static_state
 
-run = importlib.import_module("gearlab.simulate")._run
+simulate_module = importlib.import_module("gearlab.simulate")
+run = simulate_module._run
 PAIR, OP = gearlab.presets.study_pair(), gearlab.presets.study_operating()
+
+
+def best_of(fn, repeat=5):
+    best = float("inf")
+    for _ in range(repeat):
+        t0 = time.perf_counter()
+        fn()
+        best = min(best, time.perf_counter() - t0)
+    return best
 
 
 @njit(cache=True, error_model="numpy")
@@ -133,18 +143,36 @@ def main():
         base, fast, ref = (min(times[k]) / n_steps for k in ("base", "fast", "ref"))
         print(f"  {label:58s} {base * 1e9:6.1f} ns {fast * 1e9:7.1f} ns {fast / base:5.1f}x "
               f"{ref * 1e9:7.1f} ns {ref / base:5.1f}x")
-    # what a dashboard update computes: the explorer's default 0.2 s run and its spectrum, for the
-    # settings a student toggles, by this release's path and by the previous one's (the reference
-    # kernel after the full transient, ten time constants)
-    print("\ndashboard update compute (simulate 0.2 s + PSD, best of 9)")
-    for label, scenario in (("deterministic", gearlab.Scenario()),
-                            ("random error", gearlab.Scenario(random_error=True)),
-                            ("random error and friction", gearlab.Scenario(random_error=True, random_friction=True))):
-        def update(**kw):
-            gearlab.psd(gearlab.simulate(PAIR, OP, scenario, duration=0.2, **kw), "pinion_y")
-        now = best_of(update, 9)
-        before = best_of(lambda: update(tabulate=False, transient=0.0927), 9)
-        print(f"  {label:28s} {now * 1e3:6.1f} ms, previous path {before * 1e3:6.1f} ms: {before / now:.2f}x faster")
+    end_to_end(baseline)
+
+
+def end_to_end(baseline, repeat=7):
+    """``simulate(study pair, study operating, duration=1.0)`` end to end against the minimal
+    kernel over the same second, each timed beside a baseline run: the first run of a pair (its
+    mesh table and analysis, the shooting), a new operating point of a known pair (the shooting:
+    the torque moves by a milli-newton-metre each time), the same run again (everything kept), and
+    a dashboard-size 0.2 s run at a new operating point (target: <= 3x for a new operating point)."""
+    cases = {
+        "1 s, first run of its pair": (1.0, True),
+        "1 s, a new operating point": (1.0, False),
+        "1 s, the same run again": (1.0, None),
+        "0.2 s, a new operating point": (0.2, False),
+    }
+    print(f"\nsimulate end to end against the minimal kernel over 1 s (medians of {repeat}, each beside a baseline)")
+    for label, (duration, cold) in cases.items():
+        ratios, times = [], []
+        for k in range(repeat):
+            op = OP if cold is None else gearlab.Operating(OP.speed_rpm, OP.torque + 1e-3 * (k + 1))
+            if cold:
+                simulate_module._kept_analysis.cache_clear()
+            t0 = time.perf_counter()
+            baseline()
+            base = time.perf_counter() - t0
+            t0 = time.perf_counter()
+            gearlab.simulate(PAIR, op, duration=duration)
+            times.append(time.perf_counter() - t0)
+            ratios.append(times[-1] / base)
+        print(f"  {label:32s} {np.median(times) * 1e3:7.1f} ms  {np.median(ratios):5.2f}x the minimal kernel's second")
 
 
 if __name__ == "__main__":

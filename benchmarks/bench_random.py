@@ -1,43 +1,63 @@
-"""Cost of randomness, and Monte Carlo parallel speed-up.
+"""Monte Carlo ensembles against the bare kernel, and the cost of randomness, in one process.
 
-Run: ``.venv/bin/python benchmarks/bench_random.py``. Prints the wall time of a 0.5 s run
-of the seed pair for each noise model, and for seed 002's tooth-pair model with waviness,
-against the deterministic single-mesh run (target: at most 1.5x), a Monte Carlo of 200 realisations
-of 0.5 s on one and on two processes (target speed-up >= 1.7x on 2 cores), and one of 1000
-realisations of 1 s on 2 cores (target <= 15 s) on local processes, on a Dask cluster started
-before (as a lab's would be) and on the embedded one, whose start is counted.
+Run: ``.venv/bin/python benchmarks/bench_random.py [n [repeat]]`` (1000 and 3 by default). Prints
+
+* the cost of a 0.5 s run of the seed pair for each noise model, and for seed 002's tooth-pair
+  model with waviness, against the deterministic single-mesh run;
+* ``monte_carlo(study pair, Scenario(random_error=True, random_friction=True), n, duration=1.0,
+  workers=2)`` on local processes, ``repeat`` times, each beside the *bare-kernel estimate*: n
+  times the minimal RK4 of one second (:func:`bench_kernel.minimal_rk4`) over two cores, timed
+  just before in two worker processes at once (so that it meets the machine as the ensemble's
+  workers do: on a shared machine a single thread's time would not, its session's two processes
+  sharing one autogroup's weight). Target: 1000 in <= 5 s where the estimate is 1.7 s, i.e. a
+  ratio <= 2.9. The pool's forkserver starts (and loads gearlab) once per process: its start is
+  printed apart;
+* the same ensemble on a Dask cluster started before (as a lab's would be), and that the numbers
+  are the same on both.
 """
 
 from __future__ import annotations
 
+import statistics
+import sys
 import time
-import warnings
 
 import dask
 import numpy as np
 
 import gearlab
+from bench_kernel import best_of, kernel_arguments, minimal_rk4   # (this directory is on a script's path)
 from gearlab import Scenario
+from gearlab.parallel import run_jobs
 
 PAIR, OP = gearlab.presets.study_pair(), gearlab.presets.study_operating()
+ENSEMBLE = Scenario(random_error=True, random_friction=True)
 
 
-def best_of(fn, repeat=5):
-    best = float("inf")
-    for _ in range(repeat):
-        t0 = time.perf_counter()
-        fn()
-        best = min(best, time.perf_counter() - t0)
-    return best
+def bare_second():
+    """A callable running the minimal RK4 over one second of the study pair at the automatic step."""
+    dt = gearlab.simulate(PAIR, OP, duration=1e-3).dt
+    n_steps = round(1.0 / dt)
+    k_lo, k_hi = gearlab.mesh_table(PAIR).extremes
+    y0, P, *_ = kernel_arguments(PAIR, Scenario(tooth_separation=False), dt, n_steps)
+    out = np.empty((n_steps, 12))
+    minimal_rk4(y0, dt, 10, P, k_hi, k_lo, PAIR.contact_ratio, out)
+    return lambda: minimal_rk4(y0, dt, n_steps, P, k_hi, k_lo, PAIR.contact_ratio, out)
 
 
-def main():
-    gearlab.warmup()
+def bare_job(k):
+    """In a worker: the wall time of one second of the minimal RK4, median of k after a first call, s."""
+    bare = bare_second()
+    bare()
+    return statistics.median(best_of(bare, 1) for _ in range(k))
+
+
+def randomness_cost():
     print("cost of a 0.5 s run of the seed pair (best of 5)")
     base = best_of(lambda: gearlab.simulate(PAIR, OP, duration=0.5))
     print(f"  {'deterministic':44s} {base * 1e3:7.1f} ms   1.00x")
     for label, sc in (("random error, band-limited", Scenario(random_error=True)),
-                      ("random error + friction, band-limited", Scenario(random_error=True, random_friction=True)),
+                      ("random error + friction, band-limited", ENSEMBLE),
                       ("random error + friction, per step", Scenario(random_error=True, random_friction=True,
                                                                       noise_model="step")),
                       ("random error (per tooth) + friction", Scenario(random_error=True, random_friction=True,
@@ -48,46 +68,43 @@ def main():
         w = best_of(lambda sc=sc: gearlab.simulate(PAIR, OP, sc, duration=0.5))
         print(f"  {label:44s} {w * 1e3:7.1f} ms   {w / base:.2f}x")
 
-    sc = Scenario(random_error=True, random_friction=True)
-    print("\nMonte Carlo: 200 realisations of 0.5 s (random error + friction)")
-    times = {}
-    for workers in (1, 2):
-        t0 = time.perf_counter()
-        mc = gearlab.monte_carlo(PAIR, OP, sc, n=200, duration=0.5, workers=workers)
-        times[workers] = time.perf_counter() - t0
-        print(f"  {workers} process{'es' if workers > 1 else '  '}: {times[workers]:6.2f} s "
-              f"({times[workers] / 200 * 1e3:.1f} ms per realisation)")
-    print(f"  parallel speed-up on 2 cores: {times[1] / times[2]:.2f}x")
-    print(f"  pinion y acceleration std: {mc.std('pinion_y')} m/s² (mean [95 % CI])")
 
-    print("\none realisation of 1 s (random error + friction), this release against the previous path")
-    now = best_of(lambda: gearlab.simulate(PAIR, OP, sc, duration=1.0))
-    before = best_of(lambda: gearlab.simulate(PAIR, OP, sc, duration=1.0, tabulate=False, transient=0.0927))
-    print(f"  periodic start, tabulated kernel: {now * 1e3:6.1f} ms; full transient, reference kernel: "
-          f"{before * 1e3:6.1f} ms; ratio {before / now:.2f}x")
+def ensemble(n, **kw):
+    """Wall time of the ensemble and the bare-kernel estimate taken just before it, s."""
+    estimate = n * statistics.median(t for _, t in run_jobs(bare_job, [5, 5], workers=2)) / 2
+    t0 = time.perf_counter()
+    result = gearlab.monte_carlo(PAIR, OP, ENSEMBLE, n=n, duration=1.0, workers=2, **kw)
+    return time.perf_counter() - t0, estimate, result
 
-    print("\nMonte Carlo: 1000 realisations of 1 s (random error + friction) on 2 cores (target <= 15 s)")
+
+def main(n=1000, repeat=3):
+    gearlab.warmup()
+    randomness_cost()
+    t0 = time.perf_counter()
+    gearlab.monte_carlo(PAIR, OP, ENSEMBLE, n=4, duration=0.01, workers=2)
+    print(f"\nthe pool's forkserver started, gearlab loaded in it, and a tiny ensemble: {time.perf_counter() - t0:.2f} s")
+    print(f"Monte Carlo: {n} realisations of 1 s (random error + friction) on 2 local processes")
+    walls, ratios = [], []
+    for _ in range(repeat):
+        wall, estimate, local = ensemble(n)
+        walls.append(wall)
+        ratios.append(wall / estimate)
+        print(f"  {wall:6.2f} s, bare-kernel estimate {estimate:5.2f} s: {ratios[-1]:.2f}x", flush=True)
+    print(f"  median {statistics.median(walls):.2f} s, {statistics.median(ratios):.2f}x the bare-kernel estimate "
+          f"(target <= 2.9x); pinion y acceleration std {local.std('pinion_y')} m/s²")
+
     from distributed import Client, LocalCluster
 
-    t0 = time.perf_counter()
     with dask.config.set({"distributed.nanny.pre-spawn-environ.MALLOC_TRIM_THRESHOLD_": None}):
         cluster = LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None)
     client = Client(cluster)
     client.run(gearlab.warmup)
-    warnings.filterwarnings("ignore", "Port .* is already in use")         # the embedded one's, below
-    print(f"  (a Dask cluster of 2 workers started, gearlab loaded in them: {time.perf_counter() - t0:.2f} s)")
-    results = {}
-    for label, kw in (("local processes", {}), ("Dask, started before", {"scheduler": client}),
-                      ("Dask, embedded (its start counted)", {"scheduler": "local"})):
-        t0 = time.perf_counter()
-        results[label] = gearlab.monte_carlo(PAIR, OP, sc, n=1000, duration=1.0, workers=2, **kw)
-        print(f"  {label:36s}: {time.perf_counter() - t0:6.2f} s")
+    wall, estimate, on_dask = ensemble(n, scheduler=client)
+    print(f"  Dask, a cluster of 2 started before: {wall:6.2f} s, {wall / estimate:.2f}x the bare-kernel estimate; "
+          f"the same numbers as on local processes: {np.array_equal(local.samples, on_dask.samples)}", flush=True)
     client.close()
     cluster.close()
-    local, *others = results.values()
-    print(f"  the same numbers on all: {all(np.array_equal(local.samples, o.samples) for o in others)}; "
-          f"pinion y acceleration std {local.std('pinion_y')} m/s²")
 
 
 if __name__ == "__main__":
-    main()
+    main(*(int(a) for a in sys.argv[1:3]))
