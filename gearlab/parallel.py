@@ -7,11 +7,10 @@ arrives (and resume from what they saved).
 
 * ``scheduler=None``: a local process pool (``workers`` processes, all cores by default; 1 runs
   in this process). A worker that dies (the pool breaks) is replaced and its unfinished jobs
-  are resubmitted. Its workers are forked by a forkserver (spawned where there is none), never
-  from the calling process itself, which may have threads (a Jupyter kernel's, Dask's); the
-  forkserver loads gearlab's kernels once, so every pool's workers start with them. As with
-  any such start, a script that runs jobs must do so under ``if __name__ == "__main__":``
-  (its workers import it); a notebook need not.
+  are resubmitted. A process with threads (a Jupyter kernel's, Dask's) has its workers forked
+  by a forkserver (spawned where there is none) that loads gearlab's kernels once, never from
+  itself; a script with no thread of its own forks them itself (a script that starts threads
+  before its jobs runs them under ``if __name__ == "__main__":``, as its workers import it).
 * ``scheduler="local"``: an embedded Dask ``LocalCluster`` with ``workers`` worker processes.
 * ``scheduler="tcp://host:8786"`` or a ``distributed.Client``: an existing Dask cluster. Its
   workers run gearlab's jobs some 20 % faster when started without Dask's default
@@ -86,7 +85,13 @@ def _die_with_parent(owner: int) -> None:
 
 def _context() -> multiprocessing.context.BaseContext:
     """The local pools' start method: a fork of a process with threads can hold a lock one of them
-    had taken, and hang; a forkserver (preloading :mod:`gearlab._preload`) has none."""
+    had taken, and hang, so a process with threads (a Jupyter kernel, Dask's client) forks its
+    workers from a forkserver (preloading :mod:`gearlab._preload`), which has none; a process with
+    no other thread (a script) forks them itself, so that its workers need not import the script
+    again (a script's three lines need no ``if __name__ == "__main__":``)."""
+    import threading
+    if threading.active_count() == 1 and "fork" in multiprocessing.get_all_start_methods():
+        return multiprocessing.get_context("fork")
     if "forkserver" not in multiprocessing.get_all_start_methods():
         return multiprocessing.get_context("spawn")
     context = multiprocessing.get_context("forkserver")

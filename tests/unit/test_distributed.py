@@ -135,26 +135,40 @@ def test_a_checkpoint_from_another_sweep_is_refused_and_a_cut_line_swallows_noth
     assert sorted(r["index"] for r in rows if "index" in r)[-1] == 2
 
 
-def test_pool_workers_end_when_their_parent_is_killed(tmp_path):
+@pytest.mark.parametrize("threaded", [False, True], ids=["script", "threaded"])
+def test_pool_workers_end_when_their_parent_is_killed(tmp_path, threaded):
     """A killed parent (SIGKILL: no chance to shut its pool down) must not leave its workers
-    running with their memory: the attack on the served dashboards found them lingering."""
+    running with their memory (the attack on the served dashboards found them lingering), whether
+    it forked them itself (a script) or its forkserver did (a process with threads)."""
     import subprocess
     import sys
     import time
 
     import psutil
     script = tmp_path / "parent.py"
-    script.write_text("import gearlab\nif __name__ == '__main__':\n"
-                      "    gearlab.monte_carlo(gearlab.presets.study_pair(), gearlab.presets.study_operating(),\n"
+    script.write_text("import threading, time, gearlab\nif __name__ == '__main__':\n"
+                      + ("    threading.Thread(target=time.sleep, args=(600,), daemon=True).start()\n" if threaded else "")
+                      + "    gearlab.monte_carlo(gearlab.presets.study_pair(), gearlab.presets.study_operating(),\n"
                       "                        gearlab.Scenario(random_error=True), n=400, duration=1.0, workers=2)\n")
     parent = subprocess.Popen([sys.executable, str(script)])
+
+    def workers():
+        found = []
+        for p in psutil.Process(parent.pid).children(recursive=True):
+            try:
+                line = " ".join(p.cmdline())
+            except psutil.Error:
+                continue
+            if "resource_tracker" not in line and not (p.ppid() == parent.pid and "forkserver" in line):
+                found.append(p)
+        return found
     try:
         deadline = time.monotonic() + 120
-        workers = []                                       # forked by the pool's forkserver, not by the parent
-        while len(workers) < 2 and time.monotonic() < deadline:
+        while len(workers()) < 2 and time.monotonic() < deadline:
             time.sleep(0.2)
-            workers = [p for p in psutil.Process(parent.pid).children(recursive=True) if p.ppid() != parent.pid]
-        assert len(workers) == 2
+        assert len(workers()) == 2
+        forked_by = {p.ppid() for p in workers()}
+        assert (forked_by == {parent.pid}) != threaded, forked_by        # a forkserver's with threads
         everything = psutil.Process(parent.pid).children(recursive=True)   # the forkserver's too
         time.sleep(1.0)                                    # working
     finally:
@@ -164,10 +178,25 @@ def test_pool_workers_end_when_their_parent_is_killed(tmp_path):
     assert not alive, [p.pid for p in alive]
 
 
-def test_local_pools_fork_their_workers_from_a_forkserver_not_from_the_caller():
+def test_a_process_with_threads_forks_its_workers_from_a_forkserver_not_from_itself(monkeypatch):
     """A fork of a process with threads (a Jupyter kernel's, Dask's) can inherit a lock one of them
-    held, and hang: the workers' parent is the pool's forkserver, not this (threaded) process."""
-    stat = pathlib.Path("/proc/self/stat")
-    lines = dict(run_jobs(pathlib.Path.read_text, [stat, stat], workers=2))
+    held, and hang: with a thread running, the workers' parent is the pool's forkserver, not this
+    process; with none (a script) the pool forks them itself, so its workers need not import the
+    script again."""
+    import threading
+    from gearlab import parallel
+    held = threading.Event()
+    thread = threading.Thread(target=held.wait, daemon=True)
+    thread.start()
+    try:
+        stat = pathlib.Path("/proc/self/stat")
+        lines = dict(run_jobs(pathlib.Path.read_text, [stat, stat], workers=2))
+    finally:
+        held.set()
+        thread.join()
     parents = {int(line.rsplit(")", 1)[1].split()[1]) for line in lines.values()}
     assert os.getpid() not in parents and len(parents) == 1
+    monkeypatch.setattr(threading, "active_count", lambda: 1)
+    assert parallel._context().get_start_method() == "fork"
+    monkeypatch.setattr(threading, "active_count", lambda: 2)
+    assert parallel._context().get_start_method() in ("forkserver", "spawn")
