@@ -86,6 +86,7 @@ class Stats:
     def __init__(self) -> None:
         self.waits: list[float] = []
         self.lost: list[str] = []
+        self.stranded: list[str] = []
 
     def note(self, waited: float, timeout: float, got: bool, what: str) -> None:
         """A wait that ended by its own timer with a message there is a lost wake-up (the
@@ -98,7 +99,9 @@ class Stats:
         w = sorted(self.waits) or [float("nan")]
         return (f"{level}: {rounds} rounds in {elapsed:.0f} s, LOST={len(self.lost)}, "
                 f"wait median {statistics.median(w) * 1e3:.1f} ms, max {w[-1] * 1e3:.0f} ms"
-                + (f"; lost: {self.lost[:5]}" if self.lost else ""))
+                + (f"; lost: {self.lost[:5]}" if self.lost else "")
+                + (f"; kernel held the request (STRANDED={len(self.stranded)}): {self.stranded[:5]}"
+                   if self.stranded else ""))
 
 
 async def _get_msg(sock: zmq.asyncio.Socket, timeout: float, stats: Stats, what: str) -> list | None:
@@ -218,15 +221,26 @@ async def level_channel(args) -> str:
         rounds = 0
         while rounds < args.rounds and time.monotonic() - t_start < args.seconds:
             rounds += 1
+            for _ in range(args.burst):             # requests whose replies cross the execute_request
+                kc.kernel_info()
             msg_id = kc.execute(code)
+            give_up = time.monotonic() + 4 * args.timeout
             for channel, kind in ((kc.shell_channel, "execute_reply"), (kc.iopub_channel, "status")):
                 while True:
                     t0 = time.monotonic()
+                    if t0 > give_up:
+                        stats.stranded.append(f"round {rounds}: no {kind} in {4 * args.timeout:.0f} s")
+                        break
                     try:
                         msg = await channel.get_msg(timeout=args.timeout)
                     except Empty:                   # the wait ran into its timeout
-                        stats.note(time.monotonic() - t0, args.timeout, _has_message(channel.socket),
-                                   f"{kind} round {rounds}")
+                        there = _has_message(channel.socket)
+                        stats.note(time.monotonic() - t0, args.timeout, there, f"{kind} round {rounds}")
+                        if not there and channel is kc.shell_channel:
+                            # nothing came: the kernel holds the request (its own lost wake-up)
+                            # until another message reaches its shell socket
+                            stats.stranded.append(f"round {rounds}")
+                            kc.kernel_info()
                         continue
                     stats.note(time.monotonic() - t0, args.timeout, True, f"{kind} round {rounds}")
                     if (msg["parent_header"].get("msg_id") == msg_id and msg["msg_type"] == kind
@@ -306,6 +320,8 @@ def main(argv=None) -> int:
     p.add_argument("--rounds", type=int, default=100000, help="stop after this many requests")
     p.add_argument("--timeout", type=float, default=5.0, help="each wait's timeout, s")
     p.add_argument("--outputs", type=int, default=20, help="output messages per request")
+    p.add_argument("--burst", type=int, default=0,
+                   help="channel: kernel_info requests sent just before each execute_request")
     p.add_argument("--events-coroutine", action="store_true")
     p.add_argument("--events-thread", action="store_true")
     p.add_argument("--outside-loop", action="store_true")
