@@ -1,13 +1,17 @@
-"""Hunt for a lost ZeroMQ wake-up in an asyncio client, outside gearlab.
+"""Hunt for a lost ZeroMQ wake-up, outside gearlab (the write-up is docs/upstream.md).
 
-Three levels, each bounded in time (``--seconds``) and count (``--rounds``):
+Four levels, each bounded in time (``--seconds``) and count (``--rounds``):
 
 ``zmq``      plain pyzmq + asyncio: a peer process (sync pyzmq, a ROUTER "shell" and a PUB "iopub"
              written from a second thread, as ipykernel does) answers requests; the client waits as
              jupyter_client's ``AsyncZMQSocketChannel.get_msg`` does (``await socket.poll(timeout)``,
              then ``recv_multipart``), on both sockets at once, with a 1 s ticker beside them.
 ``channel``  jupyter_client's ``AsyncKernelManager``/``AsyncKernelClient`` and a real ipykernel:
-             execute a cell that prints and returns, wait for its reply and its idle status.
+             execute a cell that prints and returns, wait for its reply and its idle status;
+             ``--burst N`` sends N kernel_info requests just before each execute_request, so
+             that replies cross requests. A shell wait that ends with nothing at the client is
+             a request the kernel holds (STRANDED: ipykernel 7.0-7.3's own lost wake-up); the
+             kernel is the one on ``PYTHONPATH`` (an unpacked wheel there, to compare versions).
 ``nbclient`` nbclient's ``NotebookClient`` executing a trivial notebook, once per round.
 ``stale``    a socket closed under its registered reader (a ``ZMQStream`` whose socket is closed
              first), then a new socket that gets the same file descriptor number.
@@ -19,7 +23,8 @@ the suspected triggers: ``--events-coroutine`` (``sock.get(zmq.EVENTS)`` from an
 describes), ``--outside-loop`` (sockets created before the loop runs), ``--tornado`` (tornado's
 IOLoop instead of ``asyncio.run``). Run ``python3 -c "while True: pass" &`` beside it for load.
 
-Prints one line per level: rounds, lost wake-ups, and the waits' median and maximum.
+Prints one line per level: rounds, lost wake-ups, requests the kernel held, and the waits'
+median and maximum.
 """
 
 from __future__ import annotations
