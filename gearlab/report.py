@@ -16,6 +16,7 @@ import os
 from .analysis import psd, std_table
 from .io import _atomic_write, config_of
 from .plot import figure, views_of
+from .plot.views import describe
 
 __all__ = ["report_html", "save_report", "report_format", "FORMATS"]
 
@@ -29,8 +30,8 @@ def _title(r) -> str:
             f"{len(r.t)} samples; gearlab {r.version}")
 
 
-def _figure(r):
-    return figure(views_of(r), title=_title(r))
+def _figure(r, shown=None):
+    return figure(shown or views_of(r), title=_title(r))
 
 
 def report_html(response) -> str:
@@ -44,10 +45,15 @@ def report_html(response) -> str:
     from matplotlib import rc_context
 
     svg = io.StringIO()
+    shown = views_of(r)
     with rc_context({"svg.fonttype": "none"}):                     # text stays text
-        _figure(r).savefig(svg, format="svg")
+        _figure(r, shown).savefig(svg, format="svg")
     svg_text = svg.getvalue()
     svg_text = svg_text[svg_text.index("<svg"):]                     # inline: no XML prologue
+    # the figures' text alternative: the image named, and described by what each panel shows
+    svg_text = svg_text.replace("<svg", '<svg role="img" aria-label="the standard figures of this run" '
+                                'aria-describedby="figures-text"', 1)
+    alt = "".join(f"<li>{html.escape(describe(v))}</li>" for v in shown)
     tab = std_table(r)
     rows = "".join(f"<tr><th>{m}</th>" + "".join(f"<td>{tab[f'{m}_{c}']:.4g}</td>" for c in ("x", "y", "theta"))
                    + "</tr>" for m in ("pinion", "gear"))
@@ -59,7 +65,7 @@ def report_html(response) -> str:
 pre{{background:#f5f5f5;padding:8px;font-size:11px}} svg{{max-width:100%;height:auto}}</style></head><body>
 <h1>gearlab report</h1>
 <p>{html.escape(_title(r))}.</p>
-{svg_text}
+<figure>{svg_text}<figcaption><ul id="figures-text">{alt}</ul></figcaption></figure>
 <h2>Standard deviation of the accelerations</h2>
 <table><tr><th></th><th>x (m/s²)</th><th>y (m/s²)</th><th>θ (rad/s²)</th></tr>{rows}</table>
 <h2>Lines near the mesh harmonics (pinion y)</h2><ul>{peaks}</ul>

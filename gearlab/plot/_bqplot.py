@@ -1,18 +1,79 @@
 """Interactive panels (bqplot): a figure that draws :class:`~gearlab.plot.views.View` objects,
 the current one in colour and a baseline in grey, reusing its marks from one view to the next
-so that an update is one burst of binary-buffer messages."""
+so that an update is one burst of binary-buffer messages. Under each figure its text
+alternative (:func:`~gearlab.plot.views.describe`, and the numbers as a table on request)
+follows every redraw; the figure is an image named by its title and described by that text."""
 
 from __future__ import annotations
 
 import math
 
+import html
+
+import anywidget
 import bqplot as bq
 import ipywidgets as W
 import numpy as np
+import traitlets
 
-from .views import View
+from .views import View, describe, table
 
 __all__ = ["Panel", "Grid"]
+
+#: the text alternative under a figure: it names and describes the panel's bqplot figure (role
+#: img, aria-label, aria-describedby), which bqplot leaves without either, as the figure appears
+#: and at every change
+_ALT_ESM = r"""
+let count = 0;
+function render({ model, el }) {
+  const id = "gearlab-alt-" + (++count) + "-" + Math.random().toString(36).slice(2, 8);
+  const text = document.createElement("p"); text.id = id; text.className = "gearlab-alt";
+  text.style.cssText = "margin:2px 8px;font-size:12px;color:#333;max-width:60em";
+  const more = document.createElement("details"); more.className = "gearlab-alt-table";
+  more.style.cssText = "margin:0 8px 6px;font-size:12px;color:#333";
+  const summary = document.createElement("summary"); summary.textContent = "numbers of this figure as a table";
+  const body = document.createElement("div");
+  more.append(summary, body); el.append(text, more);
+  const name = () => {
+    const fig = el.closest(".gearlab-panel")?.querySelector(".bqplot.figure");
+    if (!fig) return false;
+    fig.setAttribute("role", "img");
+    fig.setAttribute("aria-label", model.get("label"));
+    fig.setAttribute("aria-describedby", id);
+    return true;
+  };
+  const update = () => { text.textContent = model.get("description"); body.innerHTML = model.get("table"); name(); };
+  for (const trait of ["label", "description", "table"]) model.on("change:" + trait, update);
+  update();
+  // the figure is drawn after this view or later (and again when the panel is redrawn)
+  const panel = () => el.closest(".gearlab-panel");
+  const watch = new MutationObserver(() => name());
+  const start = () => { const p = panel(); if (p) { watch.observe(p, {childList: true}); name(); } else requestAnimationFrame(start); };
+  start();
+  return () => watch.disconnect();
+}
+export default { render };
+"""
+
+
+class FigureText(anywidget.AnyWidget):
+    """The text alternative of one figure (see the module doc): ``label`` names it,
+    ``description`` says what it shows, ``table`` is the HTML table of its numbers."""
+
+    _esm = _ALT_ESM
+    label = traitlets.Unicode("").tag(sync=True)
+    description = traitlets.Unicode("").tag(sync=True)
+    table = traitlets.Unicode("").tag(sync=True)
+
+
+def _table_html(view: View) -> str:
+    head, rows = table(view)
+    cells = lambda tag, row: "".join(f"<{tag} style='padding:1px 8px;text-align:left'>{html.escape(c)}</{tag}>"  # noqa: E731
+                                     for c in row)
+    return (f"<table><caption style='text-align:left'>{html.escape(view.title)}</caption>"
+            f"<thead><tr>{cells('th', head)}</tr></thead><tbody>"
+            + "".join(f"<tr>{cells('td', r)}</tr>" for r in rows) + "</tbody></table>")
+
 
 _MARK = {"line": bq.Lines, "points": bq.Scatter, "vline": bq.Lines, "text": bq.Label}
 
@@ -87,11 +148,14 @@ class Panel:
         self._pool = {kind: [] for kind in _MARK}
         self._current, self._base = {}, {}
         self.view = None
+        self.text = FigureText(label=title)
+        self.box = W.VBox([self.figure, self.text], layout=W.Layout(width="100%", min_width="0"))
+        self.box.add_class("gearlab-panel")
 
     @property
-    def widget(self) -> bq.Figure:
-        """The figure to lay out in a page."""
-        return self.figure
+    def widget(self) -> W.VBox:
+        """The figure with its text alternative, to lay out in a page."""
+        return self.box
 
     def mark(self, label: str, baseline: bool = False):
         """The mark drawing the series labelled ``label`` of the current view (or of its baseline)."""
@@ -148,6 +212,8 @@ class Panel:
             self.figure.title = view.title
             if view.legend != "none":
                 self.figure.legend_location = view.legend
+        with self.text.hold_sync():
+            self.text.label, self.text.description, self.text.table = view.title, describe(view), _table_html(view)
         for scale, (a, b) in ((self.x_scale, (view.xlim or (None, None))), (ys, (view.ylim or (None, None)))):
             with scale.hold_sync():
                 scale.min, scale.max = a, b
@@ -179,13 +245,13 @@ class Panel:
         for pool in self._pool.values():
             for mark in pool:
                 mark.close()
-        for w in (self.x_scale, self.y_axis.scale, self.x_axis, self.y_axis, self.figure):
+        for w in (self.x_scale, self.y_axis.scale, self.x_axis, self.y_axis, self.figure, self.text, self.box):
             w.close()
         self._current, self._base = {}, {}
 
     def _ipython_display_(self):
         from IPython.display import display
-        display(self.figure)
+        display(self.box)
 
 
 class Grid:

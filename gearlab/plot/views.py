@@ -31,7 +31,8 @@ if TYPE_CHECKING:
     from ..sweep import SpeedSweep
 
 __all__ = ["Series", "View", "trace", "spectrum", "phase", "stiffness", "sound", "pair_loads",
-           "speed_sweep", "noise_sweep", "distribution", "POINTS", "GREY", "COLORS"]
+           "speed_sweep", "noise_sweep", "distribution", "POINTS", "GREY", "COLORS",
+           "Reading", "readings", "describe", "table", "number"]
 
 #: the most points a view gives any one series
 POINTS = 1600
@@ -62,7 +63,8 @@ class Series:
     width : float
         Line width (points: marker area), px.
     text : tuple of str
-        The labels of a ``"text"`` series.
+        The labels of a ``"text"`` series (of ``"points"``: what each point is, for the text
+        alternative).
     marker : str
         Marker of a ``"points"`` series: ``"circle"`` or ``"triangle-down"``.
     """
@@ -183,7 +185,7 @@ def spectrum(spec: "Spectrum", f_max: float | None = None, points: int = POINTS,
         if peaks:
             series.append(Series(np.array([pk.frequency for pk in peaks]), np.array([pk.density * 3 for pk in peaks]),
                                  label="sidebands (shaft orders)", color="#ff7f0e", kind="points", width=30,
-                                 marker="triangle-down"))
+                                 marker="triangle-down", text=tuple(pk.label for pk in peaks)))
     name = spec.quantity.replace("_theta", " θ").replace("_", " ")
     return View(f"{name} {spec.kind} spectrum (Welch)", "f (Hz)", f"PSD (({spec.unit})²/Hz)",
                 tuple(series), log_y=True, xlim=(0.0, f_max), ylim=(bottom, top * 30),
@@ -363,3 +365,273 @@ def distribution(result: "MonteCarloResult", coordinate: str = "pinion_y", bins:
     unit = _unit(coordinate.split("_")[1])
     return View(f"{coordinate} acceleration std over {samples.shape[1]} realisations (mean, 95 % interval)",
                 f"{coordinate} acceleration std ({unit})", "realisations (count)", tuple(series))
+
+
+# -- text alternatives ---------------------------------------------------------------------
+# What a figure shows in words and as a table, read off the view itself (so every backend, the
+# dashboards, the lessons, ``.plot()`` and the report say the same, and say what is drawn).
+
+_PREFIXES = {-9: "n", -6: "µ", -3: "m", 0: "", 3: "k", 6: "M", 9: "G"}
+
+
+@dataclass(frozen=True)
+class Reading:
+    """One number a figure shows, for its text alternative.
+
+    Attributes
+    ----------
+    series : str
+        What it belongs to (``"pinion"``, ``"f_m"``, ``"Poincaré"`` …).
+    quantity : str
+        What it is (``"peak |y|"``, ``"RMS"``, ``"PSD"`` …).
+    value : float
+        In ``unit``.
+    unit : str
+        The view's unit of the value (``"m/s²"``, ``"dB"`` …).
+    at : float or None
+        Where on the x axis, in ``at_unit`` (None: over the whole series).
+    at_unit : str
+    """
+
+    series: str
+    quantity: str
+    value: float
+    unit: str
+    at: float | None = None
+    at_unit: str = ""
+
+    @property
+    def text(self) -> str:
+        """The value as the description writes it (``"8.1 km/s²"``)."""
+        return number(self.value, self.unit)
+
+    @property
+    def at_text(self) -> str:
+        """Where, as the description writes it (``"1.10 kHz"``), or ``""``."""
+        return "" if self.at is None else number(self.at, self.at_unit, 3)
+
+
+def number(value: float, unit: str, digits: int = 2) -> str:
+    """``value`` in ``unit`` to ``digits`` significant figures, with an SI prefix where the unit
+    takes one (``8.1 km/s²``, ``1.10 kHz``, ``3.2e4 (m/s²)²/Hz``, ``78.2 dB``).
+
+    Parameters
+    ----------
+    value : float
+    unit : str
+        ``""`` or ``"1"`` for a plain number.
+    digits : int
+        Significant figures.
+    """
+    if not math.isfinite(value):
+        return f"{value} {unit}".strip()
+    if unit.startswith("dB"):
+        return f"{value:.1f} dB"
+    prefixable = unit.split("/")[0].split("·")[0] in ("m", "rad", "N", "Hz", "s", "Pa") and "²/Hz" not in unit
+    if value == 0:
+        return f"0 {unit}".strip() if unit not in ("1",) else "0"
+    exp = math.floor(math.log10(abs(value)))
+    if prefixable:
+        k = min(max(3 * math.floor(exp / 3), -9), 9)
+        m = value / 10.0 ** k
+        decimals = max(0, digits - 1 - math.floor(math.log10(abs(m))))
+        if round(abs(m), decimals) >= 1000 and k < 9:                   # 999.7 -> 1.0 k
+            k, m, decimals = k + 3, m / 1000, digits - 1
+        return f"{m:.{decimals}f} {_PREFIXES[k]}{unit}"
+    if -2 <= exp < 4:
+        text = f"{value:.{max(0, digits - 1 - exp)}f}"
+    else:
+        mantissa, e = f"{value:.{digits - 1}e}".split("e")
+        text = f"{mantissa}e{int(e)}"
+    return text if unit in ("", "1") else f"{text} {unit}"
+
+
+def _axis_unit(label: str) -> str:
+    """The unit in an axis label's last parentheses: ``"PSD ((m/s²)²/Hz)"`` -> ``"(m/s²)²/Hz"``."""
+    if not label.endswith(")"):
+        return ""
+    depth = 0
+    for i in range(len(label) - 1, -1, -1):
+        depth += {")": 1, "(": -1}.get(label[i], 0)
+        if depth == 0:
+            return label[i + 1:-1]
+    return ""
+
+
+def _level_near(series: Series, x: float, width: float) -> float:
+    near = np.abs(np.asarray(series.x, float) - x) <= width
+    return float(np.max(np.asarray(series.y, float)[near])) if near.any() else math.nan
+
+
+def _uniform(x: np.ndarray) -> bool:
+    d = np.diff(x)
+    return d.size > 0 and bool(np.allclose(d, d[0], rtol=1e-6, atol=0))
+
+
+def _orbit(points: Series, trajectory: Series | None, last: int = 32) -> tuple[int, int]:
+    """(distinct Poincaré points among the last ``last``, repeat period or 0 for none): two
+    points are one when within 1 % of the trajectory's extent in both coordinates."""
+    px, pv = (np.asarray(a, float)[-last:] for a in (points.x, points.y))
+    ref = trajectory if trajectory is not None else points
+    span = [max(float(np.ptp(np.asarray(a, float))), np.finfo(float).tiny) for a in (ref.x, ref.y)]
+    q = np.column_stack([px / span[0], pv / span[1]])
+    centres: list[np.ndarray] = []
+    for p in q:
+        if not any(np.all(np.abs(p - c) <= 0.01) for c in centres):
+            centres.append(p)
+    k = len(centres)
+    periodic = k <= 8 and len(q) > k and bool(np.all(np.abs(q[k:] - q[:-k]) <= 0.01))
+    return k, (k if periodic else 0)
+
+
+def readings(view: View) -> list[Reading]:
+    """The numbers a view shows, in the order :func:`describe` says them.
+
+    Lines: the peak magnitude and RMS of a signal about zero (RMS only where it is drawn at full
+    resolution: a long run's min/max envelope has no RMS), a level's (dB) highest value and
+    where, else the lowest and highest value and the mean; a spectrum's level at each mesh harmonic, at each sideband marked and its
+    strongest level; points: each one (up to 8) or their count and range; a phase portrait's
+    distinct Poincaré points.
+
+    Parameters
+    ----------
+    view : View
+    """
+    yu, xu = _axis_unit(view.ylabel), _axis_unit(view.xlabel)
+    out: list[Reading] = []
+    labels = next((s for s in view.series if s.kind == "text"), None)
+    curve = next((s for s in view.series if s.kind == "line"), None)
+    if view.log_y and labels is not None and curve is not None:           # a spectrum
+        f = np.asarray(curve.x, float)
+        width = 1.5 * float(np.median(np.diff(f))) if f.size > 1 else 0.0
+        for x, name in zip(labels.x, labels.text):
+            out.append(Reading(name, "PSD", _level_near(curve, float(x), max(width, 0.004 * float(x))), yu,
+                               float(x), xu))
+        top = int(np.argmax(curve.y))
+        out.append(Reading(curve.label or "curve", "highest", float(curve.y[top]), yu, float(curve.x[top]), xu))
+        for s in view.series:
+            if s.kind == "points":
+                for x, name in zip(s.x, s.text or [s.label] * len(s.x)):
+                    out.append(Reading(name, "PSD", _level_near(curve, float(x), width), yu, float(x), xu))
+        return out
+    trajectory = next((s for s in view.series if s.kind == "line" and s.label == "trajectory"), None)
+    for s in view.series:
+        if not s.label or s.kind not in ("line", "points") or not len(s.x):
+            continue
+        x, y = np.asarray(s.x, float), np.asarray(s.y, float)
+        if s.label == "Poincaré":
+            k, period = _orbit(s, trajectory)
+            out += [Reading(s.label, "points", float(len(x)), "1"), Reading(s.label, "distinct", float(k), "1"),
+                    Reading(s.label, "period", float(period), "1")]
+        elif s.kind == "points" and len(x) <= 8:
+            out += [Reading(s.label, "value", float(v), yu, float(a), xu) for a, v in zip(x, y)]
+        elif s.kind == "points":
+            out += [Reading(s.label, "points", float(len(x)), "1"), Reading(s.label, "lowest", float(y.min()), yu),
+                    Reading(s.label, "highest", float(y.max()), yu)]
+        elif yu.startswith("dB"):                                # a level: its highest
+            top = int(np.argmax(y))
+            out.append(Reading(s.label, "highest", float(y[top]), yu, float(x[top]), xu))
+        elif y.min() < 0 < y.max() and s.label != "trajectory":
+            out.append(Reading(s.label, "peak |y|", float(np.abs(y).max()), yu))
+            if _uniform(x):
+                out.append(Reading(s.label, "RMS", float(np.sqrt(np.mean(y ** 2))), yu))
+        else:
+            out += [Reading(s.label, "lowest", float(y.min()), yu), Reading(s.label, "highest", float(y.max()), yu)]
+            if s.label != "trajectory":
+                out.append(Reading(s.label, "mean", float(np.mean(y)), yu))
+    if trajectory is not None:
+        xu_, yu_ = _axis_unit(view.xlabel), _axis_unit(view.ylabel)
+        tx, tv = np.asarray(trajectory.x, float), np.asarray(trajectory.y, float)
+        out = [Reading("trajectory", "displacement lowest", float(tx.min()), xu_),
+               Reading("trajectory", "displacement highest", float(tx.max()), xu_),
+               Reading("trajectory", "velocity peak", float(np.abs(tv).max()), yu_)] + \
+              [r for r in out if r.series != "trajectory"]
+    return out
+
+
+def _db_below(top: float, level: float) -> str:
+    return f"{10 * math.log10(top / level):.0f} dB below" if top > 0 and level > 0 else "level unknown"
+
+
+def describe(view: View) -> str:
+    """The text alternative of a figure: what it shows and its salient numbers, e.g.
+    ``"y acceleration, last 10 mesh periods: pinion ±8.1 km/s², RMS 4.0 km/s²; gear …"``.
+
+    Made from the view alone (see :func:`readings`), so it follows the data drawn.
+
+    Parameters
+    ----------
+    view : View
+    """
+    rs = readings(view)
+    by = lambda series, quantity: next((r for r in rs if r.series == series and r.quantity == quantity), None)  # noqa: E731
+    parts: list[str] = []
+    if any(r.series == "Poincaré" for r in rs):                              # a phase portrait
+        n, k, period = (int(by("Poincaré", q).value) for q in ("points", "distinct", "period"))
+        lo, hi, vpk = (by("trajectory", q) for q in ("displacement lowest", "displacement highest", "velocity peak"))
+        if lo is not None:
+            parts.append(f"displacement {lo.text} to {hi.text}, velocity up to ±{vpk.text}")
+        if period == 1:
+            parts.append("one closed orbit, 1 Poincaré point (period 1)")
+        elif period:
+            parts.append(f"a closed orbit through {period} Poincaré points (period {period})")
+        else:
+            parts.append(f"no closed orbit: the last Poincaré points fall in {k} separate places "
+                         f"(of {n} drawn), a random, quasi-periodic or chaotic motion")
+    elif view.log_y and any(r.quantity == "PSD" and r.at is not None for r in rs) and \
+            any(s.kind == "text" for s in view.series):                     # a spectrum
+        harmonics = [s for s in view.series if s.kind == "text"][0].text
+        levels = {r.series: r for r in rs if r.series in harmonics}
+        parts += [f"{name} {r.at_text} at {r.text}" for name, r in levels.items()]
+        groups: dict = {}
+        for r in rs:
+            if r.series in harmonics or r.quantity != "PSD":
+                continue
+            base, _, order = r.series.partition(" + ") if " + " in r.series else r.series.partition(" − ")
+            groups.setdefault((base, order), []).append(r)
+        said = []
+        for (base, order), members in groups.items():
+            h = levels.get(base)
+            if h is None:
+                continue
+            offset = abs(members[0].at - h.at)
+            shaft = order.split("×f_")
+            which = f" ({shaft[0]}× {shaft[1]} shaft)" if len(shaft) == 2 else ""
+            strongest = max(m.value for m in members)
+            sign = "±" if len(members) > 1 else ("+" if members[0].at > h.at else "−")
+            said.append((strongest, f"{base} {sign} {number(offset, h.at_unit, 3)}{which} "
+                                    f"{_db_below(h.value, strongest)}"))
+        if said:
+            said.sort(key=lambda t: -t[0])
+            more = f" and {len(said) - 4} more" if len(said) > 4 else ""
+            parts.append("sidebands " + ", ".join(t for _, t in said[:4]) + more)
+        else:
+            parts.append("no sidebands at shaft orders")
+        top = next(r for r in rs if r.quantity == "highest")
+        parts.append(f"highest {top.text} at {top.at_text}")
+    else:
+        for label in dict.fromkeys(r.series for r in rs):
+            mine = {r.quantity: r for r in rs if r.series == label}
+            if "peak |y|" in mine:
+                text = f"±{mine['peak |y|'].text}" + (f", RMS {mine['RMS'].text}" if "RMS" in mine else "")
+            elif "highest" in mine and "lowest" not in mine:
+                text = f"highest {mine['highest'].text} at {mine['highest'].at_text}"
+            elif "lowest" in mine:
+                text = f"{mine['lowest'].text} to {mine['highest'].text}" + (
+                    f", mean {mine['mean'].text}" if "mean" in mine else "") + (
+                    f" over {int(mine['points'].value)} points" if "points" in mine else "")
+            else:
+                text = ", ".join(f"{r.text} at {r.at_text}" for r in rs if r.series == label)
+            parts.append(f"{label} {text}")
+    return f"{view.title}: " + "; ".join(parts) + "."
+
+
+def table(view: View) -> tuple[tuple[str, ...], list[tuple[str, ...]]]:
+    """The numbers of :func:`describe` as a table: (header, rows of text).
+
+    Parameters
+    ----------
+    view : View
+    """
+    rows = [(r.series, r.quantity, r.at_text, r.text) for r in readings(view)]
+    return ("series", "quantity", "at", "value"), rows

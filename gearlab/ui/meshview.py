@@ -38,9 +38,12 @@ function plot(svg, xs, ys, w, h, colour, label, unit) {
   const t = mk("text", {x: 45, y: 24, "font-size": 11}, svg); t.textContent = label;
   const b = mk("text", {x: 40 + (w - 50) / 2, y: h - 6, "font-size": 10, "text-anchor": "middle"}, svg);
   b.textContent = "phase in the mesh period (1)";
-  for (const v of [lo, hi]) { const l = mk("text", {x: 37, y: Y(v) + 3, "font-size": 9, "text-anchor": "end"}, svg);
-    l.textContent = (Math.abs(v) >= 1e3 || Math.abs(v) < 1e-2) ? v.toExponential(2) : v.toFixed(2); }
+  const [l0, l1] = [lo, hi].map((v) => { const l = mk("text", {x: 37, y: Y(v) + 3, "font-size": 9, "text-anchor": "end"}, svg);
+    l.textContent = (Math.abs(v) >= 1e3 || Math.abs(v) < 1e-2) ? v.toExponential(2) : v.toFixed(2); return l; });
   const u = mk("text", {x: 4, y: 10 + (h - 32) / 2, "font-size": 9}, svg); u.textContent = unit;
+  svg.setAttribute("role", "img");
+  svg.setAttribute("aria-label", label + " from " + l0.textContent + " to " + l1.textContent + " " + unit +
+                   ", over one mesh period; a red cursor marks the phase shown");
   return mk("line", {x1: X(0), x2: X(0), y1: 10, y2: h - 22, stroke: "#d62728", "stroke-width": 1.5}, svg);
 }
 function render({ model, el }) {
@@ -49,13 +52,18 @@ function render({ model, el }) {
   root.className = "gearlab-mesh";
   root.style.cssText = "font-family:sans-serif;font-size:12px;max-width:980px";
   el.appendChild(root);
+  const uid = "gearlab-mesh-" + Math.random().toString(36).slice(2, 10);
+  root.setAttribute("role", "group"); root.setAttribute("aria-label", "the gears in mesh, animated");
   const top = document.createElement("div"); top.style.cssText = "display:flex;flex-wrap:wrap;gap:8px";
   root.appendChild(top);
   // the whole pair, and a zoom on the mesh; the same drawing at two scales
   const views = [], span = g.tip[0] + g.centre + g.tip[1];
   for (const [w, box] of [[440, [-g.tip[0] * 1.03, -g.tip[1] * 1.05, span * 1.03, 2 * g.tip[1] * 1.05]],
                           [300, [g.pitch[0] - 3.2 * g.module, -3.2 * g.module, 6.4 * g.module, 6.4 * g.module]]]) {
-    const svg = mk("svg", {width: w, height: 300, viewBox: box.join(" "), style: "background:#fff;border:1px solid #ddd"}, top);
+    const svg = mk("svg", {width: w, height: 300, viewBox: box.join(" "), style: "background:#fff;border:1px solid #ddd;max-width:100%;height:auto",
+                           role: "img", "aria-describedby": uid + "-status",
+                           "aria-label": (views.length ? "close-up of the mesh" : "the pinion (left) and the gear (right)") +
+                                         ": teeth, base circles and the line of action with its single- and double-contact zones"}, top);
     const px = box[2] / w;
     const pin = mk("g", {}, svg), gear = mk("g", {}, svg);
     mk("path", {d: path(g.pinion_x, g.pinion_y), fill: "#a8c5e6", stroke: "#1f4e79", "stroke-width": px}, pin);
@@ -76,7 +84,7 @@ function render({ model, el }) {
   legend.innerHTML = "<span style='color:#2ca02c'>■</span> double contact &nbsp; <span style='color:#ff7f0e'>■</span> single contact" +
                      " &nbsp; <span style='color:#d62728'>●</span> contact points, area ∝ load";
   root.appendChild(legend);
-  const status = document.createElement("div"); status.className = "gearlab-mesh-status";
+  const status = document.createElement("div"); status.className = "gearlab-mesh-status"; status.id = uid + "-status";
   status.style.cssText = "font-weight:bold;margin:4px 0"; root.appendChild(status);
   const plots = document.createElement("div"); plots.style.cssText = "display:flex;flex-wrap:wrap;gap:8px";
   root.appendChild(plots);
@@ -84,15 +92,23 @@ function render({ model, el }) {
   const kcursor = plot(ks, g.phase, g.stiffness, 440, 150, "black", "mesh stiffness k(t)", "N/m");
   const tcursor = plot(ts, g.trace_phase, g.trace, 440, 150, "#9467bd", "DTE over one mesh period", "m");
   const controls = document.createElement("div"); controls.style.cssText = "display:flex;gap:10px;align-items:center";
-  const play = document.createElement("button"); play.textContent = "pause"; play.className = "gearlab-mesh-play";
+  controls.style.flexWrap = "wrap";
+  const play = document.createElement("button"); play.type = "button"; play.className = "gearlab-mesh-play";
   const speedLabel = document.createElement("label"); speedLabel.textContent = " mesh periods per second ";
   const speed = document.createElement("input"); speed.type = "range"; speed.min = 0.05; speed.max = 2; speed.step = 0.05;
-  speed.value = model.get("speed");
+  speed.value = model.get("speed"); speed.id = uid + "-speed"; speedLabel.htmlFor = speed.id;
+  const phaseLabel = document.createElement("label"); phaseLabel.textContent = " phase ";
   const slider = document.createElement("input"); slider.type = "range"; slider.min = 0; slider.max = 0.999; slider.step = 0.001;
-  controls.append(play, speedLabel, speed, document.createTextNode(" phase "), slider);
+  slider.id = uid + "-phase"; phaseLabel.htmlFor = slider.id;
+  controls.append(play, speedLabel, speed, phaseLabel, slider);
   root.appendChild(controls);
 
-  let phase = 0, running = true, last = performance.now(), frames = 0, since = last;
+  // a student who asked the system for less motion gets the picture still, and starts it
+  let phase = 0, running = !window.matchMedia("(prefers-reduced-motion: reduce)").matches;
+  let last = performance.now(), frames = 0, since = last;
+  const label = () => { play.textContent = running ? "pause" : "play";
+                        play.setAttribute("aria-label", (running ? "pause" : "play") + " the animation"); };
+  label();
   const n = g.phase.length;
   const draw = () => {
     const i = Math.min(n - 1, Math.floor(phase * n));
@@ -112,8 +128,13 @@ function render({ model, el }) {
     }
     const X = 40 + phase * 390;
     for (const c of [kcursor, tcursor]) { c.setAttribute("x1", X); c.setAttribute("x2", X); }
-    const loads = shares.filter((x) => x > 0).map((x) => (x * g.load / 1000).toFixed(2) + " kN").join(" + ");
-    status.textContent = pairs + (pairs === 1 ? " pair" : " pairs") + " in contact: " + loads +
+    const [, single, ] = g.zones;
+    const where = (s) => (Math.abs(s) < 0.05 ? "at the pitch point" : Math.abs(s).toFixed(1) + " mm " +
+                          (s < 0 ? "before" : "past") + " the pitch point") +
+                         (s >= single[0] && s <= single[1] ? ", alone" : ", sharing");
+    const loads = shares.map((x, j) => [x, g.s_start + (phase + j) * g.pitch_base]).filter(([x]) => x > 0)
+      .map(([x, s]) => (x * g.load / 1000).toFixed(2) + " kN " + where(s)).join(" + ");
+    status.textContent = pairs + (pairs === 1 ? " pair" : " pairs") + " in contact along the line of action: " + loads +
                          "   (phase " + phase.toFixed(3) + ", k = " + (total / 1e9).toFixed(3) + " GN/m)";
     root.dataset.phase = phase.toFixed(4); root.dataset.pairs = pairs; root.dataset.cursor = X.toFixed(2);
     slider.value = phase;
@@ -127,8 +148,8 @@ function render({ model, el }) {
     if (now - since > 1000) { root.dataset.fps = (frames * 1000 / (now - since)).toFixed(1); frames = 0; since = now; }
     requestAnimationFrame(tick);
   };
-  play.addEventListener("click", () => { running = !running; play.textContent = running ? "pause" : "play"; });
-  slider.addEventListener("input", () => { running = false; play.textContent = "play"; phase = Number(slider.value); draw(); });
+  play.addEventListener("click", () => { running = !running; label(); });
+  slider.addEventListener("input", () => { running = false; label(); phase = Number(slider.value); draw(); });
   draw();
   requestAnimationFrame(tick);
 }
