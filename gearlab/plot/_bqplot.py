@@ -16,6 +16,7 @@ import ipywidgets as W
 import numpy as np
 import traitlets
 
+from ._a11y import INSTALL_JS
 from .views import View, describe, table
 
 __all__ = ["Panel", "Grid"]
@@ -23,9 +24,10 @@ __all__ = ["Panel", "Grid"]
 #: the text alternative under a figure: it names and describes the panel's bqplot figure (role
 #: img, aria-label, aria-describedby), which bqplot leaves without either, as the figure appears
 #: and at every change
-_ALT_ESM = r"""
+_ALT_ESM = INSTALL_JS + r"""
 let count = 0;
 function render({ model, el }) {
+  installPageFixes();
   const id = "gearlab-alt-" + (++count) + "-" + Math.random().toString(36).slice(2, 8);
   const text = document.createElement("p"); text.id = id; text.className = "gearlab-alt";
   text.style.cssText = "margin:2px 8px;font-size:12px;color:#333;max-width:60em";

@@ -418,10 +418,11 @@ def number(value: float, unit: str, digits: int = 2) -> str:
     Parameters
     ----------
     value : float
+        The number, in ``unit`` (any: m, Hz, dB …).
     unit : str
         ``""`` or ``"1"`` for a plain number.
     digits : int
-        Significant figures.
+        Number of significant figures.
     """
     if not math.isfinite(value):
         return f"{value} {unit}".strip()

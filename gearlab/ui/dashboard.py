@@ -22,6 +22,7 @@ from ..simulate import simulate
 from ..stiffness import design_tip_relief, mesh_stiffness
 from ..plot import Panel, views
 from .base import MAX_RUN_STEPS, TRACE_POINTS, App, close_widgets, preset_pair
+from .a11y import PageFixes
 from .meshview import MeshView
 
 __all__ = ["Dashboard", "Settings", "TRACE_POINTS", "STIFFNESS_CHOICES", "TIP_RELIEF"]
@@ -156,7 +157,9 @@ class Dashboard(App):
 
     def _layout(self):
         c = self.controls
-        return W.VBox([
+        self.message.add_class("gearlab-status")
+        page = W.VBox([
+            self.fixes,
             W.HTML("<h3 style='margin:4px 0'>gearlab explorer: vibration of a spur gear pair</h3>"),
             self.message,
             W.HBox([W.VBox([c[n] for n in ("preset", "speed_rpm", "torque", "duration", "coordinate",
@@ -169,8 +172,11 @@ class Dashboard(App):
             W.GridBox([self.trace_panel.widget, self.psd_panel.widget, self.phase_panel.widget, self.stats],
                       layout=W.Layout(grid_template_columns="repeat(auto-fit, minmax(420px, 1fr))",
                                       grid_gap="6px")),
+            self.mesh_toggle,
             self.mesh_box,
         ])
+        page.add_class("gearlab-app")
+        return page
 
     # -- construction --------------------------------------------------------------------
     def _build_panels(self) -> None:
@@ -178,19 +184,28 @@ class Dashboard(App):
         self.psd_panel = Panel("spectrum")
         self.phase_panel = Panel("phase portrait")
         self.stats = W.HTML(layout=W.Layout(padding="8px"))
-        # the gears themselves, drawn when the student opens the panel (and redrawn with each run)
-        self.mesh_box = W.Accordion(children=[W.HTML("opening…")], titles=("the gears in mesh (animated)",),
-                                    selected_index=None)
-        self.mesh_box.observe(lambda _: self._show_mesh(), names="selected_index")
+        self.fixes = PageFixes()
+        # the gears themselves, drawn when the student opens the panel (and redrawn with each run);
+        # a real button opens it (an Accordion's title takes no focus: no keyboard could open it)
+        self.mesh_toggle = W.ToggleButton(description="the gears in mesh (animated)", icon="chevron-right",
+                                          tooltip="show or hide the animated picture of the mesh",
+                                          layout=W.Layout(width="auto", align_self="flex-start"))
+        self.mesh_toggle.add_class("gearlab-disclosure")
+        self.mesh_box = W.Box(layout=W.Layout(display="none"))
+        self.mesh_toggle.observe(lambda _: self._show_mesh(), names="value")
         self.observe(lambda _: self._show_mesh(), names="result")
 
     def _show_mesh(self) -> None:
-        if self.mesh_box.selected_index is None or self.response is None:
+        shown = self.mesh_toggle.value
+        self.mesh_toggle.icon = "chevron-down" if shown else "chevron-right"
+        self.mesh_box.layout.display = None if shown else "none"
+        if not shown or self.response is None:
             return
-        old = self.mesh_box.children[0]
+        old = self.mesh_box.children
         r = self.response
         self.mesh_box.children = [MeshView(r.pair, r.operating, r)]
-        close_widgets(old)
+        for w in old:
+            close_widgets(w)
 
     def _run(self, settings, custom):
         pair, op, scenario, duration = settings.parameters()

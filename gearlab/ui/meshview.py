@@ -20,6 +20,7 @@ import traitlets
 
 from ..geometry import contact_angles, gear_outline, rack_fillet
 from ..params import GearPair, Operating
+from ..plot._a11y import INSTALL_JS
 from ..stiffness import mesh_stiffness
 
 __all__ = ["MeshView"]
@@ -47,6 +48,7 @@ function plot(svg, xs, ys, w, h, colour, label, unit) {
   return mk("line", {x1: X(0), x2: X(0), y1: 10, y2: h - 22, stroke: "#d62728", "stroke-width": 1.5}, svg);
 }
 function render({ model, el }) {
+  installPageFixes();
   const g = model.get("geometry");
   const root = document.createElement("div");
   root.className = "gearlab-mesh";
@@ -177,7 +179,7 @@ class MeshView(anywidget.AnyWidget):
         deterministic run at ``operating``).
     """
 
-    _esm = _ESM
+    _esm = INSTALL_JS + _ESM
     geometry = traitlets.Dict().tag(sync=True)
     speed = traitlets.Float(0.5).tag(sync=True)
 

@@ -19,6 +19,7 @@ from ..acoustics import load_transfer_functions, sound_pressure_levels
 from ..params import MODELS, PHASE_DISTRIBUTIONS, WAVINESS, Operating
 from ..simulate import simulate
 from ..plot import Panel, views
+from .a11y import PageFixes
 from .base import MAX_RUN_STEPS, App, preset_pair
 
 __all__ = ["NoiseDashboard", "NoiseSettings", "TRANSFER_CHOICES"]
@@ -135,7 +136,9 @@ class NoiseDashboard(App):
 
     def _layout(self):
         c = self.controls
-        return W.VBox([
+        self.message.add_class("gearlab-status")
+        page = W.VBox([
+            self.fixes,
             W.HTML("<h3 style='margin:4px 0'>gearlab noise: tooth-pair friction, flank waviness "
                    "and radiated sound</h3>"),
             self.message,
@@ -151,11 +154,14 @@ class NoiseDashboard(App):
                       layout=W.Layout(grid_template_columns="repeat(auto-fit, minmax(420px, 1fr))",
                                       grid_gap="6px")),
         ])
+        page.add_class("gearlab-app")
+        return page
 
     def _build_panels(self) -> None:
         self.spl_panel = Panel("sound pressure level")
         self.load_panel = Panel("tooth pair loads")
         self.table = W.HTML(layout=W.Layout(padding="8px"))
+        self.fixes = PageFixes()
 
     def _run(self, settings, custom):
         pair, op, scenario, duration = settings.parameters()

@@ -1,0 +1,155 @@
+"""WCAG 2.1 AA in a real browser: axe-core (axe-playwright-python, tags wcag2a, wcag2aa, wcag21a,
+wcag21aa) finds no violation on the explorer, the noise dashboard, the class view and lessons 01
+and 02, served as `make app`, `make noise`, `make class` and `make lessons` serve them, each once
+drawn and again after the interactions a student makes; and the explorer works from the keyboard
+alone."""
+
+import time
+
+import pytest
+
+from helpers import OUTPUT
+from serving import start_voila, stop
+
+OUT = OUTPUT / "browser"
+ROOT = OUTPUT.parent
+OPEN = dict(wait_until="commit", timeout=180_000)
+TAGS = ["wcag2a", "wcag2aa", "wcag21a", "wcag21aa"]
+
+
+def violations(page) -> list:
+    """axe's violations on the page now: [(rule, impact, [targets])]."""
+    from axe_playwright_python.sync_playwright import Axe
+    result = Axe().run(page, options={"runOnly": {"type": "tag", "values": TAGS}})
+    return [(v["id"], v["impact"], [n["target"] for n in v["nodes"]]) for v in result.response["violations"]]
+
+
+def clean(page, when: str) -> None:
+    found = violations(page)
+    assert not found, f"{when}: {found}"
+
+
+@pytest.fixture(scope="module")
+def noise_server():
+    OUT.mkdir(parents=True, exist_ok=True)
+    proc, url = start_voila(ROOT / "apps" / "noise.ipynb", OUT / "voila-noise-a11y.log")
+    yield url
+    stop(proc)
+
+
+@pytest.fixture(scope="module")
+def class_server(tmp_path_factory):
+    OUT.mkdir(parents=True, exist_ok=True)
+    env = {"GEARLAB_CLASS_LOG": str(tmp_path_factory.mktemp("a11y") / "class.sqlite")}
+    proc, url = start_voila(ROOT / "apps" / "class.ipynb", OUT / "voila-class-a11y.log", env=env)
+    yield url
+    stop(proc)
+
+
+def _drawn(page, text: str) -> None:
+    page.wait_for_selector(f"text={text}", timeout=180_000)
+    page.wait_for_function("() => document.querySelectorAll('.bqplot.figure[role=img]').length >= 2", timeout=60_000)
+
+
+def test_the_explorer_has_no_violations_drawn_with_the_mesh_open_and_a_baseline(voila, browser):
+    url, _ = voila
+    page = browser.new_page(viewport={"width": 1280, "height": 1000})
+    page.goto(url, **OPEN)
+    _drawn(page, "f_m = 1100 Hz")
+    clean(page, "explorer drawn")
+    page.get_by_role("button", name="the gears in mesh (animated)").click()
+    page.wait_for_selector(".gearlab-mesh", timeout=60_000)
+    page.get_by_role("button", name="keep as baseline").click()
+    page.get_by_role("checkbox", name="random transmission error").click()
+    page.wait_for_selector("text=(grey: the baseline run)", timeout=60_000)
+    clean(page, "explorer with the mesh panel open and a baseline kept")
+    page.close()
+
+
+def test_the_noise_dashboard_has_no_violations(noise_server, browser):
+    page = browser.new_page(viewport={"width": 1280, "height": 1000})
+    page.goto(noise_server, **OPEN)
+    _drawn(page, "f_m = 1867 Hz")
+    clean(page, "noise dashboard drawn")
+    page.get_by_role("button", name="keep as baseline").click()
+    page.wait_for_selector("text=(grey: change against the baseline)", timeout=60_000)
+    clean(page, "noise dashboard with a baseline")
+    page.close()
+
+
+def test_the_class_view_has_no_violations(class_server, browser):
+    page = browser.new_page(viewport={"width": 1280, "height": 1000})
+    page.goto(class_server, **OPEN)
+    page.wait_for_selector("text=No answers yet", timeout=180_000)
+    clean(page, "class view")
+    page.close()
+
+
+@pytest.mark.parametrize("lesson, exercise, answer", [("01_spur_pair", "Exercise 1.2.", "99 kHz"),
+                                                      ("02_mesh_stiffness", None, None)])
+def test_lessons_have_no_violations(lessons_server, browser, lesson, exercise, answer):
+    page = browser.new_page(viewport={"width": 1280, "height": 1000})
+    page.goto(lessons_server + f"voila/render/{lesson}.ipynb", **OPEN)
+    page.wait_for_selector(".gearlab-mesh", timeout=180_000)
+    page.wait_for_function("() => document.querySelectorAll('a[href=\"00_index.ipynb\"]').length >= 2",
+                           timeout=180_000)                     # the last cell is on the page
+    clean(page, f"lesson {lesson} drawn")
+    if exercise:
+        q = page.locator(".gearlab-question", has_text=exercise)
+        q.locator("input.gearlab-answer").fill(answer)
+        q.locator("button.gearlab-check").click()
+        page.wait_for_function("q => q.dataset.attempts === '1'", arg=q.element_handle(), timeout=30_000)
+        clean(page, f"lesson {lesson} after a check")
+    page.close()
+
+
+def _tab_to(page, predicate: str, most: int = 80) -> None:
+    """Press Tab until the focused element satisfies the JavaScript ``predicate(el)``."""
+    for _ in range(most):
+        page.keyboard.press("Tab")
+        if page.evaluate(f"() => ({predicate})(document.activeElement)"):
+            return
+    raise AssertionError(f"no element with {predicate} reached by Tab")
+
+
+def test_the_explorer_from_the_keyboard_alone(voila, browser):
+    """Tab to the speed slider and move it with the arrows; Tab to the mesh panel's button, open it
+    with Enter, Tab to its pause button and pause it with Space; each focused control shows a
+    focus ring (kept as screenshots to look at)."""
+    url, _ = voila
+    page = browser.new_page(viewport={"width": 1280, "height": 1000})
+    page.goto(url, **OPEN)
+    _drawn(page, "f_m = 1100 Hz")
+    _tab_to(page, "el => el.getAttribute('aria-label') === 'speed (rpm)'")
+    page.keyboard.press("ArrowRight")
+    page.keyboard.press("ArrowRight")
+    page.wait_for_selector("text=2100 rpm", timeout=60_000)        # 2 steps of 50 rpm, and a run
+    page.screenshot(path=str(OUT / "keyboard_speed.png"))
+    _tab_to(page, "el => el.textContent.includes('the gears in mesh')")
+    ring = page.evaluate("() => getComputedStyle(document.activeElement).outlineWidth")
+    assert ring == "3px", ring
+    page.screenshot(path=str(OUT / "keyboard_mesh_button.png"))
+    page.keyboard.press("Enter")
+    view = page.locator(".gearlab-mesh")
+    view.wait_for(timeout=60_000)
+    assert page.evaluate("() => document.activeElement.getAttribute('aria-expanded')") == "true"
+    _tab_to(page, "el => el.classList.contains('gearlab-mesh-play')", most=10)
+    page.keyboard.press(" ")
+    assert page.locator(".gearlab-mesh-play").inner_text() == "play"
+    phase = view.get_attribute("data-phase")
+    time.sleep(0.5)
+    assert view.get_attribute("data-phase") == phase                # paused
+    page.screenshot(path=str(OUT / "keyboard_mesh_paused.png"))
+    page.close()
+
+
+def test_reduced_motion_starts_the_mesh_animation_paused(lessons_server, browser):
+    context = browser.new_context(viewport={"width": 1200, "height": 1000}, reduced_motion="reduce")
+    page = context.new_page()
+    page.goto(lessons_server + "voila/render/02_mesh_stiffness.ipynb", **OPEN)
+    view = page.locator(".gearlab-mesh").first
+    view.wait_for(timeout=180_000)
+    phase = view.get_attribute("data-phase")
+    time.sleep(0.5)
+    assert view.get_attribute("data-phase") == phase and view.locator(".gearlab-mesh-play").inner_text() == "play"
+    context.close()
