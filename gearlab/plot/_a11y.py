@@ -23,8 +23,9 @@ CSS = f"""
 .gearlab-app .widget-inline-hbox, .gearlab-app .widget-hbox {{ max-width: 100%; }}
 @media (max-width: 640px) {{
   .gearlab-app .widget-hbox, .gearlab-app .widget-gridbox {{ display: flex !important; flex-direction: column !important; }}
-  .gearlab-app .widget-inline-hbox {{ width: 100% !important; flex-wrap: wrap; }}
-  .gearlab-app .widget-inline-hbox .widget-label {{ width: auto !important; min-width: 0 !important; }}
+  .gearlab-app .widget-inline-hbox {{ width: 100% !important; }}
+  .gearlab-app .widget-inline-hbox .widget-label {{ width: auto !important; min-width: 0 !important; flex: 0 1 auto; }}
+  .gearlab-app .widget-slider .slider-container {{ min-width: 60px; flex: 1 1 auto; }}
   .gearlab-app .gearlab-panel, .gearlab-app .bqplot.figure {{ min-width: 0 !important; width: 100% !important; }}
 }}
 """

@@ -36,11 +36,19 @@ __all__ = ["Series", "View", "trace", "spectrum", "phase", "stiffness", "sound",
 
 #: the most points a view gives any one series
 POINTS = 1600
-#: colour of a baseline
-GREY = "#b0b0b0"
-#: colours of the pinion, the gear, and further series in turn
-COLORS = {"pinion": "#1f77b4", "gear": "#d62728"}
-_CYCLE = ("#1f77b4", "#ff7f0e", "#2ca02c", "#9467bd", "#8c564b", "#e377c2")
+#: colour of a baseline (3.0:1 against white, lighter than every current line)
+GREY = "#949494"
+#: colours of the pinion and the gear (Okabe–Ito blue and vermillion, told apart in every colour
+#: vision; the gear's line is also dashed)
+COLORS = {"pinion": "#0072b2", "gear": "#d55e00"}
+#: further series in turn: the Okabe–Ito colours, the darker first (at least 3:1 against white);
+#: every second series is dashed as well (:func:`_dashed`)
+_CYCLE = ("#0072b2", "#d55e00", "#009e73", "#cc79a7", "#000000", "#e69f00")
+
+
+def _dashed(i: int) -> bool:
+    """Series ``i`` of a cycle is dashed when odd: neighbours differ in more than colour."""
+    return i % 2 == 1
 
 
 @dataclass(frozen=True)
@@ -72,7 +80,7 @@ class Series:
     x: np.ndarray
     y: np.ndarray
     label: str = ""
-    color: str = "#1f77b4"
+    color: str = "#0072b2"
     kind: str = "line"
     dashed: bool = False
     width: float = 1.2
@@ -145,7 +153,7 @@ def trace(response: "Response", coordinate: str = "y", periods: float | None = 1
     t = response.t
     n = len(t) if periods is None else min(len(t), math.ceil(periods / response.mesh_frequency * response.sample_rate))
     series = tuple(Series(*envelope(t[-n:], response.acceleration[f"{m}_{coordinate}"][-n:], points // 2),
-                          label=m, color=COLORS[m]) for m in ("pinion", "gear"))
+                          label=m, color=COLORS[m], dashed=m == "gear") for m in ("pinion", "gear"))
     span = "whole run" if periods is None else f"last {periods:g} mesh periods"
     return View(f"{coordinate.replace('theta', 'θ')} acceleration, {span}", "t (s)",
                 f"{coordinate} acceleration ({unit})", series)
@@ -175,7 +183,7 @@ def spectrum(spec: "Spectrum", f_max: float | None = None, points: int = POINTS,
     top = float(p.max())
     bottom = max(float(p.min()), top * 1e-10)          # ten decades, not the numerical floor
     harmonics = np.arange(1, int(f_max // fm) + 1) * fm
-    series = [Series(f, p, label="PSD", color="#2ca02c")]
+    series = [Series(f, p, label="PSD", color="#009e73")]
     if harmonics.size:
         series += [Series(harmonics, np.zeros_like(harmonics), color="#555555", kind="vline", dashed=True, width=0.8),
                    Series(harmonics, np.full_like(harmonics, top * 10), color="#333333", kind="text",
@@ -184,7 +192,7 @@ def spectrum(spec: "Spectrum", f_max: float | None = None, points: int = POINTS,
         peaks = [pk for pk in spec.peaks() if "×f_" in pk.label]
         if peaks:
             series.append(Series(np.array([pk.frequency for pk in peaks]), np.array([pk.density * 3 for pk in peaks]),
-                                 label="sidebands (shaft orders)", color="#ff7f0e", kind="points", width=30,
+                                 label="sidebands (shaft orders)", color="#d55e00", kind="points", width=30,
                                  marker="triangle-down", text=tuple(pk.label for pk in peaks)))
     name = spec.quantity.replace("_theta", " θ").replace("_", " ")
     return View(f"{name} {spec.kind} spectrum (Welch)", "f (Hz)", f"PSD (({spec.unit})²/Hz)",
@@ -211,7 +219,7 @@ def phase(response: "Response", quantity: str = "dte", points: int = POINTS) -> 
     name = "DTE" if quantity == "dte" else quantity.replace("_", " ")
     return View(f"{name} phase portrait (•: once per mesh period)",
                 f"{name} ({unit})", f"{name} velocity ({unit}/s)",
-                (Series(x[-points:], v[-points:], label="trajectory", color="#9467bd", width=0.8),
+                (Series(x[-points:], v[-points:], label="trajectory", color="#cc79a7", width=1.0),
                  Series(px[-points:], pv[-points:], label="Poincaré", color="black", kind="points", width=12)),
                 legend="none")
 
@@ -235,7 +243,7 @@ def stiffness(mesh: "MeshStiffness | MeshTable", pair: "GearPair | None" = None,
     else:
         phase_, slots, total = mesh.phase, mesh.pairs, mesh.stiffness
     series = [Series(phase_, total, label="total", color="black", width=1.8)]
-    series += [Series(phase_, k, label=f"pair slot {j}", color=_CYCLE[j % len(_CYCLE)])
+    series += [Series(phase_, k, label=f"pair slot {j}", color=_CYCLE[j % len(_CYCLE)], dashed=_dashed(j))
                for j, k in enumerate(slots)]
     return View("mesh stiffness over one mesh period", "phase in the mesh period (1)",
                 "stiffness (N/m)", tuple(series), ylim=(0.0, 1.08 * float(total.max())))
@@ -257,8 +265,8 @@ def sound(levels: "SoundLevels", points: int = POINTS) -> View:
     estimate = " — estimate" if levels.transfer_functions.is_estimate else ""
     return View(f"SPL of the {levels.member} (LOA + OLOA){estimate}", "f (Hz)",
                 "SPL (dB re 20 µPa)",
-                (Series(f, y, label="all lines", color="#2ca02c", width=1.0),
-                 Series(levels.frequencies, levels.total, label="mesh harmonics", color="#d62728",
+                (Series(f, y, label="all lines", color="#009e73", width=1.0),
+                 Series(levels.frequencies, levels.total, label="mesh harmonics", color="#d55e00",
                         kind="points", width=40)),
                 xlim=(0.0, (len(levels.frequencies) + 0.5) * f_m), ylim=(top - 90.0, top + 5.0),
                 xticks=tuple(levels.frequencies))
@@ -278,9 +286,9 @@ def pair_loads(response: "Response", periods: float = 3, points: int = POINTS) -
     n = min(len(response.t), math.ceil(periods / response.mesh_frequency * response.sample_rate))
     t = response.t[-n:]
     series = [Series(*envelope(t, response.pair_loads[-n:, i], points // 2), label=f"slot {i}",
-                     color=_CYCLE[i % len(_CYCLE)]) for i in range(response.pair_loads.shape[1])]
+                     color=_CYCLE[i % len(_CYCLE)], dashed=_dashed(i)) for i in range(response.pair_loads.shape[1])]
     series.append(Series(*envelope(t, response.mesh_force[-n:], points // 2), label="total", color="black",
-                         dashed=True, width=1.0))
+                         width=1.8))
     return View(f"tooth pair loads, last {periods:g} mesh periods", "t (s)",
                 "normal load (N)", tuple(series))
 
@@ -310,8 +318,8 @@ def speed_sweep(sweep: "SpeedSweep", quantity: str = "rms_dte") -> View:
     f_peak, rpm_peak = sweep.peak()
     return View(f"{name} against speed (RMS DTE peak at {rpm_peak:.0f} rpm, f_m = {f_peak:.0f} Hz)",
                 "speed (rpm)",
-                f"{name} ({unit})", (Series(sweep.speed_rpm, y, label=f"{name}, {sweep.direction}", color="#1f77b4"),
-                                     Series(sweep.speed_rpm, y, color="#1f77b4", kind="points", width=16)))
+                f"{name} ({unit})", (Series(sweep.speed_rpm, y, label=f"{name}, {sweep.direction}", color="#0072b2"),
+                                     Series(sweep.speed_rpm, y, color="#0072b2", kind="points", width=16)))
 
 
 def noise_sweep(sweep: "NoiseSweep") -> View:
@@ -324,7 +332,8 @@ def noise_sweep(sweep: "NoiseSweep") -> View:
         From :func:`gearlab.acoustics.noise_sweep`.
     """
     unit = {"torque": "N·m", "speed": "rpm", "waviness": "m"}[sweep.parameter]
-    series = [Series(sweep.values, sweep.levels[:, k], label=f"{k + 1} f_m", color=_CYCLE[k % len(_CYCLE)])
+    series = [Series(sweep.values, sweep.levels[:, k], label=f"{k + 1} f_m", color=_CYCLE[k % len(_CYCLE)],
+                     dashed=_dashed(k))
               for k in range(sweep.levels.shape[1])]
     series.append(Series(sweep.values, sweep.overall, label=f"overall ({sweep.per_doubling(True):+.1f} dB/doubling)",
                          color="black", width=2.0))
@@ -358,7 +367,7 @@ def distribution(result: "MonteCarloResult", coordinate: str = "pinion_y", bins:
         what = " + ".join(n for n, on in (("random error", sc.random_error), ("random friction", sc.random_friction))
                           if on) or "deterministic"
         series.append(Series(np.repeat(edges, 2), np.concatenate([[0], np.repeat(counts, 2), [0]]),
-                             label=f"{what}: {est}", color=colour))
+                             label=f"{what}: {est}", color=colour, dashed=_dashed(k)))
         series.append(Series(np.array([est.mean]), np.zeros(1), color=colour, kind="vline"))
         if np.isfinite(est.low):
             series.append(Series(np.array([est.low, est.high]), np.zeros(2), color=colour, kind="vline", dashed=True))

@@ -83,7 +83,7 @@ function render({ model, el }) {
     views.push({pin, gear, dots, at, px});
   }
   const legend = document.createElement("div");
-  legend.innerHTML = "<span style='color:#2ca02c'>■</span> double contact &nbsp; <span style='color:#ff7f0e'>■</span> single contact" +
+  legend.innerHTML = "<span style='color:#009e73'>■</span> double contact &nbsp; <span style='color:#e69f00'>■</span> single contact" +
                      " &nbsp; <span style='color:#d62728'>●</span> contact points, area ∝ load";
   root.appendChild(legend);
   const status = document.createElement("div"); status.className = "gearlab-mesh-status"; status.id = uid + "-status";
@@ -92,7 +92,7 @@ function render({ model, el }) {
   root.appendChild(plots);
   const ks = mk("svg", {width: 440, height: 150}, plots), ts = mk("svg", {width: 440, height: 150}, plots);
   const kcursor = plot(ks, g.phase, g.stiffness, 440, 150, "black", "mesh stiffness k(t)", "N/m");
-  const tcursor = plot(ts, g.trace_phase, g.trace, 440, 150, "#9467bd", "DTE over one mesh period", "m");
+  const tcursor = plot(ts, g.trace_phase, g.trace, 440, 150, "#cc79a7", "DTE over one mesh period", "m");
   const controls = document.createElement("div"); controls.style.cssText = "display:flex;gap:10px;align-items:center";
   controls.style.flexWrap = "wrap";
   const play = document.createElement("button"); play.type = "button"; play.className = "gearlab-mesh-play";
@@ -212,8 +212,8 @@ class MeshView(anywidget.AnyWidget):
             "gear_x": _mm(outlines[1][0]), "gear_y": _mm(outlines[1][1]),
             "u": [math.sin(alpha), math.cos(alpha)], "tangent": _mm([rbp * math.tan(alpha), rbg * math.tan(alpha)]),
             "s_start": s0 * 1e3, "pitch_base": pb * 1e3,
-            "zones": [[s0 * 1e3, (s1 - pb) * 1e3, "#2ca02c"], [(s1 - pb) * 1e3, (s0 + pb) * 1e3, "#ff7f0e"],
-                      [(s0 + pb) * 1e3, s1 * 1e3, "#2ca02c"]],
+            "zones": [[s0 * 1e3, (s1 - pb) * 1e3, "#009e73"], [(s1 - pb) * 1e3, (s0 + pb) * 1e3, "#e69f00"],
+                      [(s0 + pb) * 1e3, s1 * 1e3, "#009e73"]],
             "angle0": list(contact_angles(z, pair.base_radius, alpha, s0)),
             "rate": [2 * math.pi / z[0], -2 * math.pi / z[1]],
             "slots": list(range(k.pairs.shape[0])),

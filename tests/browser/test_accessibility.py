@@ -153,3 +153,18 @@ def test_reduced_motion_starts_the_mesh_animation_paused(lessons_server, browser
     time.sleep(0.5)
     assert view.get_attribute("data-phase") == phase and view.locator(".gearlab-mesh-play").inner_text() == "play"
     context.close()
+
+
+@pytest.mark.parametrize("app", ["explorer", "noise"])
+def test_the_dashboards_reflow_to_one_column_at_320_css_px(voila, noise_server, browser, app):
+    """400 % zoom of a 1280 px window: one column, no horizontal scrolling (kept as screenshots)."""
+    url = voila[0] if app == "explorer" else noise_server
+    page = browser.new_page(viewport={"width": 320, "height": 900})
+    page.goto(url, **OPEN)
+    _drawn(page, "f_m = ")
+    assert page.evaluate("() => document.documentElement.scrollWidth") <= 320
+    panels = page.evaluate("() => Array.from(document.querySelectorAll('.gearlab-panel'))"
+                           ".map(p => Math.round(p.getBoundingClientRect().left))")
+    assert len(panels) >= 2 and len(set(panels)) == 1, panels                 # stacked, one column
+    page.screenshot(path=str(OUT / f"reflow_320_{app}.png"))
+    page.close()

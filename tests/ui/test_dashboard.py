@@ -9,6 +9,7 @@ from ipywidgets.widgets.widget import _remove_buffers
 
 import gearlab.ui.dashboard as dashmod
 from gearlab.ui import TRACE_POINTS, Dashboard, Settings
+from gearlab.plot import views
 
 
 @pytest.fixture
@@ -95,7 +96,7 @@ def test_baseline_overlays_in_grey_and_compares(dash):
     dash.controls["random_error"].value = True
     for panel, label in ((dash.trace_panel, "pinion"), (dash.psd_panel, "PSD"), (dash.phase_panel, "trajectory")):
         base = panel.mark(label, baseline=True)
-        assert len(base.y) > 0 and base.colors == ["#b0b0b0"] and base in panel.figure.marks
+        assert len(base.y) > 0 and base.colors == [views.GREY] and base in panel.figure.marks
     assert "% vs baseline" in dash.stats.value
     dash._clear_baseline()
     with pytest.raises(KeyError):
