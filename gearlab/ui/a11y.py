@@ -16,11 +16,13 @@ side: :class:`PageFixes` is an invisible widget a page shows once; in the browse
 
 from __future__ import annotations
 
+import html
+
 import anywidget
 
 from ..plot._a11y import CSS, FOCUS, INSTALL_JS
 
-__all__ = ["PageFixes", "CSS", "FOCUS"]
+__all__ = ["PageFixes", "Listen", "CSS", "FOCUS"]
 
 
 class PageFixes(anywidget.AnyWidget):
@@ -32,3 +34,45 @@ class PageFixes(anywidget.AnyWidget):
 function render({ el }) { el.style.display = "none"; installPageFixes(); }
 export default { render };
 """
+
+
+class Listen:
+    """A play control for a run's sound (:mod:`gearlab.audio`): a button makes the WAV of the run
+    on the panels, a player plays it when the student starts it (never by itself: WCAG 1.4.2),
+    and a line states what it is and its gain. A new run takes the sound away until asked again
+    (a slider storm sends no audio).
+
+    Parameters
+    ----------
+    what : str
+        What is heard, for the button (``"pinion acceleration"``).
+    make : callable
+        ``make() -> gearlab.audio.Sound`` of the run on the panels, or None before the first.
+    """
+
+    def __init__(self, what: str, make):
+        import ipywidgets as W
+        self._make = make
+        self.button = W.Button(description=f"hear this run: {what}", icon="volume-up",
+                               tooltip="make a few seconds of sound of this run, then press play",
+                               layout=W.Layout(width="auto"))
+        self.player = W.Audio(format="wav", autoplay=False, loop=False, controls=True,
+                              layout=W.Layout(display="none"))
+        self.note = W.HTML()
+        self.button.on_click(lambda _: self.make())
+        self.widget = W.VBox([W.HBox([self.button, self.player], layout=W.Layout(flex_flow="row wrap")), self.note])
+
+    def make(self) -> None:
+        """Put the sound of the current run in the player (and say its gain)."""
+        sound = self._make()
+        if sound is None:
+            return
+        self.player.value = sound.wav()
+        self.player.layout.display = None
+        self.note.value = f"<span style='font-size:12px'>{html.escape(sound.describe())}; press play to hear it</span>"
+
+    def forget(self) -> None:
+        """A new run: no sound until asked for again."""
+        if self.player.layout.display != "none":
+            self.player.layout.display = "none"
+            self.note.value = "<span style='font-size:12px'>a new run: press the button to hear it</span>"

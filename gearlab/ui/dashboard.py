@@ -22,7 +22,8 @@ from ..simulate import simulate
 from ..stiffness import design_tip_relief, mesh_stiffness
 from ..plot import Panel, views
 from .base import MAX_RUN_STEPS, TRACE_POINTS, App, close_widgets, preset_pair
-from .a11y import PageFixes
+from ..audio import acceleration_sound
+from .a11y import Listen, PageFixes
 from .meshview import MeshView
 
 __all__ = ["Dashboard", "Settings", "TRACE_POINTS", "STIFFNESS_CHOICES", "TIP_RELIEF"]
@@ -169,6 +170,7 @@ class Dashboard(App):
                     W.VBox([c[n] for n in ("random_friction", "mu_mean", "mu_std", "contact_noise_std")])],
                    layout=W.Layout(flex_flow="row wrap")),
             W.HBox([self.keep, self.clear, self.reset]),
+            self.listen.widget,
             W.GridBox([self.trace_panel.widget, self.psd_panel.widget, self.phase_panel.widget, self.stats],
                       layout=W.Layout(grid_template_columns="repeat(auto-fit, minmax(420px, 1fr))",
                                       grid_gap="6px")),
@@ -185,6 +187,8 @@ class Dashboard(App):
         self.phase_panel = Panel("phase portrait")
         self.stats = W.HTML(layout=W.Layout(padding="8px"))
         self.fixes = PageFixes()
+        self.listen = Listen("pinion acceleration", self._sound)
+        self.observe(lambda _: self.listen.forget(), names="result")
         # the gears themselves, drawn when the student opens the panel (and redrawn with each run);
         # a real button opens it (an Accordion's title takes no focus: no keyboard could open it)
         self.mesh_toggle = W.ToggleButton(description="the gears in mesh (animated)", icon="chevron-right",
@@ -194,6 +198,12 @@ class Dashboard(App):
         self.mesh_box = W.Box(layout=W.Layout(display="none"))
         self.mesh_toggle.observe(lambda _: self._show_mesh(), names="value")
         self.observe(lambda _: self._show_mesh(), names="result")
+
+    def _sound(self):
+        """The pinion's acceleration in the coordinate shown, as sound (None before a run)."""
+        if self.response is None:
+            return None
+        return acceleration_sound(self.response, f"pinion_{self.controls['coordinate'].value}")
 
     def _show_mesh(self) -> None:
         shown = self.mesh_toggle.value

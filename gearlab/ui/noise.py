@@ -19,7 +19,8 @@ from ..acoustics import load_transfer_functions, sound_pressure_levels
 from ..params import MODELS, PHASE_DISTRIBUTIONS, WAVINESS, Operating
 from ..simulate import simulate
 from ..plot import Panel, views
-from .a11y import PageFixes
+from ..audio import pressure_sound
+from .a11y import Listen, PageFixes
 from .base import MAX_RUN_STEPS, App, preset_pair
 
 __all__ = ["NoiseDashboard", "NoiseSettings", "TRANSFER_CHOICES"]
@@ -150,6 +151,7 @@ class NoiseDashboard(App):
                            + [self.upload])],
                    layout=W.Layout(flex_flow="row wrap")),
             W.HBox([self.keep, self.clear, self.reset]),
+            self.listen.widget,
             W.GridBox([self.spl_panel.widget, self.load_panel.widget, self.table],
                       layout=W.Layout(grid_template_columns="repeat(auto-fit, minmax(420px, 1fr))",
                                       grid_gap="6px")),
@@ -162,6 +164,14 @@ class NoiseDashboard(App):
         self.load_panel = Panel("tooth pair loads")
         self.table = W.HTML(layout=W.Layout(padding="8px"))
         self.fixes = PageFixes()
+        self.listen = Listen("predicted sound pressure", self._sound)
+        self.observe(lambda _: self.listen.forget(), names="result")
+
+    def _sound(self):
+        """The sound pressure of the run on the panels, as sound (None before a run)."""
+        if self.result is None:
+            return None
+        return pressure_sound(self.response, self.levels.transfer_functions, self.levels.member)
 
     def _run(self, settings, custom):
         pair, op, scenario, duration = settings.parameters()
