@@ -525,8 +525,13 @@ def readings(view: View) -> list[Reading]:
                     out.append(Reading(name, "PSD", _level_near(curve, float(x), width), yu, float(x), xu))
         return out
     trajectory = next((s for s in view.series if s.kind == "line" and s.label == "trajectory"), None)
+    if trajectory is not None:
+        tx, tv = np.asarray(trajectory.x, float), np.asarray(trajectory.y, float)
+        out += [Reading("trajectory", "displacement lowest", float(tx.min()), xu),
+                Reading("trajectory", "displacement highest", float(tx.max()), xu),
+                Reading("trajectory", "velocity peak", float(np.abs(tv).max()), yu)]
     for s in view.series:
-        if not s.label or s.kind not in ("line", "points") or not len(s.x):
+        if not s.label or s.kind not in ("line", "points") or not len(s.x) or s is trajectory:
             continue
         x, y = np.asarray(s.x, float), np.asarray(s.y, float)
         if s.label == "Poincaré":
@@ -541,21 +546,13 @@ def readings(view: View) -> list[Reading]:
         elif yu.startswith("dB"):                                # a level: its highest
             top = int(np.argmax(y))
             out.append(Reading(s.label, "highest", float(y[top]), yu, float(x[top]), xu))
-        elif y.min() < 0 < y.max() and s.label != "trajectory":
+        elif y.min() < 0 < y.max():
             out.append(Reading(s.label, "peak |y|", float(np.abs(y).max()), yu))
             if _uniform(x):
                 out.append(Reading(s.label, "RMS", float(np.sqrt(np.mean(y ** 2))), yu))
         else:
-            out += [Reading(s.label, "lowest", float(y.min()), yu), Reading(s.label, "highest", float(y.max()), yu)]
-            if s.label != "trajectory":
-                out.append(Reading(s.label, "mean", float(np.mean(y)), yu))
-    if trajectory is not None:
-        xu_, yu_ = _axis_unit(view.xlabel), _axis_unit(view.ylabel)
-        tx, tv = np.asarray(trajectory.x, float), np.asarray(trajectory.y, float)
-        out = [Reading("trajectory", "displacement lowest", float(tx.min()), xu_),
-               Reading("trajectory", "displacement highest", float(tx.max()), xu_),
-               Reading("trajectory", "velocity peak", float(np.abs(tv).max()), yu_)] + \
-              [r for r in out if r.series != "trajectory"]
+            out += [Reading(s.label, "lowest", float(y.min()), yu), Reading(s.label, "highest", float(y.max()), yu),
+                    Reading(s.label, "mean", float(np.mean(y)), yu)]
     return out
 
 
@@ -574,7 +571,10 @@ def describe(view: View) -> str:
     view : View
     """
     rs = readings(view)
-    by = lambda series, quantity: next((r for r in rs if r.series == series and r.quantity == quantity), None)  # noqa: E731
+
+    def by(series: str, quantity: str) -> Reading | None:
+        return next((r for r in rs if r.series == series and r.quantity == quantity), None)
+
     parts: list[str] = []
     if any(r.series == "Poincaré" for r in rs):                              # a phase portrait
         n, k, period = (int(by("Poincaré", q).value) for q in ("points", "distinct", "period"))
