@@ -42,6 +42,8 @@ function render({ model, el }) {
     fig.setAttribute("role", "img");
     fig.setAttribute("aria-label", model.get("label"));
     fig.setAttribute("aria-describedby", id);
+    // the drawing inside is one image to assistive technology, not a heap of tick labels
+    for (const svg of fig.querySelectorAll("svg")) svg.setAttribute("aria-hidden", "true");
     return true;
   };
   const update = () => { text.textContent = model.get("description"); body.innerHTML = model.get("table"); name(); };
