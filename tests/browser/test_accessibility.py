@@ -100,6 +100,14 @@ def test_lessons_have_no_violations(lessons_server, browser, lesson, exercise, a
         q.locator("button.gearlab-check").click()
         page.wait_for_function("q => q.dataset.attempts === '1'", arg=q.element_handle(), timeout=30_000)
         clean(page, f"lesson {lesson} after a check")
+        for attempt in ("2", "3"):                              # three tries offer the worked solution
+            q.locator("input.gearlab-answer").fill(answer)
+            q.locator("button.gearlab-check").click()
+            page.wait_for_function(f"q => q.dataset.attempts === '{attempt}'", arg=q.element_handle(),
+                                   timeout=30_000)
+        q.get_by_role("button", name="Show the worked solution").click()
+        q.locator(".gearlab-solution").wait_for(state="visible", timeout=30_000)
+        clean(page, f"lesson {lesson} with a worked solution revealed")
     page.close()
 
 
