@@ -50,5 +50,6 @@ def renamed_fields(**renames: str):
             return property(get, doc=f"Deprecated: the old name of ``{new}``.")
         for old, new in renames.items():
             setattr(cls, old, old_attribute(new, old))
+        cls._renamed_fields = dict(renames)           # the old names a saved file may still use
         return cls
     return decorate

@@ -46,12 +46,13 @@ def _table(cls, table, where: str) -> dict:
     if not isinstance(table, dict):
         raise ValueError(f"[{where}] must be a table, got {type(table).__name__} {table!r:.40}")
     fields = dataclasses.fields(cls)
-    unknown = sorted(set(table) - {f.name for f in fields})
+    renamed = getattr(cls, "_renamed_fields", {})                      # old names, read with a warning
+    unknown = sorted(set(table) - {f.name for f in fields} - set(renamed))
     if unknown:
         raise ValueError(f"[{where}] has unknown keys {unknown}; {cls.__name__} takes "
                          f"{', '.join(f.name for f in fields)}")
     missing = [f.name for f in fields if f.default is dataclasses.MISSING
-               and f.default_factory is dataclasses.MISSING and f.name not in table]
+               and f.default_factory is dataclasses.MISSING and f.name not in {renamed.get(k, k) for k in table}]
     if missing:
         raise ValueError(f"[{where}] lacks {missing}")
     return dict(table)
