@@ -560,6 +560,25 @@ def _crossing(g0, g1, side, j, ends, h, ta, P, bp, coef, sign, piece, kper, ext,
     return (x1, True) if f1 <= 0.0 else (x2, False)
 
 
+@_leaf
+def _add_moments(h, k1, k2, k3, k4, kb, moments):
+    """Add to ``moments`` (see :func:`integrate`) a (sub)step of length h over which the accelerations
+    are smooth, from their values at its start (k1) and end (kb, before any jump there) and their
+    mean over it (the RK4 increment of the velocities over h): the quadratic with these three is
+    squared and integrated exactly (Simpson's rule). The error is O(h⁵) per step, as the state's, so
+    the std converges like the trajectory however the accelerations jump between sub-steps (point
+    samples, one per step, are O(dt) off at every jump)."""
+    for c in range(6):
+        a0 = moments[2, c]
+        start = k1[6 + c] - a0
+        end = kb[6 + c] - a0
+        mean = (k1[6 + c] + 2.0 * k2[6 + c] + 2.0 * k3[6 + c] + k4[6 + c]) / 6.0 - a0
+        middle = 1.5 * mean - 0.25 * (start + end)       # the quadratic's value mid-step
+        moments[0, c] += h * mean
+        moments[1, c] += h / 6.0 * (start * start + 4.0 * middle * middle + end * end)
+    moments[3, 0] += h
+
+
 @njit(cache=True, error_model="numpy", nogil=True)
 def integrate(y0, t0, dt, n_steps, stride, P, bp, coef, sign, ext, teeth, out_y, out_acc, out_f,
               out_pairs, out_avg, moments, tail, n_per):
@@ -570,9 +589,10 @@ def integrate(y0, t0, dt, n_steps, stride, P, bp, coef, sign, ext, teeth, out_y,
     mesh periods is the transmitted load however the samples fall on the stiffness jumps.
     With ``tail`` the run goes one sample interval past ``n_steps`` to complete the last
     sample's average; without it the last average holds the instantaneous force. Into
-    ``moments`` (4, 6), whatever the stride, go the running moments of the six accelerations
-    over *every* step, 0 to ``n_steps``: their sums and sums of squares about the first
-    step's (rows 0 and 1), that first value (row 2) and the number of steps (in row 3's first column).
+    ``moments`` (4, 6), whatever the stride, go the time integrals of the six accelerations over
+    the run's ``n_steps`` steps, (sub)step by (sub)step (:func:`_add_moments`): the integrals of
+    a − a(t0) and of (a − a(t0))² (rows 0 and 1), a(t0) (row 2) and the time they cover (in row
+    3's first column).
 
     A step that contains a mesh-table breakpoint (a pair entering or leaving
     contact, or a pair crossing the pitch point) is split into sub-steps that end
@@ -650,14 +670,9 @@ def integrate(y0, t0, dt, n_steps, stride, P, bp, coef, sign, ext, teeth, out_y,
                 fn = _forces(ta, y, k1, P, geo, 3 * r, kp, ext, t0, dt / 2, teeth, work, contact, True)
             have_k1 = False
             if r == first[i]:
-                if n <= n_steps:
+                if n == 0:
                     for c in range(6):
-                        if n == 0:
-                            moments[2, c] = k1[6 + c]
-                        d = k1[6 + c] - moments[2, c]
-                        moments[0, c] += d
-                        moments[1, c] += d * d
-                    moments[3, 0] = n + 1
+                        moments[2, c] = k1[6 + c]
                 if n > 0 and n % stride == 0:
                     out_avg[stored - 1] = impulse / (stride * dt)  # the sample interval that has just ended
                     impulse = 0.0
@@ -691,11 +706,12 @@ def integrate(y0, t0, dt, n_steps, stride, P, bp, coef, sign, ext, teeth, out_y,
                         fa[c] = k1[c]
                 step_impulse = _rk4(ta, h, y, P, geo, mid, end_row, kp, ext, t0, dt / 2, teeth, work, contact,
                                     k1, k2, k3, k4, tmp, fn)
-                if not (locate or at_end):
-                    break
-                fn_end = _forces(ta + h, y, fb, P, geo, end_row, kp, ext, t0, dt / 2, teeth, work, contact, not locate)
+                fn_end = _forces(ta + h, y, fb, P, geo, end_row, kp, ext, t0, dt / 2, teeth, work, contact,
+                                 at_end and not locate)
                 jf = _first_flip(work, contact, sign, pc, n_slots, per_pair, backlash) if locate else -1
                 if jf < 0:
+                    if n < n_steps:
+                        _add_moments(h, k1, k2, k3, k4, fb, moments)
                     if at_end:
                         for c in range(12):
                             k1[c] = fb[c]
@@ -720,6 +736,9 @@ def integrate(y0, t0, dt, n_steps, stride, P, bp, coef, sign, ext, teeth, out_y,
                 _geometry(ta + 0.5 * h_cross, pc, kp, P, bp, coef, sign, geo, cut + 1)
                 impulse += _rk4(ta, h_cross, y, P, geo, cut + 1, cut, kp, ext, t0, dt / 2, teeth, work, contact,
                                 k1, k2, k3, k4, tmp, fn)
+                if n < n_steps:                              # (with the accelerations there before the switch)
+                    _forces(ta + h_cross, y, fb, P, geo, cut, kp, ext, t0, dt / 2, teeth, work, contact, False)
+                    _add_moments(h_cross, k1, k2, k3, k4, fb, moments)
                 contact[jf] = 1.0 - contact[jf]              # and switch it there
                 # the rest of the sub-step, from the crossing (row cut) to its end (row end_row)
                 h = ta + h - (ta + h_cross)

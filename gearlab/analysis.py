@@ -94,8 +94,9 @@ class StdTable:
 
 
 def std_table(response: Response) -> StdTable:
-    """Standard deviations of the six accelerations of ``response``: over every integration
-    step (``Response.acceleration_std``) where the response has them, else over its samples.
+    """Standard deviations of the six accelerations of ``response``: over its time, from the
+    integration's own moments (``Response.acceleration_std``) where the response has them, else
+    over its samples.
 
     Parameters
     ----------

@@ -88,7 +88,7 @@ CHUNK = 10
 
 def _chunk(args):
     """The acceleration stds of a run of realisations, shape (realisations, scenarios, coordinates):
-    each over every step of its run, as ``simulate(...).acceleration_std``, without its samples."""
+    each over its run's time, as ``simulate(...).acceleration_std``, without its samples."""
     from .simulate import acceleration_std
 
     pair, operating, scenarios, seeds, duration = args

@@ -122,10 +122,13 @@ class Response(Plottable):
         Floquet multiplier of that orbit), or from rest or a given state after a transient,
         and why.
     acceleration_std : ndarray, shape (6,), optional
-        Standard deviation of each acceleration over *every* integration step of the record,
-        m/s² (rad/s² for rotations), in :data:`gearlab.model.COORDINATES` order, whatever
-        ``sample_rate`` kept (the kernel's running moments); None for a run stopped as growing
-        without bound, and for a response read from a file that lacks it.
+        Standard deviation of each acceleration over the record's time, m/s² (rad/s² for
+        rotations), in :data:`gearlab.model.COORDINATES` order, whatever ``sample_rate`` kept:
+        from the time integrals of a and a² over every integration (sub)step, which converge
+        like the trajectory (as dt⁴) although the accelerations jump at every contact change
+        (the std of point samples converges only as dt there; docs/physics.md, "Integration").
+        None for a run stopped as growing without bound, and for a response read from a file
+        that lacks it.
     """
 
     t: np.ndarray
@@ -288,8 +291,8 @@ def _setup(pair, operating, scenario, duration, dt, transient, sample_rate, init
 
 
 def acceleration_std(pair: GearPair, operating: Operating, scenario: Scenario, duration: float) -> np.ndarray:
-    """The six acceleration standard deviations over every step of ``simulate(pair, operating,
-    scenario, duration)`` (its ``acceleration_std``, bit for bit) without its samples or its
+    """The six acceleration standard deviations over the record of ``simulate(pair, operating,
+    scenario, duration)`` (its time-averaged ``acceleration_std``, bit for bit) without its samples or its
     :class:`Response`: what an ensemble keeps of a realisation, m/s² (rad/s² for rotations).
     A run that grows without bound takes :func:`simulate`'s path, and its std over the samples
     it kept before the stop (as :func:`gearlab.analysis.std_table` gives them)."""
@@ -635,7 +638,7 @@ def steps_per_period(t_mesh: float, dt: float) -> int:
 
 def _run(y0, t0, dt, n_steps, stride, P, bp, coef, sign, ext, teeth, tail=True, tabulate=True):
     """Call the kernel: the samples (state, accelerations, mesh force, pair loads, interval-average
-    force) and the std of each acceleration over every step. A run that grows without bound raises
+    force) and the std of each acceleration over the run's time (from the kernel's time integrals). A run that grows without bound raises
     :class:`_Stopped` (a ``FloatingPointError``) with them up to there (``tail``: see
     :func:`gearlab._kernels.integrate`). With ``tabulate`` and a step that divides the mesh
     period, from a start on a whole step, the kernel tabulates the mesh geometry once per period."""
@@ -650,8 +653,8 @@ def _run(y0, t0, dt, n_steps, stride, P, bp, coef, sign, ext, teeth, tail=True, 
     got = K.integrate(np.ascontiguousarray(y0, float), float(t0), float(dt), int(n_steps),
                       int(stride), P, bp, coef, sign, ext, teeth, out_y, out_acc, out_f, out_pairs, out_avg,
                       moments, bool(tail), int(n_per))
-    count = max(moments[3, 0], 1.0)
-    std = np.sqrt(np.maximum(moments[1] / count - (moments[0] / count) ** 2, 0.0))
+    span = moments[3, 0] if moments[3, 0] > 0 else 1.0   # (no step: a zero std)
+    std = np.sqrt(np.maximum(moments[1] / span - (moments[0] / span) ** 2, 0.0))
     arrays = (out_y, out_acc, out_f, out_pairs, out_avg, std)
     if got < 0:
         raise _Stopped(f"the response became non-finite or grew past {P[K.Q_LIMIT]:.3g} m at "

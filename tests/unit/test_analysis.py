@@ -19,7 +19,8 @@ def runs(study):
 def test_std_table(runs):
     det, _ = runs
     tab = std_table(det)
-    assert tab["gear_y"] == pytest.approx(np.std(det.acceleration["gear_y"]))
+    assert tab["gear_y"] == det.acceleration_std[COORDINATES.index("gear_y")]
+    assert tab["gear_y"] == pytest.approx(np.std(det.acceleration["gear_y"]), rel=0.02)   # (point samples: O(dt))
     text = tab.to_text()
     assert "pinion" in text and "gear" in text and "rad/s²" in text
 
@@ -28,7 +29,8 @@ def test_comparison_percent_change(runs):
     det, rnd = runs
     c = compare(det, rnd, "without", "with")
     for k in COORDINATES:
-        assert c.percent_change[k] == pytest.approx(100 * (np.std(rnd.acceleration[k]) / np.std(det.acceleration[k]) - 1))
+        i = COORDINATES.index(k)
+        assert c.percent_change[k] == pytest.approx(100 * (rnd.acceleration_std[i] / det.acceleration_std[i] - 1))
     assert "with" in c.to_text() and "%" in c.to_text()
 
 
@@ -104,12 +106,13 @@ def test_monte_carlo_is_the_same_on_one_or_two_processes(study):
 
 
 def test_the_acceleration_std_is_over_every_step_whatever_the_samples_kept(study, tmp_path):
-    """The kernel's running moments give the std of the full-rate signal: the same as the
-    samples' own at every step, and the same again when only a few samples are stored."""
+    """The kernel's time-averaged moments give the std of the full-rate signal: near the samples'
+    own at every step (within the O(dt) that point samples lose at the stiffness jumps), and the
+    same again when only a few samples are stored."""
     pair, op = study
     sc = Scenario(random_error=True, random_friction=True, seed=4)
     full = simulate(pair, op, sc, duration=0.05)
-    assert np.allclose(full.acceleration_std, np.std(full.acceleration.array, axis=0), rtol=1e-12, atol=0)
+    assert np.allclose(full.acceleration_std, np.std(full.acceleration.array, axis=0), rtol=0.02, atol=0)
     sparse = simulate(pair, op, sc, duration=0.05, sample_rate=700.0)
     assert len(sparse.t) < len(full.t) / 50
     assert np.allclose(sparse.acceleration_std, full.acceleration_std, rtol=1e-12, atol=0)
