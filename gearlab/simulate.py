@@ -164,6 +164,13 @@ class Response(Plottable):
         """Samples per second of the stored series, Hz."""
         return 1.0 / (self.t[1] - self.t[0])
 
+    @property
+    def samples_per_mesh_period(self) -> float:
+        """Stored samples per mesh period (dimensionless). The automatic step follows the highest
+        natural frequency, not the speed, so at high speed it falls to a few: enough for the
+        integration, too few to draw a waveform (a figure joins its samples with straight lines)."""
+        return self.sample_rate / self.mesh_frequency
+
     def save(self, path) -> None:
         """Write this response, its mesh and its configuration to an NPZ file (atomically);
         read it back with :func:`gearlab.load_response`."""

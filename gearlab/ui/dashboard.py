@@ -207,7 +207,7 @@ class Dashboard(App):
                 f"f_m = {response.mesh_frequency:.0f} Hz, dt = {response.dt * 1e6:.2f} µs, "
                 f"{len(response.t)} samples; <b>teeth out of contact {f['separated']:.0%} of the time{back}</b>"
                 f"{factor}; <span title='started {html.escape(response.start, quote=True)}'>started "
-                f"{html.escape(re.sub(r' [(][^)]*[)]', '', response.start))}</span>")
+                f"{html.escape(re.sub(r' [(][^)]*[)]', '', response.start))}</span>{_sampling_note(response)}")
 
     # -- drawing -------------------------------------------------------------------------
     def _render(self, r, b):
@@ -224,6 +224,23 @@ class Dashboard(App):
         panels = dict(zip((self.trace_panel, self.psd_panel, self.phase_panel), zip(now, base)))
         peaks = [p for p in spec.peaks() if "×f_" in p.label]
         return panels, {self.stats: _stats_html(r, b) + _sideband_html(peaks)}
+
+
+#: fewer samples per mesh period than this and the summary says what the figures can show
+FEW_SAMPLES = 10
+
+
+def _sampling_note(response) -> str:
+    """A sentence for the summary when the figures have too few samples per mesh period to show a waveform."""
+    n = response.samples_per_mesh_period
+    if n >= FEW_SAMPLES:
+        return ""
+    return (f"<br><b>⚠ only {n:.3g} samples per mesh period</b> at this speed: a sample is kept at every "
+            "time step, and the step is set by the fastest vibration of the gears, not by the speed. That is "
+            "enough to compute the motion accurately but too few to draw it: the trace joins its dots with "
+            "straight lines (a zigzag, not the real curve), the phase portrait is a polygon, and the spectrum "
+            f"stops at {n / 2:.3g} × f_m. The standard deviations are averaged over every instant, not over "
+            "the dots, so they stay right.")
 
 
 def _sideband_html(peaks) -> str:
