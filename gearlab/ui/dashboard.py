@@ -235,7 +235,7 @@ def _sampling_note(response) -> str:
     n = response.samples_per_mesh_period
     if n >= FEW_SAMPLES:
         return ""
-    return (f"<br><b>⚠ only {n:.3g} samples per mesh period</b> at this speed: a sample is kept at every "
+    return (f"<br><b>Only {n:.3g} samples per mesh period</b> at this speed: a sample is kept at every "
             "time step, and the step is set by the fastest vibration of the gears, not by the speed. That is "
             "enough to compute the motion accurately but too few to draw it: the trace joins its dots with "
             "straight lines (a zigzag, not the real curve), the phase portrait is a polygon, and the spectrum "

@@ -22,7 +22,7 @@ def test_at_28000_rpm_the_page_says_how_many_samples_a_mesh_period_has_and_why(d
     n = r.samples_per_mesh_period
     assert n < 10 and n == pytest.approx(1 / (r.dt * r.mesh_frequency))
     text = dash.message.value
-    assert f"only {n:.3g} samples per mesh period" in text
+    assert f"Only {n:.3g} samples per mesh period" in text and "⚠" not in text    # (⚠ marks a refusal)
     assert "fastest vibration" in text and f"stops at {n / 2:.3g} × f_m" in text
     dash.set(speed_rpm=2000.0)                       # and the note goes with the speed
     assert "samples per mesh period" not in dash.message.value
