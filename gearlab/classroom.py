@@ -87,19 +87,25 @@ _SERIAL = {"sqlite": "INTEGER PRIMARY KEY AUTOINCREMENT",
 _SCHEMA = (
     """CREATE TABLE IF NOT EXISTS attempts (
            id {serial}, attempt TEXT NOT NULL UNIQUE, student TEXT NOT NULL, question TEXT NOT NULL,
-           answer TEXT NOT NULL, correct INTEGER, round INTEGER NOT NULL, at DOUBLE PRECISION NOT NULL)""",
+           answer TEXT NOT NULL, correct INTEGER, round INTEGER NOT NULL, at DOUBLE PRECISION NOT NULL,
+           variant TEXT, slip TEXT)""",
     "CREATE TABLE IF NOT EXISTS rounds (question TEXT PRIMARY KEY, round INTEGER NOT NULL)",
     "CREATE TABLE IF NOT EXISTS problems (id {serial}, at DOUBLE PRECISION NOT NULL, message TEXT NOT NULL)",
 )
 _COLUMNS = "attempt, student, question, answer, correct, round, at"
-_RECORD = """INSERT INTO attempts (attempt, student, question, answer, correct, round, at)
-             SELECT ?, ?, ?, ?, ?, COALESCE((SELECT round FROM rounds WHERE question = ?), 0), ?
+#: the columns added since the first log, each with its type (a log made before gets them, empty)
+_ADDED = (("variant", "TEXT"), ("slip", "TEXT"))
+_RECORD = """INSERT INTO attempts (attempt, student, question, answer, correct, round, at, variant, slip)
+             SELECT ?, ?, ?, ?, ?, COALESCE((SELECT round FROM rounds WHERE question = ?), 0), ?, ?, ?
              WHERE true ON CONFLICT (attempt) DO NOTHING"""
+#: the question under which a student's reveal of an exercise's worked solution is kept
+SOLUTION = "solution:"
 _RESET = """INSERT INTO rounds (question, round) VALUES (?, 1)
             ON CONFLICT (question) DO UPDATE SET round = rounds.round + 1"""
 _SINCE = "SELECT id, question, student, answer, correct, round, at FROM attempts WHERE id > ? ORDER BY id LIMIT ?"
 _ALL = "SELECT at, student, question, round, answer, correct, attempt FROM attempts ORDER BY at, attempt"
 _FIELDS = ("attempt", "student", "question", "answer", "correct", "at")
+_OPTIONAL = ("variant", "slip")
 
 
 @dataclass(frozen=True)
@@ -361,12 +367,28 @@ class ClassLog:
         except Exception:                   # no table yet
             return
         if "id" in columns:
+            for name, kind in _ADDED:
+                if name not in columns:
+                    try:
+                        self._run(db, f"ALTER TABLE attempts ADD COLUMN {name} {kind}")
+                    except Exception:
+                        # another kernel added it meanwhile
+                        if name not in self._columns(db):
+                            raise
             return
         self._run(db, "ALTER TABLE attempts RENAME TO attempts_v0")
         self._run(db, _SCHEMA[0].format(serial=_SERIAL[self.kind]))
         self._run(db, f"INSERT INTO attempts ({_COLUMNS}) SELECT {_COLUMNS} FROM attempts_v0 ORDER BY at, attempt")
         self._run(db, "DROP TABLE attempts_v0")
         server_log.warning("class log %s: its attempts were given row ids (made by an older gearlab)", self.url)
+
+    def _columns(self, db) -> list[str]:
+        cur = db.cursor()
+        try:
+            cur.execute("SELECT * FROM attempts WHERE 1 = 0")
+            return [d[0] for d in cur.description]
+        finally:
+            cur.close()
 
     def _drop(self) -> None:
         if self._db is not None:
@@ -414,7 +436,7 @@ class ClassLog:
 
     # writing
     def record(self, student: str, question: str, answer: str, correct: bool | None,
-               attempt: str | None = None, at: float | None = None) -> None:
+               attempt: str | None = None, at: float | None = None, variant: str = "", slip: str = "") -> None:
         """Keep one attempt (once, however often the same ``attempt`` id is sent). It is queued
         and written by the log's writer thread, or spooled if the log refuses it: this never
         waits for the database (:meth:`settle` waits).
@@ -433,11 +455,16 @@ class ClassLog:
             The attempt's id, made by the page; a fresh one if not given.
         at : float, optional
             When, s since the epoch (now if not given).
+        variant : str
+            The variant of the question the student was given (:mod:`gearlab.variants`), or ''.
+        slip : str
+            The slip a wrong answer was diagnosed with, or ''.
         """
         row = {"attempt": _text(attempt, "attempt") if attempt is not None else uuid.uuid4().hex,
                "student": _text(student, "student"), "question": _text(question, "question"),
                "answer": _text(answer, "answer"), "correct": None if correct is None else bool(correct),
-               "at": time.time() if at is None else float(at)}
+               "at": time.time() if at is None else float(at),
+               "variant": _text(variant, "variant"), "slip": _text(slip, "slip")}
         with self._state:
             self._pending += 1
             if self._writer is None:
@@ -448,7 +475,8 @@ class ClassLog:
     def _write(self, rows: list[dict]) -> None:
         """Write ``rows`` in one transaction (a few pages of the file, however many rows)."""
         self._execute(_RECORD, [(r["attempt"], r["student"], r["question"], r["answer"],
-                                 None if r["correct"] is None else int(r["correct"]), r["question"], r["at"])
+                                 None if r["correct"] is None else int(r["correct"]), r["question"], r["at"],
+                                 r.get("variant") or None, r.get("slip") or None)
                                 for r in rows], many=True)
 
     def _write_loop(self) -> None:
@@ -689,7 +717,7 @@ def _read_spool(path: str) -> list[dict]:
         for line in fh:
             try:
                 row = json.loads(line)
-                rows.append({k: row[k] for k in _FIELDS})
+                rows.append({**{k: row[k] for k in _FIELDS}, **{k: row.get(k, "") for k in _OPTIONAL}})
             except (ValueError, KeyError, TypeError):
                 if line.strip():
                     server_log.error("a line of the class log's spool %s cannot be read: %.80r", path, line)
@@ -737,6 +765,8 @@ class Follower:
             rows = self.log._execute(_SINCE, (self.last, BATCH))
             for row_id, question, student, answer, correct, rnd, at in rows:
                 self.last = row_id
+                if question.startswith(SOLUTION):     # a reveal is not an answer
+                    continue
                 current = self._rounds.get(question, 0)
                 if rnd > current:                     # reset between the two reads above
                     self._new_round(question, rnd)

@@ -10,6 +10,8 @@
     gearlab noise --preset unity --mesh-model tooth-pair --te-amplitude 0 --sweep torque --values 22.6 45.2 90.4
     gearlab report --random-error --out report.html
     gearlab demo
+    gearlab gradebook class.sqlite --format canvas --names names.csv --out grades.csv
+    gearlab gradebook postgresql://host/class --attempts --out attempts.csv
 
 Every command starts from a preset (``--preset``) or a TOML configuration (``--config``); flags
 given explicitly override it.
@@ -143,7 +145,30 @@ def _parser() -> argparse.ArgumentParser:
     rep.add_argument("--out", required=True, help="the file to write (.html, .png or .pdf)")
     rep.add_argument("--format", choices=FORMATS, help="the format (default: the suffix of --out)")
     sub.add_parser("demo", help="print a one-screen demonstration")
+    _gradebook_flags(sub.add_parser("gradebook", help="the class log as a gradebook CSV for Canvas or Moodle, "
+                                                      "or its raw attempts"))
     return p
+
+
+def _gradebook_flags(gb: argparse.ArgumentParser) -> None:
+    gb.add_argument("log", help="the class log: a SQLite file or a postgresql:// URL")
+    gb.add_argument("--format", dest="layout", choices=("canvas", "moodle"), default="canvas",
+                    help="the gradebook import's layout (see docs/classroom.md, Gradebook)")
+    gb.add_argument("--attempts", action="store_true",
+                    help="write the raw attempt stream instead (student, exercise, variant, answer, verdict, "
+                         "slip, time)")
+    gb.add_argument("--names", help="CSV mapping the log's student ids to names and LMS ids "
+                                    "(columns: student, and any of name, id, sis_user_id, sis_login_id, section, "
+                                    "username, idnumber, email)")
+    gb.add_argument("--within", type=int, default=3, help="a right answer within this many attempts scores 1")
+    gb.add_argument("--partial", type=float, default=0.5, help="the credit of a right answer after them")
+    gb.add_argument("--reveal", choices=("zero", "partial", "ignore"), default="zero",
+                    help="a worked solution revealed before the first right answer: the score is 0, at most the "
+                         "partial credit, or as if not revealed")
+    gb.add_argument("--points", type=float, default=1.0, help="what a score of 1 is worth")
+    gb.add_argument("--exercises", nargs="+", metavar="NAME",
+                    help="the exercises to score (default: every exercise attempted)")
+    gb.add_argument("--out", help="the CSV file to write (default: standard output)")
 
 
 def _summary(r) -> dict:
@@ -288,6 +313,19 @@ def _report(args) -> int:
     return 0
 
 
+def _gradebook(args) -> int:
+    from . import gradebook
+    scoring = gradebook.Scoring(args.within, args.partial, args.reveal, args.points)
+    names = gradebook.load_names(args.names) if args.names else None
+    rows = gradebook.read_log(args.log)
+    out = args.out or sys.stdout
+    if args.attempts:
+        gradebook.write_attempts(rows, out, names)
+    else:
+        gradebook.write_gradebook(rows, out, args.layout, scoring, names, args.exercises)
+    return 0
+
+
 def main(argv=None) -> int:
     args = _parser().parse_args(argv)
     try:
@@ -299,7 +337,7 @@ def main(argv=None) -> int:
             warnings.simplefilter("always", InstabilityWarning)
             warnings.simplefilter("default", ImplausibleWarning)
             code = {"simulate": _simulate, "compare": _compare, "sweep": _sweep, "noise": _noise,
-                    "report": _report}[args.command](args)
+                    "report": _report, "gradebook": _gradebook}[args.command](args)
         for w in caught:
             if issubclass(w.category, (InstabilityWarning, ImplausibleWarning)):
                 print(f"gearlab: warning: {w.message}", file=sys.stderr)

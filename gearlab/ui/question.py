@@ -245,9 +245,9 @@ class Question(anywidget.AnyWidget):
                 if isinstance(answer, str) and len(answer) <= MAX_ANSWER:
                     self.submit(answer, attempt=item.get("attempt"), student=student)
             if content.get("revealed"):
-                self.reveal()
+                self.reveal(student)
         elif content.get("reveal"):
-            self.reveal()
+            self.reveal(student)
 
     def _student(self, token: object) -> str:
         """The student the server says this page is; a page without the server's token is sent one."""
@@ -309,16 +309,18 @@ class Question(anywidget.AnyWidget):
             self.can_reveal = self.can_reveal or (not verdict.ok and self.attempts >= ATTEMPTS_BEFORE_SOLUTION)
         return verdict
 
-    def _log(self, answer: str, verdict: Feedback, attempt: object, student: str | None) -> None:
+    def _log(self, answer: str, verdict: Feedback | None, attempt: object, student: str | None) -> None:
+        """Keep an attempt (or with ``verdict`` None, the reveal of the worked solution) in the class log."""
         log = classroom.from_environment()
         if log is None or not isinstance(attempt, str) or not attempt:
             return
         student = student or classroom.identify()[0]
-        graded = self.kind == "exercise" or self.item.expected is not None
+        graded = verdict is not None and (self.kind == "exercise" or self.item.expected is not None)
+        question = self.key if verdict is not None else classroom.SOLUTION + self.name
         try:
             # the attempt id is the page's, under its student: no page can take another's ids
-            log.record(student, self.key, answer, verdict.ok if graded else None,
-                       attempt=f"{student}/{attempt[:100]}")
+            log.record(student, question, answer, verdict.ok if graded else None,
+                       attempt=f"{student}/{attempt[:100]}", slip=verdict.slip if verdict is not None else "")
         except Exception as exc:          # the student's page goes on; the page keeps the answer
             classroom.server_log.warning("the class log did not take an answer to %s: %s", self.key, exc)
 
@@ -337,10 +339,12 @@ class Question(anywidget.AnyWidget):
         ok = abs(value - expected) <= self.item.rel_tol * abs(expected)
         return Feedback(ok, f"You predicted {si(value, self.item.unit)}; the model gives {si(expected, self.item.unit)}.")
 
-    def reveal(self) -> None:
-        """Show the worked solution (allowed after three wrong attempts)."""
+    def reveal(self, student: str | None = None) -> None:
+        """Show the worked solution (allowed after three wrong attempts); the class log keeps that
+        the student saw it (once), for the gradebook (:mod:`gearlab.gradebook`)."""
         if self.kind == "exercise" and self.can_reveal:
             self.solution = html.escape(self.item.worked_solution())
+            self._log("worked solution shown", None, f"solution:{self.name}", student)
 
 
 def exercise(name: str, label: str = "") -> Question:
