@@ -55,7 +55,7 @@ from dataclasses import dataclass, field
 from typing import IO, Callable
 
 __all__ = ["ClassLog", "Tally", "Follower", "RateLimit", "connect", "from_environment", "identify",
-           "ENVIRONMENT", "SECRET_ENVIRONMENT", "SPOOL_ENVIRONMENT", "server_log"]
+           "ENVIRONMENT", "SECRET_ENVIRONMENT", "SPOOL_ENVIRONMENT", "SOLUTION", "server_log", "hub_user"]
 
 #: the environment variable naming the class log of a server (a path or a URL)
 ENVIRONMENT = "GEARLAB_CLASS_LOG"
@@ -192,6 +192,11 @@ def _verified(token: object) -> str | None:
     return pseudonym if _ID.fullmatch(pseudonym) and hmac.compare_digest(_sign(pseudonym), token) else None
 
 
+def hub_user() -> str:
+    """The JupyterHub user whose server runs this kernel (``JUPYTERHUB_USER``), or ''."""
+    return os.environ.get("JUPYTERHUB_USER", "").strip()[:64]
+
+
 def identify(token: object = None) -> tuple[str, str | None]:
     """Who answers in this kernel's page, for the class log.
 
@@ -213,9 +218,9 @@ def identify(token: object = None) -> tuple[str, str | None]:
     token : str or None
         The token the page should keep from now on, or None when it already has it.
     """
-    hub = os.environ.get("JUPYTERHUB_USER", "").strip()
+    hub = hub_user()
     if hub:
-        return hub[:64], None
+        return hub, None
     with _IDENTITY:
         if not _PAGE_TOKEN:
             _PAGE_TOKEN.append(token if _verified(token) else _sign("s-" + secrets.token_hex(8)))

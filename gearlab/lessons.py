@@ -16,16 +16,19 @@ Instructors see every worked answer with :func:`solution` (or ``python -m gearla
 
 from __future__ import annotations
 
+import dataclasses
 import math
+import warnings
+from dataclasses import dataclass
 from functools import lru_cache
 from typing import Callable
 
-from . import presets
+from . import presets, variants
 from .answers import Exercise, Feedback, Prediction, judge, parse_answer, si
-from .params import Operating, Scenario
+from .params import GearPair, ImplausibleWarning, Operating, Scenario
 
-__all__ = ["Exercise", "Prediction", "Feedback", "EXERCISES", "PREDICTIONS", "check", "solution",
-           "parse_answer", "si", "poincare_gallery", "GALLERY"]
+__all__ = ["Exercise", "Prediction", "Feedback", "EXERCISES", "PREDICTIONS", "VARIED", "Varied", "check",
+           "solution", "exercise_for", "parse_answer", "si", "poincare_gallery", "GALLERY"]
 
 _TWO_PI = 2 * math.pi
 
@@ -117,11 +120,6 @@ def _sigma_for(percent: float) -> float:
     return 5e-6 * math.sqrt(((1 + percent / 100) ** 2 - 1) / ((b / a) ** 2 - 1))
 
 
-def _clipped_fraction() -> float:
-    from scipy.stats import norm
-    return float(norm.cdf(-0.109 / 0.05))
-
-
 def _waves_per_base_pitch() -> int:
     from .model import waviness_wavenumber
     pair = presets.unity_pair()
@@ -140,6 +138,7 @@ def _level_of_one_ms2() -> float:
     return 20 * math.log10(_gamma_100_hz() * 1.0 / P_REF)
 
 
+@lru_cache(maxsize=None)
 def _stability_limits() -> tuple[float, float]:
     """(undamped 2√2/ω, damped limit) of the study pair's highest mode, s."""
     from .simulate import simulate
@@ -195,29 +194,206 @@ def _q(template: str, *values: Callable[[], str]):
     return lambda: template.format(*(v() for v in values))
 
 
-EXERCISES: dict[str, Exercise] = {
-    # 01 the spur pair
-    "contact-ratio-unity": Exercise(
-        "Compute the transverse contact ratio of the 28/28 unity pair of seed 002 (module 3.175 mm, 20°, "
-        "outside diameter 94.95 mm) from its radii and base pitch.",
-        lambda: presets.unity_pair().contact_ratio, rel_tol=0.005,
+# -- the exercises that vary: each built from its parameters (the defaults are the course's own) --------
+
+@lru_cache(maxsize=None)
+def _study_with(pinion_teeth: int = 33, gear_teeth: int = 26) -> GearPair:
+    """The study pair with other tooth counts (its module, pressure angle and tooth form)."""
+    pair = presets.study_pair()
+    if (pinion_teeth, gear_teeth) == (33, 26):
+        return pair
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", ImplausibleWarning)
+        return dataclasses.replace(pair, pinion=dataclasses.replace(pair.pinion, teeth=pinion_teeth),
+                                   gear=dataclasses.replace(pair.gear, teeth=gear_teeth))
+
+
+@lru_cache(maxsize=None)
+def _unity_with(teeth: int = 28) -> GearPair:
+    """Seed 002's unity pair with ``teeth`` on both members (its module, addendum and dedendum)."""
+    pair = presets.unity_pair()
+    if teeth == 28:
+        return pair
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", ImplausibleWarning)
+        member = dataclasses.replace(pair.pinion, teeth=teeth)
+        return dataclasses.replace(pair, pinion=member, gear=member)
+
+
+def _geometry_problems(make: Callable[[], GearPair]) -> list[str]:
+    """The physical checks of a pair: it can be made, its contact ratio is above 1.2, and
+    neither member's teeth are undercut by a standard rack (z >= 2 h_a / sin² α)."""
+    try:
+        pair = make()
+    except ValueError as exc:
+        return [str(exc)]
+    problems = [] if pair.contact_ratio > 1.2 else [f"contact ratio {pair.contact_ratio:.3f} is not above 1.2"]
+    z_min = 2 * pair.addendum / math.sin(pair.pressure_angle) ** 2
+    return problems + [f"the {name}'s {g.teeth} teeth undercut (fewer than {z_min:.1f})"
+                       for name, g in (("pinion", pair.pinion), ("gear", pair.gear)) if g.teeth < z_min]
+
+
+def _study_named(pinion_teeth: int, gear_teeth: int = 26) -> str:
+    if (pinion_teeth, gear_teeth) == (33, 26):
+        return "the study pair"
+    return f"a {pinion_teeth}/{gear_teeth} pair with the study pair's teeth (module 7 mm, 20°, standard addendum)"
+
+
+def _contact_ratio_unity(teeth: int = 28) -> Exercise:
+    pair = _unity_with(teeth)
+    r, rb, ra, m = pair.pitch_radius.pinion, pair.base_radius.pinion, pair.tip_radius.pinion, pair.module
+    path, pb, eps = 2 * math.sqrt(ra**2 - rb**2) - 2 * r * math.sin(pair.pressure_angle), pair.base_pitch, pair.contact_ratio
+    named = "the 28/28 unity pair of seed 002" if teeth == 28 else f"a {teeth}/{teeth} pair cut like seed 002's unity pair"
+    return Exercise(
+        f"Compute the transverse contact ratio of {named} (module {si(m, 'm', 4)}, 20°, "
+        f"outside diameter {2 * ra * 1e3:.2f} mm) from its radii and base pitch.",
+        lambda: pair.contact_ratio, rel_tol=0.005,
         hint="ε = (length of the path of contact) / (base pitch π m cos α).",
-        why="about 1.57 pairs are in contact on average: one pair 43 % of the time, two pairs 57 %.",
-        worked=lambda: "r = m z/2 = 44.45 mm, r_b = r cos α = 41.77 mm, r_a = 47.475 mm; path of contact "
-                       "2√(r_a² − r_b²) − 2 r sin α = 14.73 mm; p_b = π m cos α = 9.373 mm; ε = 14.73/9.373."),
-    "mesh-frequency-3000": Exercise(
-        "What is the mesh frequency of the study pair (33-tooth pinion) with the pinion at 3000 rpm?",
-        lambda: presets.study_pair().mesh_frequency(Operating(3000.0, 2340.7)),
+        why=f"about {eps:.2f} pairs are in contact on average: one pair {100 * (2 - eps):.0f} % of the time, "
+            f"two pairs {100 * (eps - 1):.0f} %.",
+        worked=lambda: f"r = m z/2 = {r * 1e3:.2f} mm, r_b = r cos α = {rb * 1e3:.2f} mm, r_a = {ra * 1e3:.3f} mm; "
+                       f"path of contact 2√(r_a² − r_b²) − 2 r sin α = {path * 1e3:.2f} mm; p_b = π m cos α = "
+                       f"{pb * 1e3:.3f} mm; ε = {path * 1e3:.2f}/{pb * 1e3:.3f}.")
+
+
+def _mesh_frequency(teeth: int = 33, speed: float = 3000.0) -> Exercise:
+    named = "the study pair (33-tooth pinion)" if teeth == 33 else f"a pair whose pinion has {teeth} teeth,"
+    return Exercise(
+        f"What is the mesh frequency of {named} with the pinion at {speed:g} rpm?",
+        lambda: _study_with(teeth).mesh_frequency(Operating(speed, 2340.7)),
         rel_tol=0.001, unit="Hz", hint="f_m = z_pinion × (rev/min) / 60.",
         why="a tooth pair enters contact each time the pinion turns by one tooth: z_p n_p / 60 per second.",
-        worked=lambda: "f_m = 33 × 3000 / 60."),
-    # 02 mesh stiffness
-    "double-contact-fraction": Exercise(
-        "What fraction of each mesh period does the study pair spend with two tooth pairs in contact?",
-        lambda: presets.study_pair().contact_ratio - 1, abs_tol=0.005,
+        worked=lambda: f"f_m = {teeth} × {speed:g} / 60.",
+        slips=(("the pinion's rotation frequency n/60 — each turn brings z_p teeth into mesh",
+                lambda: speed / 60),))
+
+
+def _double_contact_fraction(pinion_teeth: int = 33, gear_teeth: int = 26) -> Exercise:
+    eps = _study_with(pinion_teeth, gear_teeth).contact_ratio
+    return Exercise(
+        f"What fraction of each mesh period does {_study_named(pinion_teeth, gear_teeth)} spend with two tooth "
+        "pairs in contact?",
+        lambda: eps - 1, abs_tol=0.005,
         hint="With 1 < ε < 2, two pairs share the load for ε − 1 of every period.",
         why="a new pair enters every base pitch; the old one leaves ε − 1 base pitches later.",
-        worked=lambda: f"ε = {presets.study_pair().contact_ratio:.4f}, so ε − 1 of the period."),
+        worked=lambda: f"ε = {eps:.4f}, so ε − 1 of the period.",
+        slips=(("2 − ε, the share of single contact", lambda: 2 - eps),))
+
+
+def _torsional_frequency(stiffness: float = 1.2e9) -> Exercise:
+    return Exercise(
+        _q("Compute the torsional natural frequency √(k/m_e)/2π of the study pair for k = {} (base radii "
+           "r_bp = {}, r_bg = {}; inertias I_p = {} kg·m², I_g = {} kg·m²).", lambda: si(stiffness, "N/m", 4), _rbp,
+           lambda: si(presets.study_pair().base_radius.gear, "m", 4),
+           lambda: f"{presets.study_pair().pinion.inertia:.4g}", lambda: f"{presets.study_pair().gear.inertia:.4g}"),
+        lambda: _torsional_hz(stiffness), rel_tol=0.005, unit="Hz",
+        hint="1/m_e = r_bp²/I_p + r_bg²/I_g, with the base radii.",
+        why="the two inertias act through their base radii as one equivalent mass on the mesh spring.",
+        worked=lambda: "1/m_e = r_bp²/I_p + r_bg²/I_g with the base radii and inertias of the question; "
+                       "f = √(k/m_e)/2π.",
+        slips=(("ω in rad/s instead of f in Hz", lambda: _torsional_hz(stiffness) * _TWO_PI),))
+
+
+def _within_mesh_stiffness(stiffness: float) -> list[str]:
+    ks, kd, _, _ = _stiffness_values()
+    return [] if ks <= stiffness <= kd else [f"k = {stiffness:g} N/m is outside the study pair's mesh stiffness "
+                                             f"({ks:.3g} to {kd:.3g} N/m)"]
+
+
+def _rk4_limit(frequency: float = 4294.0) -> Exercise:
+    return Exercise(
+        f"What is the largest stable RK4 step for an undamped mode at {frequency:g} Hz?",
+        lambda: 2 * math.sqrt(2) / (_TWO_PI * frequency), rel_tol=0.005, unit="s",
+        hint="On the imaginary axis RK4 is stable for |ω dt| ≤ 2√2, with ω = 2π f.",
+        why="RK4's stability region meets the imaginary axis at ±2√2 i; damping moves the eigenvalue left, "
+            "which lets a damped mode take a slightly longer step.",
+        worked=lambda: f"dt = 2√2 / (2π · {frequency:g} Hz).",
+        slips=(("the damped limit the cell above prints — the question asks for the undamped mode",
+                lambda: _stability_limits()[1]),
+               ("2√2 divided by f in Hz, not by ω = 2π f", lambda: 2 * math.sqrt(2) / frequency)))
+
+
+def _apart_from_the_printed_limit(frequency: float) -> list[str]:
+    mine, printed = 2 * math.sqrt(2) / (_TWO_PI * frequency), _stability_limits()[1]
+    return [] if abs(mine - printed) > 0.01 * mine else [
+        f"the mode at {frequency:g} Hz has nearly the damped limit the page prints ({printed:.4g} s)"]
+
+
+def _pitch_point_arm(pinion_teeth: int = 33) -> Exercise:
+    pair = _study_with(pinion_teeth)
+    rbp = si(pair.base_radius.pinion, "m", 4)
+    named = "study pair" if pinion_teeth == 33 else f"a pinion of {pinion_teeth} teeth cut like the study pair's"
+    return Exercise(
+        f"What is the moment arm of the friction force about the pinion centre at the pitch point ({named}: "
+        f"base radius r_bp = {rbp}, pressure angle α = 20°)?",
+        lambda: float(pair.curvature_radius(0.0).pinion), rel_tol=0.002, unit="m",
+        hint="Friction acts along the flank's tangent: its arm is the radius of curvature r_bp tan α, not r_bp.",
+        why="the arm is the distance from the centre to the friction force's line, r_bp tan α = r_p sin α.",
+        worked=lambda: f"r_bp tan α = {rbp} × tan 20°.",
+        slips=(("the base radius — friction acts across the line of action, not along it",
+                lambda: float(pair.base_radius.pinion)),
+               ("the gear's arm — the question asks for the pinion",
+                lambda: float(pair.curvature_radius(0.0).gear))))
+
+
+def _lower_gear_sideband(speed: float = 2000.0) -> Exercise:
+    pair, op = presets.study_pair(), Operating(speed, 2340.7)
+    f_m, f_g = pair.mesh_frequency(op), pair.shaft_frequency(op).gear
+    return Exercise(
+        "At what frequency is the first lower sideband due to the gear's rotation around f_m "
+        f"(study pair, {speed:g} rpm)?",
+        lambda: f_m - f_g, rel_tol=0.001, unit="Hz", hint="f_m − f_gear, with f_gear = f_pinion × 33/26.",
+        why="an error on one gear tooth returns once per gear revolution and modulates the mesh excitation.",
+        worked=lambda: f"f_gear = ({speed:g}/60) × 33/26 = {f_g:.1f} Hz below f_m = {f_m:.0f} Hz.",
+        slips=(("the pinion's sideband — the question asks for the gear's", lambda: f_m - speed / 60),))
+
+
+def _ci_half_width(samples: int = 25, std: float = 10.0) -> Exercise:
+    t, root = _t_quantile(samples - 1), math.sqrt(samples)
+    return Exercise(
+        lambda: (f"What is the 95 % confidence half-width of a mean of n = {samples} samples whose sample std is "
+                 f"{std:g} (Student t)? The quantiles t_{{0.975, ν}} for ν degrees of freedom: {_t_table()}."),
+        lambda: _t_half_width(samples, std), rel_tol=0.005,
+        hint="t_{0.975, n−1} s / √n.",
+        why="the mean of n samples scatters as s/√n; Student's t widens it for an estimated s.",
+        worked=lambda: f"t(0.975, {samples - 1}) = {t:.3f}; {t:.3f} × {std:g} / {root:.4g}.",
+        slips=(("1.96 (the normal quantile) instead of Student's t for n − 1 degrees of freedom",
+                lambda: 1.96 * std / root),
+               ("s/√n without the quantile", lambda: std / root)))
+
+
+def _normal_cdf(x: float) -> float:
+    return 0.5 * math.erfc(-x / math.sqrt(2))
+
+
+def _mu_clipped_fraction(mean: float = 0.109, std: float = 0.05) -> Exercise:
+    z = mean / std
+    return Exercise(
+        f"For μ0 = {mean:g} and σ_μ = {std:g} (Gaussian ξ), what fraction of the time would μ0 + σ_μ ξ be negative?",
+        lambda: _normal_cdf(-z), rel_tol=0.03, hint="Φ(−μ0/σ_μ), the normal distribution's lower tail.",
+        why=f"μ0 is {z:.2f} standard deviations above zero; {100 * _normal_cdf(-z):.2f} % of a Gaussian lies below that.",
+        worked=lambda: f"Φ(−{mean:g}/{std:g}) = Φ(−{z:.2f}).",
+        slips=(("Φ(μ0/σ_μ), the upper tail — a negative μ is the lower one", lambda: _normal_cdf(z)),))
+
+
+def _smallest_unstable_swing(damping: float = 0.005) -> Exercise:
+    return Exercise(
+        f"With damping ratio ζ = {damping:g}, how large must the stiffness swing ε of k = k̄ (1 + ε cos ω_m t) be for "
+        "the centre of the first tongue to grow (single degree of freedom, small ε)?",
+        lambda: 4 * damping, rel_tol=0.02,
+        hint="At the tongue centre the growth rate is ω_n (ε/4 − ζ).",
+        why="the parametric pumping, ε ω_n / 4, must beat the damping's decay rate ζ ω_n.",
+        worked=lambda: "ε/4 > ζ, so ε > 4 ζ.",
+        slips=(("2ζ — the pumping rate is ε/4, not ε/2, of ω_n", lambda: 2 * damping),
+               ("ζ itself", lambda: damping)))
+
+
+EXERCISES: dict[str, Exercise] = {
+    # 01 the spur pair
+    "contact-ratio-unity": _contact_ratio_unity(),
+    "mesh-frequency-3000": _mesh_frequency(),
+    # 02 mesh stiffness
+    "double-contact-fraction": _double_contact_fraction(),
     "mean-stiffness-estimate": Exercise(
         _q("The study pair's mesh stiffness is about k_s = {} in single and k_d = {} in double contact, "
            "and its contact ratio is ε = {}. Estimate the mean mesh stiffness from these three numbers.",
@@ -235,27 +411,8 @@ EXERCISES: dict[str, Exercise] = {
                ("a plain average of k_s and k_d, which ignores how long each lasts",
                 lambda: (_stiffness_values()[0] + _stiffness_values()[1]) / 2))),
     # 03 the time step
-    "torsional-frequency": Exercise(
-        _q("Compute the torsional natural frequency √(k/m_e)/2π of the study pair for k = 1.2 GN/m (base radii "
-           "r_bp = {}, r_bg = {}; inertias I_p = {} kg·m², I_g = {} kg·m²).", _rbp,
-           lambda: si(presets.study_pair().base_radius.gear, "m", 4),
-           lambda: f"{presets.study_pair().pinion.inertia:.4g}", lambda: f"{presets.study_pair().gear.inertia:.4g}"),
-        lambda: _torsional_hz(1.2e9), rel_tol=0.005, unit="Hz",
-        hint="1/m_e = r_bp²/I_p + r_bg²/I_g, with the base radii.",
-        why="the two inertias act through their base radii as one equivalent mass on the mesh spring.",
-        worked=lambda: "1/m_e = r_bp²/I_p + r_bg²/I_g with the base radii and inertias of the question; "
-                       "f = √(k/m_e)/2π.",
-        slips=(("ω in rad/s instead of f in Hz", lambda: _torsional_hz(1.2e9) * _TWO_PI),)),
-    "rk4-limit": Exercise(
-        "What is the largest stable RK4 step for an undamped mode at 4294 Hz?",
-        lambda: _stability_limits()[0], rel_tol=0.005, unit="s",
-        hint="On the imaginary axis RK4 is stable for |ω dt| ≤ 2√2, with ω = 2π f.",
-        why="RK4's stability region meets the imaginary axis at ±2√2 i; damping moves the eigenvalue left, "
-            "which lets a damped mode take a slightly longer step.",
-        worked=lambda: "dt = 2√2 / (2π · 4294 Hz).",
-        slips=(("the damped limit the cell above prints — the question asks for the undamped mode",
-                lambda: _stability_limits()[1]),
-               ("2√2 divided by f in Hz, not by ω = 2π f", lambda: 2 * math.sqrt(2) / 4294))),
+    "torsional-frequency": _torsional_frequency(),
+    "rk4-limit": _rk4_limit(),
     # 04 random transmission error
     "sigma-doubled": Exercise(
         _q("With the teeth kept in contact (a linear model), the pinion's y-acceleration std of the study pair is "
@@ -275,33 +432,10 @@ EXERCISES: dict[str, Exercise] = {
         hint="Which model draws a fresh value every step?",
         why="a fresh value each step is white noise of spectral density σ² dt: it halves with the step."),
     # 05 random friction
-    "mu-clipped-fraction": Exercise(
-        "For μ0 = 0.109 and σ_μ = 0.05 (Gaussian ξ), what fraction of the time would μ0 + σ_μ ξ be negative?",
-        _clipped_fraction, rel_tol=0.03, hint="Φ(−μ0/σ_μ), the normal distribution's lower tail.",
-        why="μ0 is 2.18 standard deviations above zero; 1.46 % of a Gaussian lies below that.",
-        worked=lambda: "Φ(−0.109/0.05) = Φ(−2.18)."),
-    "pitch-point-arm": Exercise(
-        _q("What is the moment arm of the friction force about the pinion centre at the pitch point (study pair: "
-           "base radius r_bp = {}, pressure angle α = 20°)?", _rbp),
-        lambda: float(presets.study_pair().curvature_radius(0.0).pinion), rel_tol=0.002, unit="m",
-        hint="Friction acts along the flank's tangent: its arm is the radius of curvature r_bp tan α, not r_bp.",
-        why="the arm is the distance from the centre to the friction force's line, r_bp tan α = r_p sin α.",
-        worked=lambda: f"r_bp tan α = {_rbp()} × tan 20°.",
-        slips=(("the base radius — friction acts across the line of action, not along it",
-                lambda: float(presets.study_pair().base_radius.pinion)),
-               ("the gear's arm — the question asks for the pinion",
-                lambda: float(presets.study_pair().curvature_radius(0.0).gear)))),
+    "mu-clipped-fraction": _mu_clipped_fraction(),
+    "pitch-point-arm": _pitch_point_arm(),
     # 06 spectra
-    "lower-gear-sideband": Exercise(
-        "At what frequency is the first lower sideband due to the gear's rotation around f_m "
-        "(study pair, 2000 rpm)?",
-        lambda: presets.study_pair().mesh_frequency(presets.study_operating())
-        - presets.study_pair().shaft_frequency(presets.study_operating()).gear,
-        rel_tol=0.001, unit="Hz", hint="f_m − f_gear, with f_gear = f_pinion × 33/26.",
-        why="an error on one gear tooth returns once per gear revolution and modulates the mesh excitation.",
-        worked=lambda: "f_gear = (2000/60) × 33/26 = 42.3 Hz below f_m = 1100 Hz.",
-        slips=(("the pinion's sideband — the question asks for the gear's",
-                lambda: 1100 - 2000 / 60),)),
+    "lower-gear-sideband": _lower_gear_sideband(),
     "sideband-spacing": Exercise(
         "A spectrum of the study pair at 2000 rpm shows a line at 1133.3 Hz beside the 1100 Hz mesh line. "
         "Whose shaft order is it?",
@@ -330,15 +464,7 @@ EXERCISES: dict[str, Exercise] = {
         slips=(("the mode at the stiffest instant (double contact), not at the mean stiffness",
                 lambda: _mesh_mode_hz("max") * 60 / 33),)),
     # 08 Monte Carlo
-    "ci-half-width": Exercise(
-        _q("What is the 95 % confidence half-width of a mean of n = 25 samples whose sample std is 10 (Student t)? "
-           "The quantiles t_{{0.975, ν}} for ν degrees of freedom: {}.", _t_table),
-        lambda: _t_half_width(25, 10.0), rel_tol=0.005,
-        hint="t_{0.975, n−1} s / √n.",
-        why="the mean of n samples scatters as s/√n; Student's t widens it for an estimated s.",
-        worked=lambda: f"t(0.975, 24) = {_t_quantile(24):.3f}; {_t_quantile(24):.3f} × 10 / 5.",
-        slips=(("1.96 (the normal quantile) instead of Student's t for n − 1 = 24", lambda: 1.96 * 10 / 5),
-               ("s/√n without the quantile", lambda: 10 / 5))),
+    "ci-half-width": _ci_half_width(),
     "sigma-for-seed-rise": Exercise(
         _q("Keeping the teeth in contact, σ_e = 5 µm raises the pinion's y-acceleration std of the study pair from "
            "{} to {}. What σ_e would give the seeds' +65 % (their Table 3), if the response is linear?",
@@ -398,16 +524,98 @@ EXERCISES: dict[str, Exercise] = {
         worked=lambda: "n = 60 × 2 f_n / 33 with f_n = {}.".format(si(_mesh_mode_hz("mean"), "Hz", 4)),
         slips=(("the primary resonance f_m = f_n — parametric instability needs twice the natural frequency",
                 lambda: _mesh_mode_hz("mean") * 60 / 33),)),
-    "smallest-unstable-swing": Exercise(
-        "With damping ratio ζ = 0.005, how large must the stiffness swing ε of k = k̄ (1 + ε cos ω_m t) be for "
-        "the centre of the first tongue to grow (single degree of freedom, small ε)?",
-        lambda: 4 * 0.005, rel_tol=0.02,
-        hint="At the tongue centre the growth rate is ω_n (ε/4 − ζ).",
-        why="the parametric pumping, ε ω_n / 4, must beat the damping's decay rate ζ ω_n.",
-        worked=lambda: "ε/4 > ζ, so ε > 4 ζ.",
-        slips=(("2ζ — the pumping rate is ε/4, not ε/2, of ω_n", lambda: 2 * 0.005),
-               ("ζ itself", lambda: 0.005))),
+    "smallest-unstable-swing": _smallest_unstable_swing(),
 }
+
+
+
+@dataclass(frozen=True)
+class Varied:
+    """How an exercise varies: it is ``build(**variant)``, its variants drawn from ``space``
+    (:mod:`gearlab.variants`)."""
+
+    build: Callable[..., Exercise]
+    space: variants.Space
+
+
+def _grid(lo: float, hi: float, step: float) -> tuple[float, ...]:
+    return tuple(round(lo + i * step, 12) for i in range(int(round((hi - lo) / step)) + 1))
+
+
+#: the exercises that vary from student to student, with the values each parameter may take
+#: (teeth, rpm, N/m, Hz, counts or ratios) and the physical checks every variant passes
+VARIED: dict[str, Varied] = {
+    "contact-ratio-unity": Varied(_contact_ratio_unity, variants.Space(
+        {"teeth": tuple(range(18, 41))}, {"teeth": 28},
+        lambda teeth: _geometry_problems(lambda: _unity_with(teeth)))),
+    "mesh-frequency-3000": Varied(_mesh_frequency, variants.Space(
+        {"teeth": tuple(range(18, 46)), "speed": _grid(1000.0, 6000.0, 50.0)}, {"teeth": 33, "speed": 3000.0},
+        lambda teeth, speed: _geometry_problems(lambda: _study_with(teeth)))),
+    "double-contact-fraction": Varied(_double_contact_fraction, variants.Space(
+        {"pinion_teeth": tuple(range(18, 46)), "gear_teeth": tuple(range(18, 46))},
+        {"pinion_teeth": 33, "gear_teeth": 26},
+        # ε near 1.5 would make the single-contact share (the slip) pass for the answer
+        lambda pinion_teeth, gear_teeth: _geometry_problems(lambda: _study_with(pinion_teeth, gear_teeth)) or (
+            [] if abs(_study_with(pinion_teeth, gear_teeth).contact_ratio - 1.5) > 0.02
+            else ["ε is too near 1.5: ε − 1 and 2 − ε cannot be told apart"]))),
+    "torsional-frequency": Varied(_torsional_frequency, variants.Space(
+        {"stiffness": _grid(0.95e9, 1.65e9, 0.01e9)}, {"stiffness": 1.2e9}, _within_mesh_stiffness)),
+    "rk4-limit": Varied(_rk4_limit, variants.Space(
+        {"frequency": _grid(2000.0, 8000.0, 1.0)}, {"frequency": 4294.0}, _apart_from_the_printed_limit)),
+    "mu-clipped-fraction": Varied(_mu_clipped_fraction, variants.Space(
+        {"mean": _grid(0.06, 0.15, 0.001), "std": _grid(0.03, 0.07, 0.001)}, {"mean": 0.109, "std": 0.05},
+        # a friction coefficient negative between 0.1 % and 10 % of the time: the question's regime
+        lambda mean, std: [] if 1.3 <= mean / std <= 3.1 else [f"μ0/σ_μ = {mean / std:.2f} is outside [1.3, 3.1]"])),
+    "pitch-point-arm": Varied(_pitch_point_arm, variants.Space(
+        {"pinion_teeth": tuple(range(18, 46))}, {"pinion_teeth": 33},
+        # a pinion near the gear's 26 teeth would have the gear's arm (the slip)
+        lambda pinion_teeth: _geometry_problems(lambda: _study_with(pinion_teeth)) or (
+            [] if abs(pinion_teeth - 26) >= 3 else ["the pinion's and the gear's arms are too close to tell"]))),
+    "lower-gear-sideband": Varied(_lower_gear_sideband, variants.Space(
+        {"speed": _grid(1000.0, 5000.0, 50.0)}, {"speed": 2000.0})),
+    "ci-half-width": Varied(_ci_half_width, variants.Space(
+        {"samples": (10, 12, 25, 48), "std": _grid(4.0, 20.0, 0.5)}, {"samples": 25, "std": 10.0})),
+    "smallest-unstable-swing": Varied(_smallest_unstable_swing, variants.Space(
+        {"damping": _grid(0.002, 0.02, 0.0005)}, {"damping": 0.005},
+        # the small-ε estimate needs a small swing
+        lambda damping: [] if 4 * damping <= 0.1 else [f"ε = {4 * damping:g} is not small"])),
+}
+
+
+def exercise_for(name: str, student: str | None = None,
+                 course: variants.Course | None = None) -> tuple[Exercise, str]:
+    """Exercise ``name`` as ``student`` gets it, and its variant as the class log keeps it.
+
+    Parameters
+    ----------
+    name : str
+        A key of :data:`EXERCISES`.
+    student : str, optional
+        Who (:func:`gearlab.classroom.identify`); without one, the course's own numbers.
+    course : gearlab.variants.Course, optional
+        The instructor's choices; by default :func:`gearlab.variants.course`.
+
+    Returns
+    -------
+    exercise : Exercise
+    variant : str
+        ``"speed=2500 teeth=29"``, or ``""`` where the exercise does not vary.
+    """
+    if name not in EXERCISES:
+        raise KeyError(f"no exercise {name!r}; the exercises are: {', '.join(EXERCISES)}")
+    course = variants.course() if course is None else course
+    if name not in VARIED or not course.enabled or student is None:
+        return EXERCISES[name], ""
+    varied, fixed = VARIED[name], course.fixed.get(name)
+    chosen = (dict(varied.space.base) if fixed == "base" else dict(fixed) if fixed
+              else variants.draw(varied.space, name, student, course.salt))
+    return _built(name, tuple(sorted(chosen.items()))), variants.label(chosen)
+
+
+@lru_cache(maxsize=4096)
+def _built(name: str, variant: tuple) -> Exercise:
+    return VARIED[name].build(**dict(variant))
+
 
 def _pairs_explanation() -> str:
     eps = presets.study_pair().contact_ratio
@@ -540,7 +748,7 @@ def solution(name: str):
     return EXERCISES[name].answer()
 
 
-def check(name: str, answer: object) -> Feedback:
+def check(name: str, answer: object, student: str | None = None) -> Feedback:
     """Compare ``answer`` with exercise ``name``'s worked solution; say what is off if wrong.
 
     Parameters
@@ -550,10 +758,12 @@ def check(name: str, answer: object) -> Feedback:
     answer : str or float
         A number (in the exercise's unit), a text with its unit (``"1.65 kHz"``), or for a
         categorical exercise one of its choices.
+    student : str, optional
+        Judge against this student's variant (:func:`exercise_for`) where the course varies.
     """
     if name not in EXERCISES:
         return Feedback(False, f"there is no exercise called {name!r}")
-    return judge(EXERCISES[name], answer)
+    return judge(exercise_for(name, student)[0], answer)
 
 
 if __name__ == "__main__":

@@ -31,8 +31,8 @@ import anywidget
 import ipywidgets as W
 import traitlets
 
-from .. import classroom
-from ..lessons import EXERCISES, PREDICTIONS, Feedback, check, parse_answer, si
+from .. import classroom, variants
+from ..lessons import EXERCISES, PREDICTIONS, VARIED, Feedback, exercise_for, judge, parse_answer, si
 
 __all__ = ["Question", "Predict", "exercise", "predict"]
 
@@ -68,7 +68,9 @@ function render({ model, el }) {
                       "padding:8px 12px;margin:6px 0;max-width:820px;font-size:14px;background:#fbfcfe";
   const head = document.createElement("div");
   head.id = uid + "-q";
-  head.innerHTML = "<b>" + model.get("label") + "</b> " + model.get("question");
+  const ask = () => { head.innerHTML = "<b>" + model.get("label") + "</b> " + model.get("question"); };
+  ask();
+  model.on("change:question", ask);            // a student's own variant, once the kernel knows who
   box.appendChild(head);
   const row = document.createElement("div");
   row.style.cssText = "margin:8px 0;display:flex;flex-wrap:wrap;gap:8px;align-items:center";
@@ -161,6 +163,7 @@ function render({ model, el }) {
     model.send({ reveal: true, token: token() });
   });
   // answers kept before attempts had ids are plain strings
+  if (model.get("personal")) model.send({ hello: true, token: token() });
   const saved = load().answers.map((x) => (typeof x === "string" ? { a: x, id: "" } : x));
   if (saved.length && model.get("attempts") === 0) {
     read.set(saved[saved.length - 1].a);
@@ -200,6 +203,7 @@ class Question(anywidget.AnyWidget):
     can_reveal = traitlets.Bool(False).tag(sync=True)
     solution = traitlets.Unicode().tag(sync=True)
     explanation = traitlets.Unicode().tag(sync=True)
+    personal = traitlets.Bool(False).tag(sync=True)
 
     def __init__(self, name: str, label: str = "", kind: str = "exercise"):
         table = EXERCISES if kind == "exercise" else PREDICTIONS
@@ -208,15 +212,30 @@ class Question(anywidget.AnyWidget):
         if name not in table:
             raise KeyError(f"no {kind} {name!r}; there are: {', '.join(table)}")
         self.name, self.kind, self.item = name, kind, table[name]
+        #: the variant's label in the class log ('' for the course's own numbers)
+        self.variant = ""
+        # a course with variants gives each student their own numbers, once the server says who
+        self._personal = kind == "exercise" and name in VARIED and variants.course().enabled
         unit = self.item.unit
         super().__init__(
             key=f"{kind}:{name}", label=label or ("Predict first." if kind == "prediction" else ""),
             question=self.item.text, choices=list(self.item.choices),
             placeholder=(f"a number in {unit} (or with its unit)" if unit else "a number"),
             answer_label=f"Your answer ({unit}):" if unit else "Your answer:",
-            button="Check" if kind == "exercise" else "Commit my prediction")
+            button="Check" if kind == "exercise" else "Commit my prediction", personal=self._personal)
         self._replayed = False
         self.on_msg(self._message)
+        if self._personal:
+            if classroom.hub_user():
+                self._choose(classroom.identify()[0])
+            else:
+                self.question = "<i>Fetching your own numbers for this exercise…</i>"
+
+    def _choose(self, student: str) -> None:
+        """Give ``student`` their variant of the exercise (once)."""
+        if self._personal and not self.variant:
+            self.item, self.variant = exercise_for(self.name, student)
+            self.question = self.item.text
 
     def set_state(self, sync_data) -> None:
         """Refuse an update of the widget's state from the page (its front end sends actions
@@ -231,6 +250,7 @@ class Question(anywidget.AnyWidget):
         if not isinstance(content, dict):
             return
         student = self._student(content.get("token"))
+        self._choose(student)
         if "answer" in content:
             self._attempt(content["answer"], content.get("attempt"), student)
         elif isinstance(content.get("restore"), list):
@@ -251,7 +271,7 @@ class Question(anywidget.AnyWidget):
 
     def _student(self, token: object) -> str:
         """The student the server says this page is; a page without the server's token is sent one."""
-        if classroom.from_environment() is None:
+        if classroom.from_environment() is None and not self._personal:
             return "page"                       # no log: the id is only the rate cap's
         student, issued = classroom.identify(token)
         if issued:
@@ -294,8 +314,10 @@ class Question(anywidget.AnyWidget):
             by default this kernel's student).
         """
         answer = answer[:MAX_ANSWER]
+        if self._personal and not self.variant:
+            self._choose(student or classroom.identify()[0])
         self.attempts += 1
-        verdict = check(self.name, answer) if self.kind == "exercise" else self._predicted(answer)
+        verdict = judge(self.item, answer) if self.kind == "exercise" else self._predicted(answer)
         self._log(answer, verdict, attempt, student)
         # marks every text font has (an emoji font is not on every student's machine)
         mark = "<b style='color:#1a7f37'>✔</b>" if verdict.ok else (
@@ -320,7 +342,8 @@ class Question(anywidget.AnyWidget):
         try:
             # the attempt id is the page's, under its student: no page can take another's ids
             log.record(student, question, answer, verdict.ok if graded else None,
-                       attempt=f"{student}/{attempt[:100]}", slip=verdict.slip if verdict is not None else "")
+                       attempt=f"{student}/{attempt[:100]}", slip=verdict.slip if verdict is not None else "",
+                       variant=self.variant)
         except Exception as exc:          # the student's page goes on; the page keeps the answer
             classroom.server_log.warning("the class log did not take an answer to %s: %s", self.key, exc)
 

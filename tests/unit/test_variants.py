@@ -1,0 +1,174 @@
+"""Each student's own variant of an exercise (issue 31, items 1 and 2): for every exercise that
+varies, many synthetic students, each variant's worked-solution answer right and each listed slip
+diagnosed as that slip, every variant within its physical checks; the same identity the same
+variant, two identities usually different; the instructor's switches, salt and fixed variants;
+and the lesson widget giving a student their variant under the hub and under Voila."""
+
+import math
+import re
+
+import pytest
+
+from gearlab import classroom, gradebook, lessons, variants
+from gearlab.answers import judge, parse_answer, si
+from gearlab.lessons import EXERCISES, VARIED, exercise_for
+
+STUDENTS = 10_000
+ON = variants.Course(enabled=True, salt="test-course")
+
+
+def _answer_of(ex) -> str:
+    """The answer the worked solution prints, as a student would copy it."""
+    return re.search(r"Answer: (.*)\.$", ex.worked_solution()).group(1)
+
+
+@pytest.mark.parametrize("name", sorted(VARIED))
+def test_every_variant_is_sound_its_worked_answer_right_and_its_slips_named(name):
+    space, seen = VARIED[name].space, set()
+    for i in range(STUDENTS):
+        ex, label = exercise_for(name, f"s-{i:05d}", ON)
+        if label in seen:
+            continue                                     # the same numbers: already checked
+        seen.add(label)
+        variant = dict(kv.split("=") for kv in label.split())
+        chosen = {k: type(space.base[k])(float(v)) for k, v in variant.items()}
+        assert space.problems(chosen) == [], (name, label)
+        right = judge(ex, _answer_of(ex))
+        assert right.ok, (name, label, right.message)
+        for slip, value in ex.slips:
+            typed = si(value(), ex.unit, 4) if ex.unit else f"{value():.4g}"
+            verdict = judge(ex, typed)
+            assert not verdict.ok and verdict.slip == slip, (name, label, slip, typed, verdict.message)
+        if chosen != space.base:                    # the course's own pair may be named, not counted
+            assert all(re.search(rf"(?<![\d.]){re.escape(_printed(k, chosen[k]))}(?![\d])", ex.text)
+                       for k in chosen if k in PRINTED_AS), (name, label, ex.text)   # the numbers are quoted
+    assert len(seen) > 1
+
+
+#: how a parameter is printed in the question
+PRINTED_AS = {"teeth": "{}", "speed": "{:g}", "samples": "{}", "std": "{:g}", "damping": "{:g}", "mean": "{:g}",
+              "frequency": "{:g}", "pinion_teeth": "{}", "gear_teeth": "{}"}
+
+
+def _printed(key, value):
+    return PRINTED_AS[key].format(value)
+
+
+def test_every_exercise_that_varies_has_the_courses_numbers_as_its_base():
+    for name, varied in VARIED.items():
+        assert varied.space.problems(varied.space.base) == [], name
+        built = varied.build(**varied.space.base)
+        assert built.text == EXERCISES[name].text and built.answer() == EXERCISES[name].answer(), name
+    assert exercise_for("mesh-frequency-3000", "ana", variants.Course(enabled=False))[0] is EXERCISES["mesh-frequency-3000"]
+
+
+def test_bad_ranges_are_caught_by_the_physical_checks():
+    contact = VARIED["contact-ratio-unity"].space
+    assert any("undercut" in p for p in contact.problems({"teeth": 14}) + contact.checks(teeth=14))
+    assert "not one of its values" in contact.problems({"teeth": 100})[0]
+    assert "missing" in contact.problems({})[0]
+    fraction = VARIED["double-contact-fraction"].space
+    assert fraction.checks(pinion_teeth=12, gear_teeth=12)            # contact ratio below 1.2, and undercut
+    assert VARIED["mu-clipped-fraction"].space.checks(mean=0.15, std=0.03)       # 5 σ: almost never negative
+    assert VARIED["torsional-frequency"].space.checks(stiffness=3e9)            # stiffer than the mesh ever is
+    printed = lessons._stability_limits()[1]                   # the damped limit the page prints
+    assert VARIED["rk4-limit"].space.checks(frequency=float(round(2 * math.sqrt(2) / (2 * math.pi * printed))))
+
+
+@pytest.mark.parametrize("name", sorted(VARIED))
+def test_the_same_student_gets_the_same_variant_and_two_students_usually_differ(name):
+    space = VARIED[name].space
+    mine = [variants.draw(space, name, f"s-{i}", "salt") for i in range(300)]
+    assert mine == [variants.draw(space, name, f"s-{i}", "salt") for i in range(300)]
+    others = [variants.draw(space, name, f"t-{i}", "salt") for i in range(300)]
+    assert sum(a != b for a, b in zip(mine, others)) > 0.9 * 300
+    next_year = [variants.draw(space, name, f"s-{i}", "next year") for i in range(300)]
+    assert sum(a != b for a, b in zip(mine, next_year)) > 0.9 * 300         # a new salt, new numbers
+    # and the same exercise is not the same draw across exercises
+    assert exercise_for(name, "ana", ON)[1] == exercise_for(name, "ana", ON)[1]
+
+
+def test_the_course_file_and_the_environment(tmp_path, monkeypatch):
+    assert variants.course({}) == variants.Course()                    # off by default
+    assert variants.course({"GEARLAB_VARIANTS": "on", "GEARLAB_VARIANT_SALT": "x"}) == variants.Course(True, "x")
+    course_file = tmp_path / "course.toml"
+    course_file.write_text('[variants]\nenabled = true\nsalt = "ME412-2027"\n[variants.fixed]\n'
+                           'mesh-frequency-3000 = { teeth = 33, speed = 2500.0 }\ncontact-ratio-unity = "base"\n')
+    c = variants.course({"GEARLAB_COURSE": str(course_file)})
+    assert c.enabled and c.salt == "ME412-2027"
+    ana, ben = (exercise_for("mesh-frequency-3000", s, c) for s in ("ana", "ben"))
+    assert ana[1] == ben[1] == "speed=2500 teeth=33" and "2500 rpm" in ana[0].text      # the worked example
+    assert exercise_for("contact-ratio-unity", "ana", c)[0].text == EXERCISES["contact-ratio-unity"].text
+    assert not variants.course({"GEARLAB_COURSE": str(course_file), "GEARLAB_VARIANTS": "off"}).enabled
+    for text, message in (('[variants]\nenabled = "yes"\n', "enabled must be"),
+                          ('[variants.fixed]\nno-such = "base"\n', "not an exercise that varies"),
+                          ('[variants.fixed]\nmesh-frequency-3000 = { teeth = 5, speed = 2500.0 }\n', "teeth = 5"),
+                          ("[variants\n", "cannot be read")):
+        course_file.write_text(text)
+        with pytest.raises(ValueError, match=message):
+            variants.course({"GEARLAB_COURSE": str(course_file)})
+    with pytest.raises(ValueError, match="on or off"):
+        variants.course({"GEARLAB_VARIANTS": "maybe"})
+    with pytest.raises(ValueError, match="cannot be read"):
+        variants.course({"GEARLAB_COURSE": str(tmp_path / "none.toml")})
+
+
+@pytest.fixture
+def served(tmp_path, monkeypatch):
+    monkeypatch.setenv(classroom.ENVIRONMENT, str(tmp_path / "class.sqlite"))
+    monkeypatch.setenv(classroom.SPOOL_ENVIRONMENT, str(tmp_path / "spool"))
+    monkeypatch.setenv(classroom.SECRET_ENVIRONMENT, "a secret for the test")
+    monkeypatch.setenv(variants.ENABLE_ENVIRONMENT, "on")
+    monkeypatch.setenv(variants.SALT_ENVIRONMENT, "test-course")
+    monkeypatch.setattr(classroom, "_FROM_ENV", {})
+    monkeypatch.setattr(classroom, "_PAGE_TOKEN", [])
+    return tmp_path
+
+
+def _right(ex) -> str:
+    return _answer_of(ex)
+
+
+def test_under_the_hub_the_user_name_seeds_the_variant(served, monkeypatch):
+    from gearlab.ui.question import Question
+    texts = {}
+    for user in ("ana", "ben"):
+        monkeypatch.setenv("JUPYTERHUB_USER", user)
+        q = Question("mesh-frequency-3000")
+        mine = exercise_for("mesh-frequency-3000", user, variants.course())[0]
+        assert q.question == mine.text
+        texts[user] = q.question
+        assert Question("mesh-frequency-3000").question == q.question               # a reload
+        q._message(None, {"answer": _right(mine), "attempt": "a1"}, [])
+        assert q.state == "right"
+    assert texts["ana"] != texts["ben"]
+    log = classroom.from_environment()
+    assert log.settle(30)
+    rows = gradebook.read_log(log.url)
+    assert {(r.student, r.variant, r.correct) for r in rows} == {
+        (u, exercise_for("mesh-frequency-3000", u, variants.course())[1], True) for u in ("ana", "ben")}
+    log.close()
+
+
+def test_under_voila_the_pages_pseudonym_seeds_the_variant_once_the_page_says_who(served, monkeypatch):
+    from gearlab.ui.question import Question
+    monkeypatch.delenv("JUPYTERHUB_USER", raising=False)
+    q = Question("lower-gear-sideband")
+    assert q.personal and "Fetching" in q.question                    # nothing shown before the server knows
+    sent = []
+    q.send = sent.append
+    q._message(None, {"hello": True, "token": ""}, [])                # a first visit: a pseudonym is issued
+    token = sent[0]["token"]
+    student = token.partition(".")[0]
+    mine = exercise_for("lower-gear-sideband", student, variants.course())[0]
+    assert q.question == mine.text
+    monkeypatch.setattr(classroom, "_PAGE_TOKEN", [])                 # the page reloaded: a new kernel
+    again = Question("lower-gear-sideband")
+    again._message(None, {"hello": True, "token": token}, [])
+    assert again.question == q.question
+    again._message(None, {"answer": _right(mine), "attempt": "b1"}, [])
+    assert again.state == "right"
+    other = exercise_for("lower-gear-sideband", "someone-else", variants.course())[0]
+    if other.answer() != mine.answer():
+        again._message(None, {"answer": _right(other), "attempt": "b2"}, [])
+        assert again.state == "wrong"                                 # another student's answer is not mine
