@@ -45,6 +45,7 @@ import queue
 import re
 import secrets
 import sqlite3
+import statistics
 import sys
 import tempfile
 import threading
@@ -102,7 +103,8 @@ _RECORD = """INSERT INTO attempts (attempt, student, question, answer, correct, 
 SOLUTION = "solution:"
 _RESET = """INSERT INTO rounds (question, round) VALUES (?, 1)
             ON CONFLICT (question) DO UPDATE SET round = rounds.round + 1"""
-_SINCE = "SELECT id, question, student, answer, correct, round, at FROM attempts WHERE id > ? ORDER BY id LIMIT ?"
+_SINCE = ("SELECT id, question, student, answer, correct, round, at, slip FROM attempts WHERE id > ? "
+          "ORDER BY id LIMIT ?")
 _ALL = "SELECT at, student, question, round, answer, correct, attempt FROM attempts ORDER BY at, attempt"
 _FIELDS = ("attempt", "student", "question", "answer", "correct", "at")
 _OPTIONAL = ("variant", "slip")
@@ -126,6 +128,12 @@ class Tally:
     right : int
         Students with at least one right answer (for a prediction: whose latest one agrees with
         the model, where the model gives one).
+    slips : dict of str to int
+        For an exercise: each slip its wrong answers were diagnosed with, with how many students
+        made it, most made first.
+    median_attempts : float or None
+        For an exercise: the median number of attempts to a student's first right answer, over
+        the students who have one (None before anyone has).
     """
 
     question: str
@@ -133,6 +141,8 @@ class Tally:
     answers: dict[str, int] = field(default_factory=dict)
     students: int = 0
     right: int = 0
+    slips: dict[str, int] = field(default_factory=dict)
+    median_attempts: float | None = None
 
     @property
     def share_right(self) -> float:
@@ -756,6 +766,9 @@ class Follower:
         self._rounds: dict[str, int] = {}
         self._latest: dict[str, dict[str, tuple[float, str, object]]] = {}   # q: student: (at, answer, correct)
         self._right: dict[str, set[str]] = {}                                 # exercises: right at least once
+        self._tries: dict[str, dict[str, int]] = {}                           # exercises: student: attempts
+        self._first: dict[str, dict[str, int]] = {}                           # ...: attempts to the first right
+        self._slips: dict[str, dict[str, set[str]]] = {}                      # ...: slip: students
         self._tallies: dict[str, Tally] = {}
 
     def update(self) -> set[str]:
@@ -768,7 +781,7 @@ class Follower:
         self.read = 0
         while True:
             rows = self.log._execute(_SINCE, (self.last, BATCH))
-            for row_id, question, student, answer, correct, rnd, at in rows:
+            for row_id, question, student, answer, correct, rnd, at, slip in rows:
                 self.last = row_id
                 if question.startswith(SOLUTION):     # a reveal is not an answer
                     continue
@@ -780,8 +793,8 @@ class Follower:
                 by = self._latest.setdefault(question, {})
                 if student not in by or at >= by[student][0]:    # a spool replayed late is not the latest
                     by[student] = (at, answer, correct)
-                if correct and question.startswith("exercise:"):
-                    self._right.setdefault(question, set()).add(student)
+                if question.startswith("exercise:"):
+                    self._exercise_attempt(question, student, bool(correct), slip)
                 changed.add(question)
             self.read += len(rows)
             if len(rows) < BATCH:
@@ -790,15 +803,27 @@ class Follower:
             by = self._latest.get(question, {})
             right = (len(self._right.get(question, ())) if question.startswith("exercise:")
                      else sum(1 for _, _, ok in by.values() if ok))
+            slips = sorted(self._slips.get(question, {}).items(), key=lambda kv: (-len(kv[1]), kv[0]))
+            first = list(self._first.get(question, {}).values())
             self._tallies[question] = Tally(question, self._rounds.get(question, 0),
                                             dict(Counter(a for _, a, _ in by.values()).most_common()),
-                                            len(by), right)
+                                            len(by), right, {k: len(v) for k, v in slips},
+                                            statistics.median(first) if first else None)
         return changed
+
+    def _exercise_attempt(self, question: str, student: str, correct: bool, slip: str | None) -> None:
+        tries = self._tries.setdefault(question, {})
+        tries[student] = tries.get(student, 0) + 1
+        if correct:
+            self._right.setdefault(question, set()).add(student)
+            self._first.setdefault(question, {}).setdefault(student, tries[student])
+        if slip:
+            self._slips.setdefault(question, {}).setdefault(slip, set()).add(student)
 
     def _new_round(self, question: str, rnd: int) -> None:
         self._rounds[question] = rnd
-        self._latest.pop(question, None)
-        self._right.pop(question, None)
+        for kept in (self._latest, self._right, self._tries, self._first, self._slips):
+            kept.pop(question, None)
 
     def tallies(self) -> dict[str, Tally]:
         """Every question's current round, answered ones first (in the order first read)."""

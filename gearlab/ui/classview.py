@@ -1,6 +1,8 @@
 """The instructor's live view of a class log (:mod:`gearlab.classroom`): for the question on the
 screen, how the class answered (each student's latest answer, as bars) and the share right,
-following the answers as they come; a button starts a second vote on it; a table of every
+following the answers as they come; for an exercise, the usual slips (how many students made
+each) and the median attempts to the first right answer; for a prediction, what the model gives
+beside the class's choices; a button starts a second vote on it; a table of every
 question below; the whole log as CSV. It reads only the rows added since its last read
 (:class:`gearlab.classroom.Follower`), and says when answers wait in a spool because the log
 refused them, or were written late.
@@ -20,6 +22,7 @@ import time
 import ipywidgets as W
 
 from .. import classroom
+from ..answers import si
 from ..lessons import EXERCISES, PREDICTIONS
 
 __all__ = ["ClassView"]
@@ -31,16 +34,42 @@ def _title(question: str) -> str:
     return f"{kind} {name}" + (f": {item.text}" if item else "")
 
 
-def _bars(tally: classroom.Tally) -> str:
+def _observed(question: str) -> str | None:
+    """What the model gives for a prediction (a choice, or a number with its unit), or None."""
+    kind, _, name = question.partition(":")
+    item = PREDICTIONS.get(name) if kind == "prediction" else None
+    if item is None or item.expected is None:
+        return None
+    value = item.expected()
+    return value if isinstance(value, str) else si(float(value), item.unit, 4)
+
+
+def _bars(tally: classroom.Tally, observed: str | None = None) -> str:
     if not tally.students:
         return "<p><i>No answers yet in this round.</i></p>"
     rows = []
     for answer, n in tally.answers.items():
         width = 100 * n / tally.students
+        seen = observed is not None and answer == observed
         rows.append(f"<tr><td style='padding:2px 8px;max-width:260px'>{html.escape(answer)}</td>"
-                    f"<td style='width:420px'><div style='background:#3b6ea5;height:16px;width:{width:.1f}%'>"
-                    f"</div></td><td style='padding:2px 8px'>{n}</td></tr>")
+                    f"<td style='width:420px'><div style='background:{'#1a7f37' if seen else '#3b6ea5'};height:16px;"
+                    f"width:{width:.1f}%'></div></td><td style='padding:2px 8px'>{n}"
+                    f"{' ← what the model gives' if seen else ''}</td></tr>")
     return "<table class='gearlab-bars'>" + "".join(rows) + "</table>"
+
+
+def _details(question: str, tally: classroom.Tally, observed: str | None) -> str:
+    """Below the heading: an exercise's usual slips and attempts to the first right answer, or
+    what the model gives for a prediction."""
+    if question.startswith("exercise:"):
+        median = "—" if tally.median_attempts is None else f"{tally.median_attempts:g}"
+        slips = "".join(f"<li>{html.escape(slip)}: <b>{n}</b> student{'' if n == 1 else 's'}</li>"
+                        for slip, n in list(tally.slips.items())[:5])
+        return (f"<p>median attempts to the first right answer: <b>{median}</b></p>"
+                + (f"<p>usual slips:</p><ul class='gearlab-slips'>{slips}</ul>" if slips else ""))
+    if observed is not None:
+        return f"<p>the model gives: <b>{html.escape(observed)}</b></p>"
+    return ""
 
 
 class ClassView(W.VBox):
@@ -91,6 +120,7 @@ class ClassView(W.VBox):
             return
         self.follower = classroom.Follower(self.class_log)
         self._notices: list[str] = []
+        self._observed: dict[str, str | None] = {}     # what the model gives, computed once per prediction
         self._seen_problem = 0
         # a long log takes a while to read first: the page is drawn meanwhile
         self.heading.value = "<p><i>Reading the class log…</i></p>"
@@ -131,14 +161,21 @@ class ClassView(W.VBox):
         if tally is None:
             heading, bars = "<p><i>No answers yet: they appear here as students give them.</i></p>", ""
         else:
+            if question not in self._observed:
+                self._observed[question] = _observed(question)
+            observed = self._observed[question]
             heading = (f"<h3>{html.escape(_title(question))}</h3><p>round {tally.round + 1}: "
-                       f"<b>{tally.students}</b> student{'' if tally.students == 1 else 's'} answered, <b>{100 * tally.share_right:.0f} %</b> right</p>")
-            bars = _bars(tally)
+                       f"<b>{tally.students}</b> student{'' if tally.students == 1 else 's'} answered, <b>{100 * tally.share_right:.0f} %</b> right</p>"
+                       + _details(question, tally, observed))
+            bars = _bars(tally, observed)
         table = "".join(f"<tr><td style='padding:2px 8px'>{html.escape(q)}</td><td>{t.round + 1}</td>"
-                        f"<td>{t.students}</td><td>{100 * t.share_right:.0f} %</td></tr>"
+                        f"<td>{t.students}</td><td>{100 * t.share_right:.0f} %</td>"
+                        f"<td>{'' if t.median_attempts is None else f'{t.median_attempts:g}'}</td>"
+                        f"<td style='padding:2px 8px'>{html.escape(next(iter(t.slips), ''))}</td></tr>"
                         for q, t in tallies.items())
         for widget, value in ((self.warning, self._warnings()), (self.heading, heading), (self.bars, bars), (self.table, (
-                "<table><tr><th>question</th><th>round</th><th>students</th><th>right</th></tr>"
+                "<table><tr><th>question</th><th>round</th><th>students</th><th>right</th>"
+                "<th>median attempts to right</th><th>usual slip</th></tr>"
                 + table + "</table>") if tallies else "")):
             if widget.value != value:
                 widget.value = value

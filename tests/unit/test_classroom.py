@@ -266,7 +266,7 @@ def test_a_log_made_before_rows_had_ids_is_carried_over(tmp_path):
     db.commit()
     db.close()
     log = classroom.connect(path)
-    assert log.tally()["exercise:e1"] == classroom.Tally("exercise:e1", 0, {"1.6": 1, "2": 1}, 2, 1)
+    assert log.tally()["exercise:e1"] == classroom.Tally("exercise:e1", 0, {"1.6": 1, "2": 1}, 2, 1, median_attempts=1)
     assert [r[0] for r in log._execute("SELECT attempt FROM attempts ORDER BY id")] == ["x1", "x2"]
     log.record("ana", "exercise:e1", "1.61", True, attempt="x3")
     assert log.settle(30) and log.export_csv(io.StringIO()) == 3
