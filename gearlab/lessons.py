@@ -40,12 +40,20 @@ def _study():
 
 
 @lru_cache(maxsize=None)
-def _stiffness_values() -> tuple[float, float, float, float]:
+def _mesh_stiffness(pinion_teeth: int = 33):
+    """The mesh stiffness of the study pair (with ``pinion_teeth``), and the warnings of a
+    stiffness model used outside its fit."""
+    from .stiffness import OutsideFitWarning, mesh_stiffness
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always", OutsideFitWarning)
+        k = mesh_stiffness(_study_with(pinion_teeth))
+    return k, tuple(str(w.message) for w in caught if issubclass(w.category, OutsideFitWarning))
+
+
+def _stiffness_values(pinion_teeth: int = 33) -> tuple[float, float, float, float]:
     """Single-contact, double-contact and mean stiffness of the study pair (N/m), and ε."""
-    from .stiffness import mesh_stiffness
-    pair = presets.study_pair()
-    k = mesh_stiffness(pair)
-    return float(k.stiffness.min()), float(k.stiffness.max()), k.mean, pair.contact_ratio
+    k = _mesh_stiffness(pinion_teeth)[0]
+    return float(k.stiffness.min()), float(k.stiffness.max()), k.mean, _study_with(pinion_teeth).contact_ratio
 
 
 def _rectangle_mean() -> float:
@@ -85,15 +93,17 @@ def _rbp() -> str:
     return si(presets.study_pair().base_radius.pinion, "m", 4)
 
 
-def _mode_text() -> str:
-    return si(_mesh_mode_hz("mean"), "Hz", 4)
+def _mode_text(pinion_teeth: int = 33) -> str:
+    return si(_mesh_mode_hz("mean", pinion_teeth), "Hz", 4)
 
 
-def _mesh_mode_hz(stiffness: str) -> float:
-    """Highest natural frequency of the study pair at its mean or its largest stiffness, Hz."""
+@lru_cache(maxsize=None)
+def _mesh_mode_hz(stiffness: str, pinion_teeth: int = 33) -> float:
+    """Highest natural frequency of the study pair (with ``pinion_teeth``) at its mean or its
+    largest stiffness, Hz."""
     from .model import modes
-    ks, kd, mean, _ = _stiffness_values()
-    return float(modes(presets.study_pair(), mean if stiffness == "mean" else kd).frequencies.max())
+    ks, kd, mean, _ = _stiffness_values(pinion_teeth)
+    return float(modes(_study_with(pinion_teeth), mean if stiffness == "mean" else kd).frequencies.max())
 
 
 @lru_cache(maxsize=None)
@@ -376,6 +386,62 @@ def _mu_clipped_fraction(mean: float = 0.109, std: float = 0.05) -> Exercise:
         slips=(("Φ(μ0/σ_μ), the upper tail — a negative μ is the lower one", lambda: _normal_cdf(z)),))
 
 
+def _resonance_speed(pinion_teeth: int = 33) -> Exercise:
+    z = pinion_teeth
+    named = "The study pair's" if z == 33 else f"A pair like the study pair but with a {z}-tooth pinion: its"
+    return Exercise(
+        lambda: f"{named} mesh mode is at {_mode_text(z)} with its mean mesh stiffness and at "
+                f"{si(_mesh_mode_hz('max', z), 'Hz', 4)} with its largest (double contact). At what pinion speed does "
+                f"the mesh frequency ({z}-tooth pinion) meet the mode at the <i>mean</i> stiffness?",
+        lambda: _mesh_mode_hz("mean", z) * 60 / z, rel_tol=0.02, unit="rpm",
+        hint="n = 60 f_mode / z_pinion, with the mode at the mean stiffness.",
+        why="the response peaks where f_m meets the mode of the mean stiffness (a sweep with the teeth kept in "
+            "contact peaks a little lower); with separation the softening jump comes far lower (lesson 10).",
+        worked=lambda: f"f_mode(k̄) = {_mode_text(z)} so n = 60 f / {z}.",
+        slips=(("the mode at the stiffest instant (double contact), not at the mean stiffness",
+                lambda: _mesh_mode_hz("max", z) * 60 / z),))
+
+
+def _superharmonic_speed(pinion_teeth: int = 33) -> Exercise:
+    z = pinion_teeth
+    named = "the study pair's" if z == 33 else f"a pair like the study pair with a {z}-tooth pinion: its"
+    return Exercise(
+        lambda: f"At what pinion speed does {named} <i>second</i> mesh harmonic, 2 f_m, meet its mesh mode at "
+                f"the mean stiffness, {_mode_text(z)} (the superharmonic resonance)?",
+        lambda: _mesh_mode_hz("mean", z) * 60 / (2 * z), rel_tol=0.02, unit="rpm",
+        hint=f"2 f_m = f_mode, with f_m = {z} n / 60.",
+        why="the excitation has harmonics at k f_m; the k-th meets the mode at 1/k of the primary resonance speed.",
+        worked=lambda: f"n = 60 f_mode / (2 × {z}) with f_mode = {_mode_text(z)}.",
+        slips=(("the primary resonance (f_m = f_mode), not the superharmonic one",
+                lambda: _mesh_mode_hz("mean", z) * 60 / z),))
+
+
+def _tongue_speed(pinion_teeth: int = 33) -> Exercise:
+    z = pinion_teeth
+    named = "the study pair" if z == 33 else "a pair like the study pair"
+    return Exercise(
+        lambda: f"At what pinion speed does {named} sit at the centre of its first parametric instability tongue "
+                f"(f_m = 2 f_n, with f_n = {_mode_text(z)} its mesh mode at the mean stiffness; {z}-tooth pinion)?",
+        lambda: 2 * _mesh_mode_hz("mean", z) * 60 / z, rel_tol=0.02, unit="rpm",
+        hint="The first Mathieu tongue is centred on ω_m = 2 ω_n.",
+        why="a stiffness varying at twice the natural frequency pumps energy in once per half cycle of the "
+            "vibration, as a child pumps a swing.",
+        worked=lambda: f"n = 60 × 2 f_n / {z} with f_n = {_mode_text(z)}.",
+        slips=(("the primary resonance f_m = f_n — parametric instability needs twice the natural frequency",
+                lambda: _mesh_mode_hz("mean", z) * 60 / z),))
+
+
+def _pinion_problems(pinion_teeth: int) -> list[str]:
+    """A pinion count the mesh-mode questions can take: a sound pair whose stiffness model is used
+    within its fit, and whose modes at the mean and the largest stiffness are told apart."""
+    problems = _geometry_problems(lambda: _study_with(pinion_teeth))
+    if problems:
+        return problems
+    outside = list(_mesh_stiffness(pinion_teeth)[1])
+    mean, top = _mesh_mode_hz("mean", pinion_teeth), _mesh_mode_hz("max", pinion_teeth)
+    return outside + ([] if top > 1.05 * mean else ["the modes at the mean and the largest stiffness are too close"])
+
+
 def _smallest_unstable_swing(damping: float = 0.005) -> Exercise:
     return Exercise(
         f"With damping ratio ζ = {damping:g}, how large must the stiffness swing ε of k = k̄ (1 + ε cos ω_m t) be for "
@@ -452,17 +518,7 @@ EXERCISES: dict[str, Exercise] = {
              "visited in turn, or as many as there are periods (nothing ever repeats).",
         why="with per-tooth errors the state repeats once per revolution of the gear (28 mesh periods for a "
             "28/28 pair): the section is a ring of 28 points, visited in turn."),
-    "resonance-speed": Exercise(
-        _q("The study pair's mesh mode is at {} with its mean mesh stiffness and at {} with its largest (double "
-           "contact). At what pinion speed does the mesh frequency (33-tooth pinion) meet the mode at the "
-           "<i>mean</i> stiffness?", _mode_text, lambda: si(_mesh_mode_hz("max"), "Hz", 4)),
-        lambda: _mesh_mode_hz("mean") * 60 / 33, rel_tol=0.02, unit="rpm",
-        hint="n = 60 f_mode / z_pinion, with the mode at the mean stiffness.",
-        why="the response peaks where f_m meets the mode of the mean stiffness (a sweep with the teeth kept in "
-            "contact peaks a little lower); with separation the softening jump comes far lower (lesson 10).",
-        worked=lambda: "f_mode(k̄) = {} so n = 60 f / 33.".format(si(_mesh_mode_hz("mean"), "Hz", 4)),
-        slips=(("the mode at the stiffest instant (double contact), not at the mean stiffness",
-                lambda: _mesh_mode_hz("max") * 60 / 33),)),
+    "resonance-speed": _resonance_speed(),
     # 08 Monte Carlo
     "ci-half-width": _ci_half_width(),
     "sigma-for-seed-rise": Exercise(
@@ -494,15 +550,7 @@ EXERCISES: dict[str, Exercise] = {
         why="a pressure is an amplitude: its level is 20 log10 of the ratio (10 log10 is for powers).",
         worked=lambda: "|Γ| = {:.4g} Pa/(m/s²); L = 20 log10(|Γ| × 1 / 20e-6).".format(_gamma_100_hz())),
     # 10 speed sweeps, resonance and separation
-    "superharmonic-speed": Exercise(
-        _q("At what pinion speed does the study pair's <i>second</i> mesh harmonic, 2 f_m, meet its mesh mode at "
-           "the mean stiffness, {} (the superharmonic resonance)?", _mode_text),
-        lambda: _mesh_mode_hz("mean") * 60 / (2 * 33), rel_tol=0.02, unit="rpm",
-        hint="2 f_m = f_mode, with f_m = 33 n / 60.",
-        why="the excitation has harmonics at k f_m; the k-th meets the mode at 1/k of the primary resonance speed.",
-        worked=lambda: "n = 60 f_mode / (2 × 33) with f_mode = {}.".format(si(_mesh_mode_hz("mean"), "Hz", 4)),
-        slips=(("the primary resonance (f_m = f_mode), not the superharmonic one",
-                lambda: _mesh_mode_hz("mean") * 60 / 33),)),
+    "superharmonic-speed": _superharmonic_speed(),
     "tip-relief-amount": Exercise(
         _q("What tip relief does the classical rule give the study pair for its 2340.7 N·m design torque (the "
            "deflection of one tooth pair carrying the whole load at the highest point of single contact)? There one "
@@ -514,16 +562,7 @@ EXERCISES: dict[str, Exercise] = {
         slips=(("the mean mesh deflection T / (r_bp k̄) — the rule uses a single pair's stiffness",
                 _static_deflection),)),
     # 11 parametric instability
-    "tongue-speed": Exercise(
-        _q("At what pinion speed does the study pair sit at the centre of its first parametric instability tongue "
-           "(f_m = 2 f_n, with f_n = {} its mesh mode at the mean stiffness; 33-tooth pinion)?", _mode_text),
-        lambda: 2 * _mesh_mode_hz("mean") * 60 / 33, rel_tol=0.02, unit="rpm",
-        hint="The first Mathieu tongue is centred on ω_m = 2 ω_n.",
-        why="a stiffness varying at twice the natural frequency pumps energy in once per half cycle of the "
-            "vibration, as a child pumps a swing.",
-        worked=lambda: "n = 60 × 2 f_n / 33 with f_n = {}.".format(si(_mesh_mode_hz("mean"), "Hz", 4)),
-        slips=(("the primary resonance f_m = f_n — parametric instability needs twice the natural frequency",
-                lambda: _mesh_mode_hz("mean") * 60 / 33),)),
+    "tongue-speed": _tongue_speed(),
     "smallest-unstable-swing": _smallest_unstable_swing(),
 }
 
@@ -575,6 +614,12 @@ VARIED: dict[str, Varied] = {
         {"speed": _grid(1000.0, 5000.0, 50.0)}, {"speed": 2000.0})),
     "ci-half-width": Varied(_ci_half_width, variants.Space(
         {"samples": (10, 12, 25, 48), "std": _grid(4.0, 20.0, 0.5)}, {"samples": 25, "std": 10.0})),
+    "resonance-speed": Varied(_resonance_speed, variants.Space(
+        {"pinion_teeth": tuple(range(26, 46))}, {"pinion_teeth": 33}, _pinion_problems)),
+    "superharmonic-speed": Varied(_superharmonic_speed, variants.Space(
+        {"pinion_teeth": tuple(range(26, 46))}, {"pinion_teeth": 33}, _pinion_problems)),
+    "tongue-speed": Varied(_tongue_speed, variants.Space(
+        {"pinion_teeth": tuple(range(26, 46))}, {"pinion_teeth": 33}, _pinion_problems)),
     "smallest-unstable-swing": Varied(_smallest_unstable_swing, variants.Space(
         {"damping": _grid(0.002, 0.02, 0.0005)}, {"damping": 0.005},
         # the small-ε estimate needs a small swing

@@ -40,7 +40,7 @@ def test_every_variant_is_sound_its_worked_answer_right_and_its_slips_named(name
             verdict = judge(ex, typed)
             assert not verdict.ok and verdict.slip == slip, (name, label, slip, typed, verdict.message)
         if chosen != space.base:                    # the course's own pair may be named, not counted
-            assert all(re.search(rf"(?<![\d.]){re.escape(_printed(k, chosen[k]))}(?![\d])", ex.text)
+            assert all(re.search(rf"(?<![\d.]){re.escape(_as_printed(k, chosen[k]))}(?![\d])", ex.text)
                        for k in chosen if k in PRINTED_AS), (name, label, ex.text)   # the numbers are quoted
     assert len(seen) > 1
 
@@ -50,7 +50,7 @@ PRINTED_AS = {"teeth": "{}", "speed": "{:g}", "samples": "{}", "std": "{:g}", "d
               "frequency": "{:g}", "pinion_teeth": "{}", "gear_teeth": "{}"}
 
 
-def _printed(key, value):
+def _as_printed(key, value):
     return PRINTED_AS[key].format(value)
 
 
@@ -172,3 +172,68 @@ def test_under_voila_the_pages_pseudonym_seeds_the_variant_once_the_page_says_wh
     if other.answer() != mine.answer():
         again._message(None, {"answer": _right(other), "attempt": "b2"}, [])
         assert again.state == "wrong"                                 # another student's answer is not mine
+
+
+NUMBER = r"([-+]?\d+(?:\.\d+)?(?:e[-+]?\d+)?)"
+
+
+def _printed(text, label, unit=""):
+    """The number ``text`` prints after ``label``, in ``unit`` (its written unit read)."""
+    match = re.search(re.escape(label) + NUMBER + r"\s*([^\s,;)]*)", text)
+    assert match, f"no {label!r} in: {text}"
+    return parse_answer(f"{match.group(1)} {match.group(2).rstrip('.?')}" if unit else match.group(1), unit)
+
+
+def _contact_ratio(pinion, gear, m, od_p=None, od_g=None, alpha=math.radians(20)):
+    rp, rg = m * pinion / 2, m * gear / 2
+    rap = od_p / 2 if od_p else rp + m
+    rag = od_g / 2 if od_g else rg + m
+    rbp, rbg = rp * math.cos(alpha), rg * math.cos(alpha)
+    path = math.sqrt(rap**2 - rbp**2) + math.sqrt(rag**2 - rbg**2) - (rp + rg) * math.sin(alpha)
+    return path / (math.pi * m * math.cos(alpha))
+
+
+def _pair_teeth(text):
+    found = re.search(r"(\d+)/(\d+) (?:unity )?pair", text)
+    return (33, 26) if found is None else (int(found.group(1)), int(found.group(2)))
+
+
+def _pinion(text):
+    found = re.search(r"(\d+)-tooth pinion", text)
+    return 33 if found is None else int(found.group(1))
+
+
+#: each varied exercise's answer as a student computes it from what the question prints
+FROM_THE_PAGE = {
+    "contact-ratio-unity": lambda t: _contact_ratio(*[_pair_teeth(t)[0]] * 2, _printed(t, "module ", "m"),
+                                                    *[_printed(t, "outside diameter ", "m")] * 2),
+    "mesh-frequency-3000": lambda t: int(re.search(r"(\d+)(?:-tooth pinion| teeth,)", t).group(1))
+    * _printed(t, "pinion at ", "rpm") / 60,
+    "double-contact-fraction": lambda t: _contact_ratio(*_pair_teeth(t), 0.007) - 1,
+    "torsional-frequency": lambda t: math.sqrt(_printed(t, "k = ", "N/m") * (
+        _printed(t, "r_bp = ", "m") ** 2 / _printed(t, "I_p = ") + _printed(t, "r_bg = ", "m") ** 2
+        / _printed(t, "I_g = "))) / (2 * math.pi),
+    "rk4-limit": lambda t: 2 * math.sqrt(2) / (2 * math.pi * _printed(t, "mode at ", "Hz")),
+    "mu-clipped-fraction": lambda t: 0.5 * math.erfc(_printed(t, "μ0 = ") / _printed(t, "σ_μ = ") / math.sqrt(2)),
+    "pitch-point-arm": lambda t: _printed(t, "r_bp = ", "m") * math.tan(math.radians(20)),
+    "lower-gear-sideband": lambda t: 33 * _printed(t, "pair, ", "rpm") / 60 * (1 - 1 / 26),
+    "ci-half-width": lambda t: _printed(t, f"{int(_printed(t, 'n = ')) - 1}: ") * _printed(t, "std is ")
+    / math.sqrt(_printed(t, "n = ")),
+    "resonance-speed": lambda t: 60 * _printed(t, "mode is at ", "Hz") / _pinion(t),
+    "superharmonic-speed": lambda t: 60 * _printed(t, "mean stiffness, ", "Hz") / (2 * _pinion(t)),
+    "tongue-speed": lambda t: 60 * 2 * _printed(t, "f_n = ", "Hz") / _pinion(t),
+    "smallest-unstable-swing": lambda t: 4 * _printed(t, "ζ = "),
+}
+
+
+def test_every_varied_exercise_is_computed_from_its_page():
+    assert sorted(FROM_THE_PAGE) == sorted(VARIED)
+
+
+@pytest.mark.parametrize("name", sorted(VARIED))
+def test_each_variant_is_answerable_from_the_numbers_its_question_prints(name):
+    for i in range(300):
+        ex, label = exercise_for(name, f"p-{i}", ON)
+        answer = FROM_THE_PAGE[name](ex.text)
+        verdict = judge(ex, f"{answer:.4g}")
+        assert verdict.ok, (name, label, ex.text, answer, verdict.message)
