@@ -56,8 +56,8 @@ def _stiffness_values(pinion_teeth: int = 33) -> tuple[float, float, float, floa
     return float(k.stiffness.min()), float(k.stiffness.max()), k.mean, _study_with(pinion_teeth).contact_ratio
 
 
-def _rectangle_mean() -> float:
-    ks, kd, _, eps = _stiffness_values()
+def _rectangle_mean(pinion_teeth: int = 33) -> float:
+    ks, kd, _, eps = _stiffness_values(pinion_teeth)
     return ks * (2 - eps) + kd * (eps - 1)
 
 
@@ -143,9 +143,15 @@ def _gamma_100_hz() -> float:
     return float(radiator_estimate()(100.0)[0][0])
 
 
-def _level_of_one_ms2() -> float:
+@lru_cache(maxsize=None)
+def _gamma() -> float:
+    return _gamma_100_hz()
+
+
+def _level_of(acceleration: float) -> float:
+    """The level of a line of ``acceleration`` (m/s² RMS) at 100 Hz through the default estimate, dB."""
     from .acoustics import P_REF
-    return 20 * math.log10(_gamma_100_hz() * 1.0 / P_REF)
+    return 20 * math.log10(_gamma() * acceleration / P_REF)
 
 
 @lru_cache(maxsize=None)
@@ -191,13 +197,13 @@ def poincare_gallery() -> dict:
     }
 
 
-def _design_relief() -> float:
+def _design_relief(torque: float = 2340.7) -> float:
     from .stiffness import design_tip_relief
-    return design_tip_relief(presets.study_pair(), 2340.7).pinion.tip_relief
+    return design_tip_relief(presets.study_pair(), torque).pinion.tip_relief
 
 
-def _static_deflection() -> float:
-    return 2340.7 / presets.study_pair().base_radius.pinion / _stiffness_values()[2]
+def _static_deflection(torque: float = 2340.7) -> float:
+    return torque / presets.study_pair().base_radius.pinion / _stiffness_values()[2]
 
 
 def _q(template: str, *values: Callable[[], str]):
@@ -431,6 +437,72 @@ def _tongue_speed(pinion_teeth: int = 33) -> Exercise:
                 lambda: _mesh_mode_hz("mean", z) * 60 / z),))
 
 
+def _mean_stiffness_estimate(pinion_teeth: int = 33) -> Exercise:
+    z = pinion_teeth
+    named = "The study pair's" if z == 33 else f"A pair like the study pair but with a {z}-tooth pinion: its"
+    values = lambda: _stiffness_values(z)                                         # noqa: E731
+    return Exercise(
+        lambda: (f"{named} mesh stiffness is about k_s = {si(values()[0], 'N/m')} in single and k_d = "
+                 f"{si(values()[1], 'N/m')} in double contact, and its contact ratio is ε = {values()[3]:.3f}. "
+                 "Estimate the mean mesh stiffness from these three numbers."),
+        lambda: _rectangle_mean(z), rel_tol=0.01, unit="N/m",
+        hint="Double contact lasts ε − 1 of the period and single contact 2 − ε: weight each value by its share.",
+        why="k̄ ≈ k_s (2 − ε) + k_d (ε − 1); the potential-energy mean differs from it by under 1 %, because "
+            "k also varies within each zone.",
+        worked=lambda: "k̄ ≈ k_s (2 − ε) + k_d (ε − 1) = {} (the potential-energy mean is {}).".format(
+            si(_rectangle_mean(z), "N/m", 4), si(values()[2], "N/m", 4)),
+        slips=(("the single- and double-contact shares swapped",
+                lambda: values()[0] * (values()[3] - 1) + values()[1] * (2 - values()[3])),
+               ("a plain average of k_s and k_d, which ignores how long each lasts",
+                lambda: (values()[0] + values()[1]) / 2)))
+
+
+def _mean_stiffness_problems(pinion_teeth: int) -> list[str]:
+    """As :func:`_pinion_problems`, and what the exercise says: the shares told apart (ε not near
+    1.5) and the rectangle estimate within 1 % of the potential-energy mean."""
+    problems = _pinion_problems(pinion_teeth)
+    if problems:
+        return problems
+    ks, kd, mean, eps = _stiffness_values(pinion_teeth)
+    return ([] if abs(eps - 1.5) > 0.02 else ["ε is too near 1.5 to tell the shares apart"]) + (
+        [] if abs(_rectangle_mean(pinion_teeth) - mean) < 0.01 * mean
+        else ["the rectangle estimate is not within 1 % of the mean, as the exercise says"])
+
+
+def _level_one_ms2(acceleration: float = 1.0) -> Exercise:
+    return Exercise(
+        f"What level (dB re 20 µPa) does a line of {acceleration:g} m/s² RMS acceleration at 100 Hz give through "
+        "gearlab's default transfer-function estimate? (At 100 Hz the radiator is compact: |Γ| = ρ0 S / (2π r), "
+        "with ρ0 = 1.204 kg/m³, S = 0.05 m², r = 0.152 m.)",
+        lambda: _level_of(acceleration), abs_tol=0.1, unit="dB",
+        hint="L = 20 log10(|Γ| a_rms / 20 µPa), with |Γ| = ρ0 S / (2π r).",
+        why="a pressure is an amplitude: its level is 20 log10 of the ratio (10 log10 is for powers).",
+        worked=lambda: "|Γ| = {:.4g} Pa/(m/s²); L = 20 log10(|Γ| × {:g} / 20e-6).".format(_gamma(), acceleration))
+
+
+def _tip_relief_amount(torque: float = 2340.7) -> Exercise:
+    return Exercise(
+        _q(f"What tip relief does the classical rule give the study pair for {'its' if torque == 2340.7 else 'a'} "
+           f"{torque:g} N·m design torque (the "
+           "deflection of one tooth pair carrying the whole load at the highest point of single contact)? There one "
+           "tooth pair's stiffness is k_pair = {}; r_bp = {}.", lambda: si(_pair_stiffness_at_hpstc(), "N/m", 4), _rbp),
+        lambda: _design_relief(torque), rel_tol=0.02, unit="m",
+        hint="C = (T / r_bp) / k_pair: the load of the whole mesh on one pair's stiffness.",
+        why="at the design load the relieved pair then takes up the load exactly as the other releases it.",
+        worked=lambda: f"C = {torque:g} N·m / ({_rbp()} × {si(_pair_stiffness_at_hpstc(), 'N/m', 4)}).",
+        slips=(("the mean mesh deflection T / (r_bp k̄) — the rule uses a single pair's stiffness",
+                lambda: _static_deflection(torque)),))
+
+
+def _relief_problems(torque: float) -> list[str]:
+    """The relief can be cut: the rule's amount within a gear's tip-relief range."""
+    try:
+        _design_relief(torque)
+    except ValueError as exc:
+        return [str(exc)]
+    return []
+
+
 def _pinion_problems(pinion_teeth: int) -> list[str]:
     """A pinion count the mesh-mode questions can take: a sound pair whose stiffness model is used
     within its fit, and whose modes at the mean and the largest stiffness are told apart."""
@@ -460,22 +532,7 @@ EXERCISES: dict[str, Exercise] = {
     "mesh-frequency-3000": _mesh_frequency(),
     # 02 mesh stiffness
     "double-contact-fraction": _double_contact_fraction(),
-    "mean-stiffness-estimate": Exercise(
-        _q("The study pair's mesh stiffness is about k_s = {} in single and k_d = {} in double contact, "
-           "and its contact ratio is ε = {}. Estimate the mean mesh stiffness from these three numbers.",
-           lambda: si(_stiffness_values()[0], "N/m"), lambda: si(_stiffness_values()[1], "N/m"),
-           lambda: f"{_stiffness_values()[3]:.3f}"),
-        _rectangle_mean, rel_tol=0.01, unit="N/m",
-        hint="Double contact lasts ε − 1 of the period and single contact 2 − ε: weight each value by its share.",
-        why="k̄ ≈ k_s (2 − ε) + k_d (ε − 1); the potential-energy mean differs from it by under 1 %, because "
-            "k also varies within each zone.",
-        worked=lambda: "k̄ ≈ k_s (2 − ε) + k_d (ε − 1) = {} (the potential-energy mean is {}).".format(
-            si(_rectangle_mean(), "N/m", 4), si(_stiffness_values()[2], "N/m", 4)),
-        slips=(("the single- and double-contact shares swapped",
-                lambda: _stiffness_values()[0] * (_stiffness_values()[3] - 1)
-                + _stiffness_values()[1] * (2 - _stiffness_values()[3])),
-               ("a plain average of k_s and k_d, which ignores how long each lasts",
-                lambda: (_stiffness_values()[0] + _stiffness_values()[1]) / 2))),
+    "mean-stiffness-estimate": _mean_stiffness_estimate(),
     # 03 the time step
     "torsional-frequency": _torsional_frequency(),
     "rk4-limit": _rk4_limit(),
@@ -541,26 +598,10 @@ EXERCISES: dict[str, Exercise] = {
         why="the contact moves one base pitch along each flank per mesh period, so whole waves per pitch "
             "make the waviness repeat every mesh period.",
         worked=lambda: "p_b = π × 3.175 mm × cos 20° = 9.373 mm; 857 /m × 9.373 mm = 8.03."),
-    "level-one-ms2": Exercise(
-        "What level (dB re 20 µPa) does a line of 1 m/s² RMS acceleration at 100 Hz give through gearlab's "
-        "default transfer-function estimate? (At 100 Hz the radiator is compact: |Γ| = ρ0 S / (2π r), with "
-        "ρ0 = 1.204 kg/m³, S = 0.05 m², r = 0.152 m.)",
-        _level_of_one_ms2, abs_tol=0.1, unit="dB",
-        hint="L = 20 log10(|Γ| a_rms / 20 µPa), with |Γ| = ρ0 S / (2π r).",
-        why="a pressure is an amplitude: its level is 20 log10 of the ratio (10 log10 is for powers).",
-        worked=lambda: "|Γ| = {:.4g} Pa/(m/s²); L = 20 log10(|Γ| × 1 / 20e-6).".format(_gamma_100_hz())),
+    "level-one-ms2": _level_one_ms2(),
     # 10 speed sweeps, resonance and separation
     "superharmonic-speed": _superharmonic_speed(),
-    "tip-relief-amount": Exercise(
-        _q("What tip relief does the classical rule give the study pair for its 2340.7 N·m design torque (the "
-           "deflection of one tooth pair carrying the whole load at the highest point of single contact)? There one "
-           "tooth pair's stiffness is k_pair = {}; r_bp = {}.", lambda: si(_pair_stiffness_at_hpstc(), "N/m", 4), _rbp),
-        _design_relief, rel_tol=0.02, unit="m",
-        hint="C = (T / r_bp) / k_pair: the load of the whole mesh on one pair's stiffness.",
-        why="at the design load the relieved pair then takes up the load exactly as the other releases it.",
-        worked=lambda: f"C = 2340.7 N·m / ({_rbp()} × {si(_pair_stiffness_at_hpstc(), 'N/m', 4)}).",
-        slips=(("the mean mesh deflection T / (r_bp k̄) — the rule uses a single pair's stiffness",
-                _static_deflection),)),
+    "tip-relief-amount": _tip_relief_amount(),
     # 11 parametric instability
     "tongue-speed": _tongue_speed(),
     "smallest-unstable-swing": _smallest_unstable_swing(),
@@ -620,6 +661,12 @@ VARIED: dict[str, Varied] = {
         {"pinion_teeth": tuple(range(26, 46))}, {"pinion_teeth": 33}, _pinion_problems)),
     "tongue-speed": Varied(_tongue_speed, variants.Space(
         {"pinion_teeth": tuple(range(26, 46))}, {"pinion_teeth": 33}, _pinion_problems)),
+    "mean-stiffness-estimate": Varied(_mean_stiffness_estimate, variants.Space(
+        {"pinion_teeth": tuple(range(26, 46))}, {"pinion_teeth": 33}, _mean_stiffness_problems)),
+    "level-one-ms2": Varied(_level_one_ms2, variants.Space(
+        {"acceleration": _grid(0.1, 10.0, 0.1)}, {"acceleration": 1.0})),
+    "tip-relief-amount": Varied(_tip_relief_amount, variants.Space(
+        {"torque": tuple(sorted(_grid(1000.0, 4000.0, 10.0) + (2340.7,)))}, {"torque": 2340.7}, _relief_problems)),
     "smallest-unstable-swing": Varied(_smallest_unstable_swing, variants.Space(
         {"damping": _grid(0.002, 0.02, 0.0005)}, {"damping": 0.005},
         # the small-ε estimate needs a small swing

@@ -47,7 +47,8 @@ def test_every_variant_is_sound_its_worked_answer_right_and_its_slips_named(name
 
 #: how a parameter is printed in the question
 PRINTED_AS = {"teeth": "{}", "speed": "{:g}", "samples": "{}", "std": "{:g}", "damping": "{:g}", "mean": "{:g}",
-              "frequency": "{:g}", "pinion_teeth": "{}", "gear_teeth": "{}"}
+              "frequency": "{:g}", "pinion_teeth": "{}", "gear_teeth": "{}", "acceleration": "{:g}",
+              "torque": "{:g}"}
 
 
 def _as_printed(key, value):
@@ -223,6 +224,13 @@ FROM_THE_PAGE = {
     "superharmonic-speed": lambda t: 60 * _printed(t, "mean stiffness, ", "Hz") / (2 * _pinion(t)),
     "tongue-speed": lambda t: 60 * 2 * _printed(t, "f_n = ", "Hz") / _pinion(t),
     "smallest-unstable-swing": lambda t: 4 * _printed(t, "ζ = "),
+    "mean-stiffness-estimate": lambda t: _printed(t, "k_s = ", "N/m") * (2 - _printed(t, "ε = "))
+    + _printed(t, "k_d = ", "N/m") * (_printed(t, "ε = ") - 1),
+    "level-one-ms2": lambda t: 20 * math.log10(_printed(t, "ρ0 = ") * _printed(t, "S = ")
+                                               / (2 * math.pi * _printed(t, "r = ", "m"))
+                                               * _printed(t, "line of ") / 20e-6),
+    "tip-relief-amount": lambda t: float(re.search(r"(\d+(?:\.\d+)?) N·m design", t).group(1))
+    / _printed(t, "r_bp = ", "m") / _printed(t, "k_pair = ", "N/m"),
 }
 
 
