@@ -21,9 +21,9 @@ import time
 
 import ipywidgets as W
 
-from .. import classroom
+from .. import classroom, variants
 from ..answers import si
-from ..lessons import EXERCISES, PREDICTIONS
+from ..lessons import EXERCISES, PREDICTIONS, VARIED
 
 __all__ = ["ClassView"]
 
@@ -31,7 +31,9 @@ __all__ = ["ClassView"]
 def _title(question: str) -> str:
     kind, _, name = question.partition(":")
     item = (PREDICTIONS if kind == "prediction" else EXERCISES).get(name)
-    return f"{kind} {name}" + (f": {item.text}" if item else "")
+    own = kind == "exercise" and name in VARIED and variants.course().enabled
+    return f"{kind} {name}" + (f": {item.text}" if item else "") + (
+        " (each student has their own numbers; these are the course's)" if own else "")
 
 
 def _observed(question: str) -> str | None:
