@@ -503,6 +503,32 @@ def _relief_problems(torque: float) -> list[str]:
     return []
 
 
+def _linear_rise(percent: float) -> float:
+    a, b, _ = _noise_stds()
+    return 5e-6 * percent / (100 * (b / a - 1))
+
+
+def _sigma_for_rise(percent: float = 65.2) -> Exercise:
+    target = "the seeds' +65 % (their Table 3)" if percent == 65.2 else f"a rise of +{percent:g} %"
+    ratio = f"{1 + percent / 100:.4g}"
+    return Exercise(
+        _q("Keeping the teeth in contact, σ_e = 5 µm raises the pinion's y-acceleration std of the study pair from "
+           f"{{}} to {{}}. What σ_e would give {target}, if the response is linear?",
+           lambda: si(_noise_stds()[0], "m/s²", 4), lambda: si(_noise_stds()[1], "m/s²", 4)),
+        lambda: _sigma_for(percent), rel_tol=0.03, unit="m",
+        hint=f"std² = a² + (σ/σ0)² (b² − a²): solve for σ when std = {ratio} a.",
+        why=f"variances add: the random part must supply ({ratio}² − 1) a² of variance.",
+        worked=lambda: f"σ = 5 µm × √(({ratio}² − 1)/((b/a)² − 1)) = {si(_sigma_for(percent), 'm')}.",
+        slips=(("a linear scaling of the std rise — it is the variance that grows as σ²",
+                lambda: _linear_rise(percent)),))
+
+
+def _rise_problems(percent: float) -> list[str]:
+    """The linear estimate and its slip told apart (they meet at large rises)."""
+    right, slip = _sigma_for(percent), _linear_rise(percent)
+    return [] if abs(slip - right) > 0.05 * right else [f"at +{percent:g} % the linear scaling gives nearly the answer"]
+
+
 def _pinion_problems(pinion_teeth: int) -> list[str]:
     """A pinion count the mesh-mode questions can take: a sound pair whose stiffness model is used
     within its fit, and whose modes at the mean and the largest stiffness are told apart."""
@@ -578,16 +604,7 @@ EXERCISES: dict[str, Exercise] = {
     "resonance-speed": _resonance_speed(),
     # 08 Monte Carlo
     "ci-half-width": _ci_half_width(),
-    "sigma-for-seed-rise": Exercise(
-        _q("Keeping the teeth in contact, σ_e = 5 µm raises the pinion's y-acceleration std of the study pair from "
-           "{} to {}. What σ_e would give the seeds' +65 % (their Table 3), if the response is linear?",
-           lambda: si(_noise_stds()[0], "m/s²", 4), lambda: si(_noise_stds()[1], "m/s²", 4)),
-        lambda: _sigma_for(65.2), rel_tol=0.03, unit="m",
-        hint="std² = a² + (σ/σ0)² (b² − a²): solve for σ when std = 1.652 a.",
-        why="variances add: the random part must supply (1.652² − 1) a² of variance.",
-        worked=lambda: "σ = 5 µm × √((1.652² − 1)/((b/a)² − 1)) = {}.".format(si(_sigma_for(65.2), "m")),
-        slips=(("a linear scaling of the std rise — it is the variance that grows as σ²",
-                lambda: 5e-6 * 65.2 / (100 * (_noise_stds()[1] / _noise_stds()[0] - 1))),)),
+    "sigma-for-seed-rise": _sigma_for_rise(),
     # 09 waviness and sound
     "waves-per-pitch": Exercise(
         _q("Seed 002 makes its sinusoidal waviness complete whole cycles per mesh period with κ = 2π·857 rad/m. "
@@ -667,6 +684,8 @@ VARIED: dict[str, Varied] = {
         {"acceleration": _grid(0.1, 10.0, 0.1)}, {"acceleration": 1.0})),
     "tip-relief-amount": Varied(_tip_relief_amount, variants.Space(
         {"torque": tuple(sorted(_grid(1000.0, 4000.0, 10.0) + (2340.7,)))}, {"torque": 2340.7}, _relief_problems)),
+    "sigma-for-seed-rise": Varied(_sigma_for_rise, variants.Space(
+        {"percent": tuple(sorted(_grid(20.0, 150.0, 1.0) + (65.2,)))}, {"percent": 65.2}, _rise_problems)),
     "smallest-unstable-swing": Varied(_smallest_unstable_swing, variants.Space(
         {"damping": _grid(0.002, 0.02, 0.0005)}, {"damping": 0.005},
         # the small-ε estimate needs a small swing

@@ -48,7 +48,7 @@ def test_every_variant_is_sound_its_worked_answer_right_and_its_slips_named(name
 #: how a parameter is printed in the question
 PRINTED_AS = {"teeth": "{}", "speed": "{:g}", "samples": "{}", "std": "{:g}", "damping": "{:g}", "mean": "{:g}",
               "frequency": "{:g}", "pinion_teeth": "{}", "gear_teeth": "{}", "acceleration": "{:g}",
-              "torque": "{:g}"}
+              "torque": "{:g}", "percent": "{:g}"}
 
 
 def _as_printed(key, value):
@@ -229,6 +229,9 @@ FROM_THE_PAGE = {
     "level-one-ms2": lambda t: 20 * math.log10(_printed(t, "ρ0 = ") * _printed(t, "S = ")
                                                / (2 * math.pi * _printed(t, "r = ", "m"))
                                                * _printed(t, "line of ") / 20e-6),
+    "sigma-for-seed-rise": lambda t: 5e-6 * math.sqrt(
+        ((1 + float(re.search(r"\+(\d+(?:\.\d+)?) %", t).group(1)) / 100) ** 2 - 1)
+        / ((_printed(t, "to ", "m/s²") / _printed(t, "from ", "m/s²")) ** 2 - 1)),
     "tip-relief-amount": lambda t: float(re.search(r"(\d+(?:\.\d+)?) N·m design", t).group(1))
     / _printed(t, "r_bp = ", "m") / _printed(t, "k_pair = ", "N/m"),
 }
