@@ -119,9 +119,10 @@ def _noise_stds() -> tuple[float, float, float]:
     return tuple(out)
 
 
-def _linear_doubling() -> float:
+def _linear_doubling(sigma: float = 10e-6) -> float:
+    """The pinion y std a linear response gives for σ_e = ``sigma`` (m), from the runs at 0 and 5 µm."""
     a, b, _ = _noise_stds()
-    return math.sqrt(a * a + 4 * (b * b - a * a))
+    return math.sqrt(a * a + (sigma / 5e-6) ** 2 * (b * b - a * a))
 
 
 def _sigma_for(percent: float) -> float:
@@ -529,6 +530,47 @@ def _rise_problems(percent: float) -> list[str]:
     return [] if abs(slip - right) > 0.05 * right else [f"at +{percent:g} % the linear scaling gives nearly the answer"]
 
 
+def _sigma_doubled(sigma: float = 10e-6) -> Exercise:
+    times = sigma / 5e-6
+    # the model's own run is the one at 10 µm; another σ_e is checked against the formula alone
+    check = lambda: f" (the model gives {si(_noise_stds()[2], 'm/s²', 4)})" if sigma == 10e-6 else ""   # noqa: E731
+    return Exercise(
+        _q("With the teeth kept in contact (a linear model), the pinion's y-acceleration std of the study pair is "
+           f"{{}} without random error and {{}} with band-limited noise of σ_e = 5 µm. Predict it for "
+           f"σ_e = {sigma * 1e6:g} µm.", lambda: si(_noise_stds()[0], "m/s²", 4), lambda: si(_noise_stds()[1], "m/s²", 4)),
+        lambda: _linear_doubling(sigma), rel_tol=0.03, unit="m/s²",
+        hint="Independent parts of a linear response add in variance, not in std: std² = a² + c σ².",
+        why="the random part's variance grows as σ², so doubling σ quadruples it; the deterministic part stays.",
+        worked=lambda: f"std({sigma * 1e6:g} µm) = √(a² + {times ** 2:.4g} (b² − a²)){check()}.",
+        slips=(("the whole std scaled with σ — the deterministic part does not grow with σ",
+                lambda: times * _noise_stds()[1]),
+               ("the variance scaled with σ — the noise's variance grows as σ²",
+                lambda: math.sqrt(_noise_stds()[0] ** 2 + times * (_noise_stds()[1] ** 2 - _noise_stds()[0] ** 2)))))
+
+
+def _apart_from_its_slips(sigma: float) -> list[str]:
+    """The answer and each slip told apart, beyond the answer's tolerance (the whole std scaled
+    comes within 3 % of the answer below σ_e = 10 µm)."""
+    ex = _sigma_doubled(sigma)
+    right = ex.answer()
+    return [f"at σ_e = {sigma:g} m the slip “{slip}” is within the answer's tolerance"
+            for slip, value in ex.slips if math.isclose(value(), right, rel_tol=1.05 * ex.rel_tol)]
+
+
+def _sideband_spacing(speed: float = 2000.0, owner: str = "pinion") -> Exercise:
+    pair, op = presets.study_pair(), Operating(speed, 2340.7)
+    f_m, shaft = pair.mesh_frequency(op), pair.shaft_frequency(op)
+    spacing = shaft.pinion if owner == "pinion" else shaft.gear
+    line = f_m + spacing
+    rotation = f"{speed:g}/60" if owner == "pinion" else f"({speed:g}/60) × 33/26"
+    return Exercise(
+        f"A spectrum of the study pair at {speed:g} rpm shows a line at {line:.1f} Hz beside the {f_m:g} Hz mesh line. "
+        "Whose shaft order is it?",
+        lambda: owner, choices=("pinion", "gear", "neither"),
+        hint="Compare the spacing with f_pinion = n/60 and f_gear = f_pinion × 33/26.",
+        why=f"{line:.1f} − {f_m:g} = {spacing:.1f} Hz = {rotation}, the {owner}'s rotation frequency.")
+
+
 def _pinion_problems(pinion_teeth: int) -> list[str]:
     """A pinion count the mesh-mode questions can take: a sound pair whose stiffness model is used
     within its fit, and whose modes at the mean and the largest stiffness are told apart."""
@@ -563,18 +605,7 @@ EXERCISES: dict[str, Exercise] = {
     "torsional-frequency": _torsional_frequency(),
     "rk4-limit": _rk4_limit(),
     # 04 random transmission error
-    "sigma-doubled": Exercise(
-        _q("With the teeth kept in contact (a linear model), the pinion's y-acceleration std of the study pair is "
-           "{} without random error and {} with band-limited noise of σ_e = 5 µm. Predict it for σ_e = 10 µm.",
-           lambda: si(_noise_stds()[0], "m/s²", 4), lambda: si(_noise_stds()[1], "m/s²", 4)),
-        _linear_doubling, rel_tol=0.03, unit="m/s²",
-        hint="Independent parts of a linear response add in variance, not in std: std² = a² + c σ².",
-        why="the random part's variance grows as σ², so doubling σ quadruples it; the deterministic part stays.",
-        worked=lambda: "std(10 µm) = √(a² + 4 (b² − a²)) (the model gives {}).".format(
-            si(_noise_stds()[2], "m/s²", 4)),
-        slips=(("the whole std doubled — the deterministic part does not grow with σ", lambda: 2 * _noise_stds()[1]),
-               ("the variance doubled — the noise's variance grows as σ², four times",
-                lambda: math.sqrt(_noise_stds()[0] ** 2 + 2 * (_noise_stds()[1] ** 2 - _noise_stds()[0] ** 2))))),
+    "sigma-doubled": _sigma_doubled(),
     "step-dependent-model": Exercise(
         "Which noise model makes the response change when dt is halved?",
         lambda: "step", choices=("step", "band-limited", "per-tooth"),
@@ -585,12 +616,7 @@ EXERCISES: dict[str, Exercise] = {
     "pitch-point-arm": _pitch_point_arm(),
     # 06 spectra
     "lower-gear-sideband": _lower_gear_sideband(),
-    "sideband-spacing": Exercise(
-        "A spectrum of the study pair at 2000 rpm shows a line at 1133.3 Hz beside the 1100 Hz mesh line. "
-        "Whose shaft order is it?",
-        lambda: "pinion", choices=("pinion", "gear", "neither"),
-        hint="Compare the spacing with f_pinion = n/60 and f_gear = f_pinion × 33/26.",
-        why="1133.3 − 1100 = 33.3 Hz = 2000/60, the pinion's rotation frequency."),
+    "sideband-spacing": _sideband_spacing(),
     # 07 phase space
     "classify-poincare": Exercise(
         "Section C above is the once-per-mesh-period Poincaré section of one of the four runs (its title counts its "
@@ -686,6 +712,10 @@ VARIED: dict[str, Varied] = {
         {"torque": tuple(sorted(_grid(1000.0, 4000.0, 10.0) + (2340.7,)))}, {"torque": 2340.7}, _relief_problems)),
     "sigma-for-seed-rise": Varied(_sigma_for_rise, variants.Space(
         {"percent": tuple(sorted(_grid(20.0, 150.0, 1.0) + (65.2,)))}, {"percent": 65.2}, _rise_problems)),
+    "sigma-doubled": Varied(_sigma_doubled, variants.Space(
+        {"sigma": _grid(10e-6, 20e-6, 0.5e-6)}, {"sigma": 10e-6}, _apart_from_its_slips)),
+    "sideband-spacing": Varied(_sideband_spacing, variants.Space(
+        {"speed": _grid(1000.0, 4000.0, 50.0), "owner": ("pinion", "gear")}, {"speed": 2000.0, "owner": "pinion"})),
     "smallest-unstable-swing": Varied(_smallest_unstable_swing, variants.Space(
         {"damping": _grid(0.002, 0.02, 0.0005)}, {"damping": 0.005},
         # the small-ε estimate needs a small swing

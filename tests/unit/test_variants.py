@@ -31,7 +31,7 @@ def test_every_variant_is_sound_its_worked_answer_right_and_its_slips_named(name
             continue                                     # the same numbers: already checked
         seen.add(label)
         variant = dict(kv.split("=") for kv in label.split())
-        chosen = {k: type(space.base[k])(float(v)) for k, v in variant.items()}
+        chosen = {k: v if isinstance(space.base[k], str) else type(space.base[k])(float(v)) for k, v in variant.items()}
         assert space.problems(chosen) == [], (name, label)
         right = judge(ex, _answer_of(ex))
         assert right.ok, (name, label, right.message)
@@ -232,6 +232,12 @@ FROM_THE_PAGE = {
     "sigma-for-seed-rise": lambda t: 5e-6 * math.sqrt(
         ((1 + float(re.search(r"\+(\d+(?:\.\d+)?) %", t).group(1)) / 100) ** 2 - 1)
         / ((_printed(t, "to ", "m/s²") / _printed(t, "from ", "m/s²")) ** 2 - 1)),
+    "sigma-doubled": lambda t: math.sqrt(_printed(t, "study pair is ", "m/s²") ** 2 + (
+        _printed(t, "for σ_e = ", "m") / 5e-6) ** 2 * (_printed(t, "and ", "m/s²") ** 2
+                                                     - _printed(t, "study pair is ", "m/s²") ** 2)),
+    "sideband-spacing": lambda t: min(
+        (("pinion", _printed(t, "pair at ", "rpm") / 60), ("gear", _printed(t, "pair at ", "rpm") / 60 * 33 / 26)),
+        key=lambda o: abs(_printed(t, "line at ", "Hz") - _printed(t, "beside the ", "Hz") - o[1]))[0],
     "tip-relief-amount": lambda t: float(re.search(r"(\d+(?:\.\d+)?) N·m design", t).group(1))
     / _printed(t, "r_bp = ", "m") / _printed(t, "k_pair = ", "N/m"),
 }
@@ -246,5 +252,5 @@ def test_each_variant_is_answerable_from_the_numbers_its_question_prints(name):
     for i in range(300):
         ex, label = exercise_for(name, f"p-{i}", ON)
         answer = FROM_THE_PAGE[name](ex.text)
-        verdict = judge(ex, f"{answer:.4g}")
+        verdict = judge(ex, answer if isinstance(answer, str) else f"{answer:.4g}")
         assert verdict.ok, (name, label, ex.text, answer, verdict.message)
