@@ -876,17 +876,17 @@ PREDICTIONS: dict[str, Prediction] = {
 }
 
 
-def solution(name: str):
+def solution(name: str, student: str | None = None):
     """The worked answer to exercise ``name`` (for instructors).
 
     Parameters
     ----------
     name : str
         A key of :data:`EXERCISES`.
+    student : str, optional
+        The answer to this student's variant (:func:`exercise_for`) where the course varies.
     """
-    if name not in EXERCISES:
-        raise KeyError(f"no exercise {name!r}; the exercises are: {', '.join(EXERCISES)}")
-    return EXERCISES[name].answer()
+    return exercise_for(name, student)[0].answer()
 
 
 def check(name: str, answer: object, student: str | None = None) -> Feedback:

@@ -138,6 +138,7 @@ def test_under_the_hub_the_user_name_seeds_the_variant(served, monkeypatch):
         q = Question("mesh-frequency-3000")
         mine = exercise_for("mesh-frequency-3000", user, variants.course())[0]
         assert q.question == mine.text
+        assert lessons.solution("mesh-frequency-3000", user) == mine.answer()        # the instructor's look-up
         texts[user] = q.question
         assert Question("mesh-frequency-3000").question == q.question               # a reload
         q._message(None, {"answer": _right(mine), "attempt": "a1"}, [])
