@@ -318,11 +318,16 @@ def _gradebook(args) -> int:
     scoring = gradebook.Scoring(args.within, args.partial, args.reveal, args.points)
     names = gradebook.load_names(args.names) if args.names else None
     rows = gradebook.read_log(args.log)
-    out = args.out or sys.stdout
-    if args.attempts:
-        gradebook.write_attempts(rows, out, names)
+
+    def write(text):
+        if args.attempts:
+            gradebook.write_attempts(rows, text, names)
+        else:
+            gradebook.write_gradebook(rows, text, args.layout, scoring, names, args.exercises)
+    if args.out:
+        _atomic_write_text(args.out, write)            # a failed export leaves no half-written gradebook
     else:
-        gradebook.write_gradebook(rows, out, args.layout, scoring, names, args.exercises)
+        write(sys.stdout)
     return 0
 
 
