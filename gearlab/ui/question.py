@@ -19,6 +19,11 @@ the server says (:func:`gearlab.classroom.identify`), and a page gets at most
 :data:`ATTEMPTS_PER_MINUTE` attempts a minute, each at most :data:`MAX_ANSWER` characters: past
 them it gets a polite line and the server's log a refusal.
 
+Where the course varies its exercises (:mod:`gearlab.variants`), an exercise that varies shows
+each student their own numbers: under the hub at once (the user name is known), under Voila once
+the page's first message has said who the student is; the answers, slips and worked solution are
+that variant's, and the class log keeps it with each attempt.
+
 The verdict, the worked solution and a prediction's explanation are live regions (a screen reader
 announces them), and the answer field has a label of its own.
 """
@@ -162,8 +167,8 @@ function render({ model, el }) {
     const s = load(); s.revealed = true; save(s);
     model.send({ reveal: true, token: token() });
   });
+  if (model.get("personal")) model.send({ hello: true, token: token() });   // who I am: my own numbers
   // answers kept before attempts had ids are plain strings
-  if (model.get("personal")) model.send({ hello: true, token: token() });
   const saved = load().answers.map((x) => (typeof x === "string" ? { a: x, id: "" } : x));
   if (saved.length && model.get("attempts") === 0) {
     read.set(saved[saved.length - 1].a);
