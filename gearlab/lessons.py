@@ -131,10 +131,11 @@ def _sigma_for(percent: float) -> float:
     return 5e-6 * math.sqrt(((1 + percent / 100) ** 2 - 1) / ((b / a) ** 2 - 1))
 
 
-def _waves_per_base_pitch() -> int:
+def _waves_per_base_pitch(cycles: float = 857) -> int:
+    """Whole waves per base pitch of the unity pair that gearlab makes of κ = 2π ``cycles`` rad/m."""
     from .model import waviness_wavenumber
     pair = presets.unity_pair()
-    kappa = waviness_wavenumber(pair, Scenario(waviness="sinusoidal", waviness_wavenumber=_TWO_PI * 857))
+    kappa = waviness_wavenumber(pair, Scenario(waviness="sinusoidal", waviness_wavenumber=_TWO_PI * cycles))
     return round(kappa * pair.base_pitch / _TWO_PI)
 
 
@@ -571,6 +572,27 @@ def _sideband_spacing(speed: float = 2000.0, owner: str = "pinion") -> Exercise:
         why=f"{line:.1f} − {f_m:g} = {spacing:.1f} Hz = {rotation}, the {owner}'s rotation frequency.")
 
 
+def _waves_per_pitch(cycles: int = 857) -> Exercise:
+    pb = presets.unity_pair().base_pitch
+    made = ("Seed 002 makes its sinusoidal waviness complete whole cycles per mesh period with κ = 2π·857 rad/m."
+            if cycles == 857 else
+            f"A sinusoidal waviness is made to complete whole cycles per mesh period from κ = 2π·{cycles} rad/m.")
+    return Exercise(
+        f"{made} How many whole waves is that in one base pitch of the unity pair (p_b = {si(pb, 'm', 4)})?",
+        lambda: _waves_per_base_pitch(cycles), abs_tol=0, rel_tol=0,
+        hint="p_b = π m cos α; count κ p_b / 2π and round to a whole number.",
+        why="the contact moves one base pitch along each flank per mesh period, so whole waves per pitch "
+            "make the waviness repeat every mesh period.",
+        worked=lambda: f"p_b = π × 3.175 mm × cos 20° = {pb * 1e3:.3f} mm; {cycles} /m × {pb * 1e3:.3f} mm = "
+                       f"{cycles * pb:.2f}.")
+
+
+def _clear_rounding(cycles: int) -> list[str]:
+    """κ p_b / 2π not near a half: the whole number is plain from the printed p_b."""
+    waves = cycles * presets.unity_pair().base_pitch
+    return [] if abs(waves - math.floor(waves) - 0.5) > 0.1 else [f"{waves:.2f} waves: too near a half to round"]
+
+
 def _pinion_problems(pinion_teeth: int) -> list[str]:
     """A pinion count the mesh-mode questions can take: a sound pair whose stiffness model is used
     within its fit, and whose modes at the mean and the largest stiffness are told apart."""
@@ -632,15 +654,7 @@ EXERCISES: dict[str, Exercise] = {
     "ci-half-width": _ci_half_width(),
     "sigma-for-seed-rise": _sigma_for_rise(),
     # 09 waviness and sound
-    "waves-per-pitch": Exercise(
-        _q("Seed 002 makes its sinusoidal waviness complete whole cycles per mesh period with κ = 2π·857 rad/m. "
-           "How many whole waves is that in one base pitch of the unity pair (p_b = {})?",
-           lambda: si(presets.unity_pair().base_pitch, "m", 4)),
-        _waves_per_base_pitch, abs_tol=0, rel_tol=0,
-        hint="p_b = π m cos α; count κ p_b / 2π and round to a whole number.",
-        why="the contact moves one base pitch along each flank per mesh period, so whole waves per pitch "
-            "make the waviness repeat every mesh period.",
-        worked=lambda: "p_b = π × 3.175 mm × cos 20° = 9.373 mm; 857 /m × 9.373 mm = 8.03."),
+    "waves-per-pitch": _waves_per_pitch(),
     "level-one-ms2": _level_one_ms2(),
     # 10 speed sweeps, resonance and separation
     "superharmonic-speed": _superharmonic_speed(),
@@ -716,6 +730,8 @@ VARIED: dict[str, Varied] = {
         {"sigma": _grid(10e-6, 20e-6, 0.5e-6)}, {"sigma": 10e-6}, _apart_from_its_slips)),
     "sideband-spacing": Varied(_sideband_spacing, variants.Space(
         {"speed": _grid(1000.0, 4000.0, 50.0), "owner": ("pinion", "gear")}, {"speed": 2000.0, "owner": "pinion"})),
+    "waves-per-pitch": Varied(_waves_per_pitch, variants.Space(
+        {"cycles": tuple(range(400, 2001))}, {"cycles": 857}, _clear_rounding)),
     "smallest-unstable-swing": Varied(_smallest_unstable_swing, variants.Space(
         {"damping": _grid(0.002, 0.02, 0.0005)}, {"damping": 0.005},
         # the small-ε estimate needs a small swing

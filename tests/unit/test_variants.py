@@ -48,7 +48,7 @@ def test_every_variant_is_sound_its_worked_answer_right_and_its_slips_named(name
 #: how a parameter is printed in the question
 PRINTED_AS = {"teeth": "{}", "speed": "{:g}", "samples": "{}", "std": "{:g}", "damping": "{:g}", "mean": "{:g}",
               "frequency": "{:g}", "pinion_teeth": "{}", "gear_teeth": "{}", "acceleration": "{:g}",
-              "torque": "{:g}", "percent": "{:g}"}
+              "torque": "{:g}", "percent": "{:g}", "cycles": "{}"}
 
 
 def _as_printed(key, value):
@@ -239,6 +239,7 @@ FROM_THE_PAGE = {
     "sideband-spacing": lambda t: min(
         (("pinion", _printed(t, "pair at ", "rpm") / 60), ("gear", _printed(t, "pair at ", "rpm") / 60 * 33 / 26)),
         key=lambda o: abs(_printed(t, "line at ", "Hz") - _printed(t, "beside the ", "Hz") - o[1]))[0],
+    "waves-per-pitch": lambda t: round(float(re.search(r"2π·(\d+) rad/m", t).group(1)) * _printed(t, "p_b = ", "m")),
     "tip-relief-amount": lambda t: float(re.search(r"(\d+(?:\.\d+)?) N·m design", t).group(1))
     / _printed(t, "r_bp = ", "m") / _printed(t, "k_pair = ", "N/m"),
 }
@@ -253,5 +254,5 @@ def test_each_variant_is_answerable_from_the_numbers_its_question_prints(name):
     for i in range(300):
         ex, label = exercise_for(name, f"p-{i}", ON)
         answer = FROM_THE_PAGE[name](ex.text)
-        verdict = judge(ex, answer if isinstance(answer, str) else f"{answer:.4g}")
+        verdict = judge(ex, answer if isinstance(answer, (str, int)) else f"{answer:.4g}")
         assert verdict.ok, (name, label, ex.text, answer, verdict.message)
