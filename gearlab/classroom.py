@@ -45,6 +45,7 @@ import queue
 import re
 import secrets
 import sqlite3
+import statistics
 import sys
 import tempfile
 import threading
@@ -55,7 +56,7 @@ from dataclasses import dataclass, field
 from typing import IO, Callable
 
 __all__ = ["ClassLog", "Tally", "Follower", "RateLimit", "connect", "from_environment", "identify",
-           "ENVIRONMENT", "SECRET_ENVIRONMENT", "SPOOL_ENVIRONMENT", "server_log"]
+           "ENVIRONMENT", "SECRET_ENVIRONMENT", "SPOOL_ENVIRONMENT", "SOLUTION", "server_log", "hub_user"]
 
 #: the environment variable naming the class log of a server (a path or a URL)
 ENVIRONMENT = "GEARLAB_CLASS_LOG"
@@ -87,19 +88,26 @@ _SERIAL = {"sqlite": "INTEGER PRIMARY KEY AUTOINCREMENT",
 _SCHEMA = (
     """CREATE TABLE IF NOT EXISTS attempts (
            id {serial}, attempt TEXT NOT NULL UNIQUE, student TEXT NOT NULL, question TEXT NOT NULL,
-           answer TEXT NOT NULL, correct INTEGER, round INTEGER NOT NULL, at DOUBLE PRECISION NOT NULL)""",
+           answer TEXT NOT NULL, correct INTEGER, round INTEGER NOT NULL, at DOUBLE PRECISION NOT NULL,
+           variant TEXT, slip TEXT)""",
     "CREATE TABLE IF NOT EXISTS rounds (question TEXT PRIMARY KEY, round INTEGER NOT NULL)",
     "CREATE TABLE IF NOT EXISTS problems (id {serial}, at DOUBLE PRECISION NOT NULL, message TEXT NOT NULL)",
 )
 _COLUMNS = "attempt, student, question, answer, correct, round, at"
-_RECORD = """INSERT INTO attempts (attempt, student, question, answer, correct, round, at)
-             SELECT ?, ?, ?, ?, ?, COALESCE((SELECT round FROM rounds WHERE question = ?), 0), ?
+#: the columns added since the first log, each with its type (a log made before gets them, empty)
+_ADDED = (("variant", "TEXT"), ("slip", "TEXT"))
+_RECORD = """INSERT INTO attempts (attempt, student, question, answer, correct, round, at, variant, slip)
+             SELECT ?, ?, ?, ?, ?, COALESCE((SELECT round FROM rounds WHERE question = ?), 0), ?, ?, ?
              WHERE true ON CONFLICT (attempt) DO NOTHING"""
+#: the question under which a student's reveal of an exercise's worked solution is kept
+SOLUTION = "solution:"
 _RESET = """INSERT INTO rounds (question, round) VALUES (?, 1)
             ON CONFLICT (question) DO UPDATE SET round = rounds.round + 1"""
-_SINCE = "SELECT id, question, student, answer, correct, round, at FROM attempts WHERE id > ? ORDER BY id LIMIT ?"
+_SINCE = ("SELECT id, question, student, answer, correct, round, at, slip FROM attempts WHERE id > ? "
+          "ORDER BY id LIMIT ?")
 _ALL = "SELECT at, student, question, round, answer, correct, attempt FROM attempts ORDER BY at, attempt"
 _FIELDS = ("attempt", "student", "question", "answer", "correct", "at")
+_OPTIONAL = ("variant", "slip")
 
 
 @dataclass(frozen=True)
@@ -120,6 +128,12 @@ class Tally:
     right : int
         Students with at least one right answer (for a prediction: whose latest one agrees with
         the model, where the model gives one).
+    slips : dict of str to int
+        For an exercise: each slip its wrong answers were diagnosed with, with how many students
+        made it, most made first.
+    median_attempts : float or None
+        For an exercise: the median number of attempts to a student's first right answer, over
+        the students who have one (None before anyone has).
     """
 
     question: str
@@ -127,6 +141,8 @@ class Tally:
     answers: dict[str, int] = field(default_factory=dict)
     students: int = 0
     right: int = 0
+    slips: dict[str, int] = field(default_factory=dict)
+    median_attempts: float | None = None
 
     @property
     def share_right(self) -> float:
@@ -186,6 +202,11 @@ def _verified(token: object) -> str | None:
     return pseudonym if _ID.fullmatch(pseudonym) and hmac.compare_digest(_sign(pseudonym), token) else None
 
 
+def hub_user() -> str:
+    """The JupyterHub user whose server runs this kernel (``JUPYTERHUB_USER``), or ''."""
+    return os.environ.get("JUPYTERHUB_USER", "").strip()[:64]
+
+
 def identify(token: object = None) -> tuple[str, str | None]:
     """Who answers in this kernel's page, for the class log.
 
@@ -207,9 +228,9 @@ def identify(token: object = None) -> tuple[str, str | None]:
     token : str or None
         The token the page should keep from now on, or None when it already has it.
     """
-    hub = os.environ.get("JUPYTERHUB_USER", "").strip()
+    hub = hub_user()
     if hub:
-        return hub[:64], None
+        return hub, None
     with _IDENTITY:
         if not _PAGE_TOKEN:
             _PAGE_TOKEN.append(token if _verified(token) else _sign("s-" + secrets.token_hex(8)))
@@ -361,12 +382,28 @@ class ClassLog:
         except Exception:                   # no table yet
             return
         if "id" in columns:
+            for name, kind in _ADDED:
+                if name not in columns:
+                    try:
+                        self._run(db, f"ALTER TABLE attempts ADD COLUMN {name} {kind}")
+                    except Exception:
+                        # another kernel added it meanwhile
+                        if name not in self._columns(db):
+                            raise
             return
         self._run(db, "ALTER TABLE attempts RENAME TO attempts_v0")
         self._run(db, _SCHEMA[0].format(serial=_SERIAL[self.kind]))
         self._run(db, f"INSERT INTO attempts ({_COLUMNS}) SELECT {_COLUMNS} FROM attempts_v0 ORDER BY at, attempt")
         self._run(db, "DROP TABLE attempts_v0")
         server_log.warning("class log %s: its attempts were given row ids (made by an older gearlab)", self.url)
+
+    def _columns(self, db) -> list[str]:
+        cur = db.cursor()
+        try:
+            cur.execute("SELECT * FROM attempts WHERE 1 = 0")
+            return [d[0] for d in cur.description]
+        finally:
+            cur.close()
 
     def _drop(self) -> None:
         if self._db is not None:
@@ -414,7 +451,7 @@ class ClassLog:
 
     # writing
     def record(self, student: str, question: str, answer: str, correct: bool | None,
-               attempt: str | None = None, at: float | None = None) -> None:
+               attempt: str | None = None, at: float | None = None, variant: str = "", slip: str = "") -> None:
         """Keep one attempt (once, however often the same ``attempt`` id is sent). It is queued
         and written by the log's writer thread, or spooled if the log refuses it: this never
         waits for the database (:meth:`settle` waits).
@@ -433,11 +470,16 @@ class ClassLog:
             The attempt's id, made by the page; a fresh one if not given.
         at : float, optional
             When, s since the epoch (now if not given).
+        variant : str
+            The variant of the question the student was given (:mod:`gearlab.variants`), or ''.
+        slip : str
+            The slip a wrong answer was diagnosed with, or ''.
         """
         row = {"attempt": _text(attempt, "attempt") if attempt is not None else uuid.uuid4().hex,
                "student": _text(student, "student"), "question": _text(question, "question"),
                "answer": _text(answer, "answer"), "correct": None if correct is None else bool(correct),
-               "at": time.time() if at is None else float(at)}
+               "at": time.time() if at is None else float(at),
+               "variant": _text(variant, "variant"), "slip": _text(slip, "slip")}
         with self._state:
             self._pending += 1
             if self._writer is None:
@@ -448,7 +490,8 @@ class ClassLog:
     def _write(self, rows: list[dict]) -> None:
         """Write ``rows`` in one transaction (a few pages of the file, however many rows)."""
         self._execute(_RECORD, [(r["attempt"], r["student"], r["question"], r["answer"],
-                                 None if r["correct"] is None else int(r["correct"]), r["question"], r["at"])
+                                 None if r["correct"] is None else int(r["correct"]), r["question"], r["at"],
+                                 r.get("variant") or None, r.get("slip") or None)
                                 for r in rows], many=True)
 
     def _write_loop(self) -> None:
@@ -689,7 +732,7 @@ def _read_spool(path: str) -> list[dict]:
         for line in fh:
             try:
                 row = json.loads(line)
-                rows.append({k: row[k] for k in _FIELDS})
+                rows.append({**{k: row[k] for k in _FIELDS}, **{k: row.get(k, "") for k in _OPTIONAL}})
             except (ValueError, KeyError, TypeError):
                 if line.strip():
                     server_log.error("a line of the class log's spool %s cannot be read: %.80r", path, line)
@@ -723,6 +766,9 @@ class Follower:
         self._rounds: dict[str, int] = {}
         self._latest: dict[str, dict[str, tuple[float, str, object]]] = {}   # q: student: (at, answer, correct)
         self._right: dict[str, set[str]] = {}                                 # exercises: right at least once
+        self._tries: dict[str, dict[str, int]] = {}                           # exercises: student: attempts
+        self._first: dict[str, dict[str, int]] = {}                           # ...: attempts to the first right
+        self._slips: dict[str, dict[str, set[str]]] = {}                      # ...: slip: students
         self._tallies: dict[str, Tally] = {}
 
     def update(self) -> set[str]:
@@ -735,8 +781,10 @@ class Follower:
         self.read = 0
         while True:
             rows = self.log._execute(_SINCE, (self.last, BATCH))
-            for row_id, question, student, answer, correct, rnd, at in rows:
+            for row_id, question, student, answer, correct, rnd, at, slip in rows:
                 self.last = row_id
+                if question.startswith(SOLUTION):     # a reveal is not an answer
+                    continue
                 current = self._rounds.get(question, 0)
                 if rnd > current:                     # reset between the two reads above
                     self._new_round(question, rnd)
@@ -745,8 +793,8 @@ class Follower:
                 by = self._latest.setdefault(question, {})
                 if student not in by or at >= by[student][0]:    # a spool replayed late is not the latest
                     by[student] = (at, answer, correct)
-                if correct and question.startswith("exercise:"):
-                    self._right.setdefault(question, set()).add(student)
+                if question.startswith("exercise:"):
+                    self._exercise_attempt(question, student, bool(correct), slip)
                 changed.add(question)
             self.read += len(rows)
             if len(rows) < BATCH:
@@ -755,15 +803,27 @@ class Follower:
             by = self._latest.get(question, {})
             right = (len(self._right.get(question, ())) if question.startswith("exercise:")
                      else sum(1 for _, _, ok in by.values() if ok))
+            slips = sorted(self._slips.get(question, {}).items(), key=lambda kv: (-len(kv[1]), kv[0]))
+            first = list(self._first.get(question, {}).values())
             self._tallies[question] = Tally(question, self._rounds.get(question, 0),
                                             dict(Counter(a for _, a, _ in by.values()).most_common()),
-                                            len(by), right)
+                                            len(by), right, {k: len(v) for k, v in slips},
+                                            statistics.median(first) if first else None)
         return changed
+
+    def _exercise_attempt(self, question: str, student: str, correct: bool, slip: str | None) -> None:
+        tries = self._tries.setdefault(question, {})
+        tries[student] = tries.get(student, 0) + 1
+        if correct:
+            self._right.setdefault(question, set()).add(student)
+            self._first.setdefault(question, {}).setdefault(student, tries[student])
+        if slip:
+            self._slips.setdefault(question, {}).setdefault(slip, set()).add(student)
 
     def _new_round(self, question: str, rnd: int) -> None:
         self._rounds[question] = rnd
-        self._latest.pop(question, None)
-        self._right.pop(question, None)
+        for kept in (self._latest, self._right, self._tries, self._first, self._slips):
+            kept.pop(question, None)
 
     def tallies(self) -> dict[str, Tally]:
         """Every question's current round, answered ones first (in the order first read)."""
