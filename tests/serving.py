@@ -16,7 +16,7 @@ from typing import Callable
 
 from gearlab.serving.settings import VOILA_FLAGS
 
-__all__ = ["VOILA_FLAGS", "CHROMIUM", "CHROMIUM_FLAGS", "OPEN", "DRAWN_JS", "free_port", "start_voila", "stop",
+__all__ = ["VOILA_FLAGS", "CHROMIUM", "CHROMIUM_FLAGS", "OPEN", "DRAWN_JS", "AXE_TAGS", "axe_violations", "free_port", "start_voila", "stop",
            "start_postgres"]
 
 #: Debian's Chromium, and the flags it needs headless on a closed network
@@ -28,6 +28,17 @@ CHROMIUM_FLAGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-back
 #: page asks for fonts from outside, whose failed look-ups on a closed network can hold "load" back
 #: for a minute although the page works), and a busy machine may take a minute to serve it
 OPEN = dict(wait_until="domcontentloaded", timeout=120_000)
+
+#: the WCAG 2.1 AA rules axe-core checks
+AXE_TAGS = ["wcag2a", "wcag2aa", "wcag21a", "wcag21aa"]
+
+
+def axe_violations(page) -> list:
+    """axe-core's violations (:data:`AXE_TAGS`) on a Playwright page now: [(rule, impact, [targets])]."""
+    from axe_playwright_python.sync_playwright import Axe
+    result = Axe().run(page, options={"runOnly": {"type": "tag", "values": AXE_TAGS}})
+    return [(v["id"], v["impact"], [n["target"] for n in v["nodes"]]) for v in result.response["violations"]]
+
 
 #: JavaScript ``i => d``: the drawn data of the i-th bqplot figure on the page (the longest
 #: line path among its marks), to tell when a panel has been redrawn

@@ -48,8 +48,11 @@ function fix(root) {
     const open = String(el.classList.contains("mod-active"));
     if (el.getAttribute("aria-expanded") !== open) el.setAttribute("aria-expanded", open);
   }
-  for (const el of root.querySelectorAll(".jp-OutputArea-output, .widget-html-content, .widget-box")) {
-    const scrolls = el.scrollHeight > el.clientHeight + 1 && getComputedStyle(el).overflowY.match(/auto|scroll/);
+  // (a wide equation scrolls its markdown cell sideways: that region too, whichever way it scrolls)
+  for (const el of root.querySelectorAll(".jp-OutputArea-output, .widget-html-content, .widget-box, .jp-RenderedMarkdown")) {
+    const style = getComputedStyle(el);
+    const scrolls = (el.scrollHeight > el.clientHeight + 1 && /auto|scroll/.test(style.overflowY))
+                 || (el.scrollWidth > el.clientWidth + 1 && /auto|scroll/.test(style.overflowX));
     if (scrolls && !el.hasAttribute("tabindex")) el.setAttribute("tabindex", "0");
   }
 }
@@ -60,6 +63,7 @@ function installPageFixes() {
   document.head.appendChild(style);
   let queued = false;
   const run = () => { queued = false; fix(document.body); };
+  window.addEventListener("resize", () => { if (!queued) { queued = true; requestAnimationFrame(run); } });
   // (the mesh animation and the figures' captions change every frame or run: nothing to fix there)
   const ours = (m) => m.target && m.target.closest && m.target.closest(".gearlab-mesh, .gearlab-alt");
   const own = (m) => (m.target.nodeType === 3 ? {target: m.target.parentElement} : m);

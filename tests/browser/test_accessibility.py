@@ -1,6 +1,7 @@
 """WCAG 2.1 AA in a real browser: axe-core (axe-playwright-python, tags wcag2a, wcag2aa, wcag21a,
 wcag21aa) finds no violation on the explorer, the noise dashboard, the class view and lessons 01
-and 02, served as `make app`, `make noise`, `make class` and `make lessons` serve them, each once
+and 02 (every other lesson: tests/browser/test_lessons.py, each page once drawn and again with its
+prediction committed), served as `make app`, `make noise`, `make class` and `make lessons` serve them, each once
 drawn and again after the interactions a student makes; and the explorer works from the keyboard
 alone."""
 
@@ -9,23 +10,15 @@ import time
 import pytest
 
 from helpers import OUTPUT
-from serving import start_voila, stop
+from serving import axe_violations, start_voila, stop
 
 OUT = OUTPUT / "browser"
 ROOT = OUTPUT.parent
 OPEN = dict(wait_until="commit", timeout=180_000)
-TAGS = ["wcag2a", "wcag2aa", "wcag21a", "wcag21aa"]
-
-
-def violations(page) -> list:
-    """axe's violations on the page now: [(rule, impact, [targets])]."""
-    from axe_playwright_python.sync_playwright import Axe
-    result = Axe().run(page, options={"runOnly": {"type": "tag", "values": TAGS}})
-    return [(v["id"], v["impact"], [n["target"] for n in v["nodes"]]) for v in result.response["violations"]]
 
 
 def clean(page, when: str) -> None:
-    found = violations(page)
+    found = axe_violations(page)
     assert not found, f"{when}: {found}"
 
 
