@@ -27,7 +27,7 @@ CHROMIUM_FLAGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-back
 #: ``page.goto`` arguments: a page is waited for by what it shows, not by its "load" event (Voila's
 #: page asks for fonts from outside, whose failed look-ups on a closed network can hold "load" back
 #: for a minute although the page works), and a busy machine may take a minute to serve it
-OPEN = dict(wait_until="domcontentloaded", timeout=120_000)
+OPEN = dict(wait_until="domcontentloaded", timeout=180_000)
 
 #: the WCAG 2.1 AA rules axe-core checks
 AXE_TAGS = ["wcag2a", "wcag2aa", "wcag21a", "wcag21aa"]

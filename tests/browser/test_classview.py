@@ -11,11 +11,10 @@ import urllib.request
 import pytest
 
 from helpers import OUTPUT
-from serving import start_voila, stop
+from serving import OPEN, start_voila, stop
 
 OUT = OUTPUT / "browser"
 ROOT = OUTPUT.parent
-OPEN = dict(wait_until="domcontentloaded", timeout=90_000)
 
 
 @pytest.fixture(scope="module")

@@ -59,7 +59,7 @@ Y_TICKS_JS = """() => Array.from(document.querySelectorAll('.bqplot.figure')[0].
 
 
 def test_an_axis_is_labelled_in_the_format_its_new_range_asks_for(voila, browser):
-    """One run that takes the trace from ±6600 to ±24 000 m/s² (6000 -> 7000 rpm, the speed typed
+    """One run that takes the trace from ±3600 to ±24 000 m/s² (5000 -> 7000 rpm, the speed typed
     in) changes the y axis's number format with its data. The page labelled the new ticks in the
     old format ("-2e+4 … 1e+4, 2e+4") when the format came after the data: redrawing an axis for
     new data is a transition, which wrote its labels over the new format's. Teeth kept in contact
@@ -67,8 +67,8 @@ def test_an_axis_is_labelled_in_the_format_its_new_range_asks_for(voila, browser
     as a separating, chaotic run's does."""
     url, _ = voila
     page = browser.new_page(viewport={"width": 1400, "height": 1100})
-    page.goto(url + "?tooth_separation=false&speed_rpm=6000", **OPEN)
-    page.wait_for_selector("text=f_m = 3300 Hz", timeout=90_000)
+    page.goto(url + "?tooth_separation=false&speed_rpm=5000", **OPEN)
+    page.wait_for_selector("text=f_m = 2750 Hz", timeout=90_000)
 
     def values():
         return [float(label.replace("\u2212", "-")) for label in page.evaluate(Y_TICKS_JS)]

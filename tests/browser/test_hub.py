@@ -25,7 +25,7 @@ import psutil
 import pytest
 import requests
 
-from helpers import OUTPUT, hub_config
+from helpers import OUTPUT, hub_config, in_thread
 from serving import DRAWN_JS, free_port
 
 ROOT = OUTPUT.parent
@@ -314,7 +314,7 @@ def test_a_students_server_runs_no_code_sent_to_it_and_not_as_root(hub):
     marker = os.path.join(tempfile.gettempdir(), f"gearlab-hub-ran-{uuid.uuid4().hex}")
     ws_url = url.replace("http", "ws", 1) + base + f"api/kernels/{kernel}/channels"
     code = f"open({marker!r}, 'w').close()"
-    replies = asyncio.run(_shell_replies(ws_url, token, [
+    replies = in_thread(lambda: _shell_replies(ws_url, token, [
         ("kernel_info_request", {}),
         ("execute_request", {"code": code, "silent": False, "store_history": False, "user_expressions": {},
                              "allow_stdin": False, "stop_on_error": True}),

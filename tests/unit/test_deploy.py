@@ -2,7 +2,6 @@
 accepts, and gives each student's server what ``make hub`` gives it; the hub's doors
 (gearlab.hubauth) refuse what they must (tests/browser/test_hub.py tries them on the real hub)."""
 
-import asyncio
 import copy
 import pathlib
 import re
@@ -12,7 +11,7 @@ import jsonschema
 import pytest
 import yaml
 
-from helpers import hub_config
+from helpers import hub_config, in_thread
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 CHART = pathlib.Path(__file__).parent / "data" / "z2jh"          # the chart's defaults and schema
@@ -114,7 +113,7 @@ def _authenticator(**kw):
 
 def _login(auth, name, password, client="10.0.0.7"):
     handler = SimpleNamespace(request=SimpleNamespace(remote_ip=client))
-    return asyncio.run(auth.authenticate(handler, {"username": name, "password": password}))
+    return in_thread(lambda: auth.authenticate(handler, {"username": name, "password": password}))
 
 
 @pytest.mark.parametrize("name", ["instructor", "Instructor", " instructor", "INSTRUCTOR", "instructor\t",
