@@ -28,7 +28,8 @@ from .answers import Exercise, Feedback, Prediction, judge, parse_answer, si
 from .params import GearPair, ImplausibleWarning, Operating, Scenario
 
 __all__ = ["Exercise", "Prediction", "Feedback", "EXERCISES", "PREDICTIONS", "VARIED", "Varied", "check",
-           "solution", "exercise_for", "parse_answer", "si", "poincare_gallery", "GALLERY"]
+           "solution", "exercise_for", "parse_answer", "si", "poincare_gallery", "GALLERY",
+           "listening_pair", "LISTENING"]
 
 _TWO_PI = 2 * math.pi
 
@@ -197,6 +198,28 @@ def poincare_gallery() -> dict:
                                                                  tooth_separation=False, seed=4), duration=0.1),
         "D": simulate(pair, op, duration=0.1),
     }
+
+
+#: the two runs of lesson 09's "listen and compare" step: which flanks each has
+LISTENING = {"Run A": "random waviness", "Run B": "smooth flanks"}
+
+
+@lru_cache(maxsize=None)
+def listening_pair() -> dict:
+    """The two runs lesson 09 plays (:data:`LISTENING`): the unity pair at its operating point,
+    seed 002's noise scenario, with smooth flanks and with 2 µm of random waviness on the pinion
+    (each tooth its own phase).
+
+    Returns
+    -------
+    dict
+        ``"Run A"``, ``"Run B"`` → Response.
+    """
+    from .simulate import simulate
+    pair, op = presets.unity_pair(), presets.unity_operating()
+    flanks = {"random waviness": presets.noise_scenario(waviness="random", waviness_pinion=2e-6),
+              "smooth flanks": presets.noise_scenario()}
+    return {name: simulate(pair, op, flanks[kind], duration=0.1) for name, kind in LISTENING.items()}
 
 
 def _design_relief(torque: float = 2340.7) -> float:
@@ -656,6 +679,19 @@ EXERCISES: dict[str, Exercise] = {
     # 09 waviness and sound
     "waves-per-pitch": _waves_per_pitch(),
     "level-one-ms2": _level_one_ms2(),
+    "listen-random-waviness": Exercise(
+        "Play Run A and Run B above: the unity pair at 4000 rpm, once with smooth flanks and once with random "
+        "waviness (2 µm on the pinion, each tooth its own phase). Each is scaled to the same peak, so loudness is no "
+        "clue. Which run has the random waviness?",
+        lambda: next(name for name, kind in LISTENING.items() if kind == "random waviness"),
+        choices=tuple(LISTENING),
+        hint="Both carry the mesh tone, a whistle at f_m = 1.87 kHz and its harmonics. Listen to what is around "
+             "it: is the whistle clean and steady, or rough and grainy?",
+        why="random waviness puts a line at every shaft order (k × 66.7 Hz, f_m / 28 apart) between the mesh "
+            "harmonics; lines that close beat against each other, so the whistle turns rough, a broadband buzz "
+            "under the tone. Smooth flanks give only the mesh tone and its harmonics: a clean whistle.",
+        worked=lambda: "Run A sounds rough and grainy under the mesh whistle (the shaft-order lines of random "
+                       "waviness, 66.7 Hz apart); Run B is the clean mesh tone of smooth flanks."),
     # 10 speed sweeps, resonance and separation
     "superharmonic-speed": _superharmonic_speed(),
     "tip-relief-amount": _tip_relief_amount(),

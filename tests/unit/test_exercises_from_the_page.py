@@ -4,10 +4,11 @@ the question prints, at the precision it prints them, is accepted (issue 28, ite
 import math
 import re
 
+import numpy as np
 import pytest
 
 from gearlab.answers import parse_answer
-from gearlab.lessons import EXERCISES, GALLERY, check, poincare_gallery
+from gearlab.lessons import EXERCISES, GALLERY, check, listening_pair, poincare_gallery
 
 NUMBER = r"([-+]?\d+(?:\.\d+)?(?:e[-+]?\d+)?)"
 
@@ -67,6 +68,28 @@ def _section_kind():
     return {1: "period-1", 2: "period-2", 28: "repeats each revolution"}.get(distinct, "random")
 
 
+def _off_the_mesh_harmonics(run):
+    """The share of the power of a run's sound, as the page's player gets it (the decoded WAV),
+    more than 5 Hz from every mesh harmonic: what the ear hears as roughness under the mesh tone."""
+    import io
+
+    from scipy.io import wavfile
+
+    from gearlab.audio import acceleration_sound
+    rate, x = wavfile.read(io.BytesIO(acceleration_sound(run, "pinion_y").wav()))
+    f = np.fft.rfftfreq(len(x), 1 / rate)
+    power = np.abs(np.fft.rfft(x.astype(float))) ** 2
+    harmonic = np.abs(f / run.mesh_frequency - np.round(f / run.mesh_frequency)) * run.mesh_frequency <= 5
+    return power[~harmonic & (f > 0)].sum() / power.sum()
+
+
+def _rough_run():
+    shares = {name: _off_the_mesh_harmonics(run) for name, run in listening_pair().items()}
+    rough, clean = sorted(shares, key=shares.get, reverse=True)
+    assert shares[rough] > 10 * shares[clean], shares          # told apart by ear, not by a hair
+    return rough
+
+
 def _level():
     name = "level-one-ms2"
     gamma = printed(name, "ρ0 = ") * printed(name, "S = ") / (2 * math.pi * printed(name, "r = ", "m"))
@@ -94,6 +117,7 @@ FROM_THE_PAGE = {
     "sigma-for-seed-rise": _sigma_for_rise,
     "waves-per-pitch": lambda: round(857 * printed("waves-per-pitch", "p_b = ", "m")),
     "level-one-ms2": _level,
+    "listen-random-waviness": _rough_run,
     "superharmonic-speed": lambda: 60 * printed("superharmonic-speed", "mean stiffness, ", "Hz") / 66,
     "tip-relief-amount": lambda: 2340.7 / printed("tip-relief-amount", "r_bp = ", "m")
     / printed("tip-relief-amount", "k_pair = ", "N/m"),
