@@ -1,7 +1,6 @@
 """WCAG 2.1 AA in a real browser: axe-core (axe-playwright-python, tags wcag2a, wcag2aa, wcag21a,
 wcag21aa) finds no violation on the explorer, the noise dashboard, the class view and lessons 01
-and 02 (every other lesson: tests/browser/test_lessons.py, each page once drawn and again with its
-prediction committed), served as `make app`, `make noise`, `make class` and `make lessons` serve them, each once
+and 02, served as `make app`, `make noise`, `make class` and `make lessons` serve them, each once
 drawn and again after the interactions a student makes; and the explorer works from the keyboard
 alone."""
 

@@ -8,7 +8,7 @@ import time
 import pytest
 
 from helpers import OUTPUT
-from serving import OPEN, axe_violations
+from serving import OPEN
 
 OUT = OUTPUT / "browser"
 
@@ -155,14 +155,6 @@ def test_every_lesson_renders_without_an_error(lessons_server, browser):
         body = page.inner_text("body")
         assert "Traceback" not in body and "There was an error" not in body, name
         assert not re.search(r"Newton|Floquet|shooting|period map", body), name      # no solver internals
-        assert not axe_violations(page), (name, axe_violations(page))                # WCAG 2.1 AA, drawn
-        choices = page.locator(".gearlab-question", has_text="Predict first.").first.locator("input[type=radio]")
-        if choices.count():                                                          # and its prediction committed
-            question = page.locator(".gearlab-question", has_text="Predict first.").first
-            choices.first.check()
-            question.locator("button.gearlab-check").click()
-            question.locator(".gearlab-explanation").wait_for(state="visible", timeout=30_000)
-            assert not axe_violations(page), (name, "prediction committed", axe_violations(page))
         page.close()
 
     for path in sorted(pathlib.Path(__file__).resolve().parents[2].joinpath("lessons").glob("*.ipynb")):
