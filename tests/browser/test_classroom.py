@@ -25,7 +25,7 @@ def test_the_shipped_configuration_serves_a_class_safely():
     assert vc["show_tracebacks"] is False and vc["strip_sources"] is True
     assert cfg["Voila"]["ip"] == "127.0.0.1"
     cull = cfg["MappingKernelManager"]
-    assert 0 < cull["cull_idle_timeout"] <= 300 and cull["cull_connected"] is False   # open pages are kept
+    assert 0 < cull["cull_idle_timeout"] <= 600 and cull["cull_connected"] is False   # open pages are kept
     assert cfg["LeanMappingKernelManager"]["max_kernels"] > vc["default_pool_size"]
     assert cfg["VoilaKernelManager"]["fill_delay"] >= 10     # refill after the rush, not during it
     assert cfg["KernelManager"]["transport"] == "ipc"        # kernels on Unix sockets, not TCP ports
@@ -202,7 +202,7 @@ def _kernels(server: psutil.Process) -> list[psutil.Process]:
 
 
 def test_the_kernel_of_a_closed_page_is_shut_down_once_idle_and_an_open_one_is_kept():
-    """Every gearlab server culls (gearlab.serving.settings: after 2 idle minutes), here
+    """Every gearlab server culls (gearlab.serving.settings: after 10 idle minutes), here
     after 4 s: a page that has gone gives its kernel back within that grace; one still open
     keeps it."""
     OUTPUT.mkdir(parents=True, exist_ok=True)
