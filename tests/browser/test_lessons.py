@@ -142,10 +142,15 @@ def test_every_lesson_renders_without_an_error(lessons_server, browser):
     times, loading = {}, collections.deque()
 
     def check(name, page, t0):
-        page.wait_for_selector(last.get(name, "hr"), timeout=120_000)
-        if name not in last:
-            page.wait_for_function("() => document.querySelectorAll('a[href=\"00_index.ipynb\"]').length >= 2",
-                                   timeout=120_000)
+        from playwright.sync_api import TimeoutError as Timeout
+        try:                                           # (a hang's bound: two pages load at once, on a busy machine)
+            page.wait_for_selector(last.get(name, "hr"), timeout=300_000)
+            if name not in last:
+                page.wait_for_function("() => document.querySelectorAll('a[href=\"00_index.ipynb\"]').length >= 2",
+                                       timeout=300_000)
+        except Timeout:
+            page.screenshot(path=str(OUT / f"lesson_{pathlib.Path(name).stem}.png"), full_page=True)
+            raise AssertionError(f"{name} was not drawn to its end in 300 s") from None
         times[name] = round(time.perf_counter() - t0, 1)
         if name[:2] in ("01", "02"):                   # a prediction first, and the mesh picture names the pair
             page.locator(".gearlab-question", has_text="Predict first.").first.wait_for(timeout=60_000)
@@ -155,6 +160,7 @@ def test_every_lesson_renders_without_an_error(lessons_server, browser):
         body = page.inner_text("body")
         assert "Traceback" not in body and "There was an error" not in body, name
         assert not re.search(r"Newton|Floquet|shooting|period map", body), name      # no solver internals
+        page.screenshot(path=str(OUT / f"lesson_{pathlib.Path(name).stem}.png"), full_page=True)
         page.close()
 
     for path in sorted(pathlib.Path(__file__).resolve().parents[2].joinpath("lessons").glob("*.ipynb")):
