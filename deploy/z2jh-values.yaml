@@ -48,6 +48,7 @@ singleuser:
     - --MappingKernelManager.cull_idle_timeout=600
     - --MappingKernelManager.cull_interval=30
     - --MappingKernelManager.cull_connected=False
+    - --KernelManager.client_class=gearlab.serving.client.RepollingKernelClient
     - --ServerApp.kernel_websocket_connection_class=gearlab.serving.meter.MeteredConnection
     - --MeteredConnection.rate=5
     - --ServerApp.contents_manager_class=gearlab.serving.contents.ReadOnlyContents

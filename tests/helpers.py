@@ -34,14 +34,16 @@ def in_thread(coro_fn):
 
 
 def execute_notebook(nb, timeout: float, path=None, extra_arguments=()):
-    """Run ``nb`` top to bottom in a fresh kernel, with nbclient as it is (the stall that once held
-    a notebook for its whole time limit was ipykernel's, fixed in 7.4: docs/upstream.md); ``path``
-    is the folder it runs in, ``extra_arguments`` are added to the kernel's command line. Returns
-    the executed notebook."""
+    """Run ``nb`` top to bottom in a fresh kernel as the servers do: through gearlab's
+    :class:`~gearlab.serving.client.RepollingKernelClient` (a missed wake-up once held a notebook for its
+    whole time limit); ``path`` is the folder it runs in, ``extra_arguments`` are added to the
+    kernel's command line. Returns the executed notebook."""
     from nbclient import NotebookClient
+    from traitlets.config import Config
+    config = Config({"KernelManager": {"client_class": "gearlab.serving.client.RepollingKernelClient"}})
     resources = {"metadata": {"path": str(path)}} if path else {}
     return NotebookClient(nb, timeout=timeout, kernel_name="python3", resources=resources,
-                          extra_arguments=list(extra_arguments)).execute()
+                          extra_arguments=list(extra_arguments), config=config).execute()
 
 
 #: where tests leave what a person should look at (screenshots, logs)

@@ -46,6 +46,7 @@ TABLE: dict[str, tuple[Any, Any, Any]] = {
     "MappingKernelManager.cull_connected": (False, False, False),
     # a class's pool preheats a kernel at a time, each yielding the cores to the server
     "MappingKernelManager.kernel_manager_class": (None, "gearlab.serving.managers.YieldingKernelManager", None),
+    "KernelManager.client_class": ("gearlab.serving.client.RepollingKernelClient",) * 3,
     "KernelManager.transport": (None, "ipc", None),        # Unix sockets, not TCP ports
     # each page's messages to its kernel metered; a shared server's to 5 a second after a burst
     "Voila.kernel_websocket_connection_class": (_METER, _METER, None),
