@@ -684,7 +684,8 @@ def integrate(y0, t0, dt, n_steps, stride, P, bp, coef, sign, ext, teeth, out_y,
                     if y[1] - y[4] + P[RB_P] * y[2] - P[RB_G] * y[5] > P[Q_LIMIT]:
                         return -(stored + 1)             # a compression growing without bound: stop
                     # (a DTE far below zero is free flight of separated teeth with no torque to close
-                    # them, which the model lets drift unless a backlash brings the back flanks in: not a growing vibration)
+                    # them, which the model lets drift unless a backlash brings the back flanks in:
+                    # not a growing vibration)
                     for c in range(6):
                         out_acc[stored, c] = k1[6 + c]
                     out_f[stored] = fn
