@@ -26,6 +26,7 @@ from typing import TYPE_CHECKING, Callable, Sequence, TextIO
 
 import numpy as np
 
+from . import _atomic
 from ._plotting import Plottable
 from .meshdata import read_csv_table
 from .params import GearPair, ImplausibleWarning, Operating, Scenario
@@ -210,13 +211,11 @@ def save_transfer_functions(path: str | os.PathLike, tf: TransferFunctions) -> N
     tf : TransferFunctions
         Magnitudes in Pa per m/s² against frequency in Hz.
     """
-    from .io import _atomic_write_text
-
     def write(fh):
         fh.write(f"# {tf.source}\n{','.join(_HEADER)}\n")
         for row in zip(tf.frequency, tf.loa, tf.oloa):
             fh.write(",".join(f"{v:.9g}" for v in row) + "\n")
-    _atomic_write_text(path, write)
+    _atomic.write_text(path, write)
 
 
 def _db(pressure) -> np.ndarray:

@@ -32,11 +32,11 @@ import warnings
 
 import numpy as np
 
-from . import presets
+from . import _atomic, presets
 from .acoustics import load_transfer_functions, noise_sweep, sound_pressure_levels
 from .analysis import psd, random_error_effect, random_friction_effect, std_table
 from .config import RunConfig, load_config, save_config
-from .io import _atomic_write_text, config_of
+from .io import config_of
 from .montecarlo import monte_carlo
 from .report import FORMATS, report_format, save_report
 from .meshdata import load_stiffness_csv, load_te_csv
@@ -195,7 +195,7 @@ def _write_csv(r, path) -> None:
         w = csv.writer(text)
         w.writerow(header)
         w.writerows(rows.tolist())
-    _atomic_write_text(path, write)
+    _atomic.write_text(path, write)
 
 
 def _simulate(args) -> int:
@@ -282,7 +282,7 @@ def _sweep(args) -> int:
             w = csv.DictWriter(text, fieldnames=list(rows[0]))
             w.writeheader()
             w.writerows(rows)
-        _atomic_write_text(args.out, write)
+        _atomic.write_text(args.out, write)
     peaks = {s.direction: dict(zip(("mesh_frequency_Hz", "speed_rpm"), s.peak())) for s in sweeps}
     if args.json:
         peak = peaks[directions[0]] if len(peaks) == 1 else peaks
@@ -348,7 +348,7 @@ def _gradebook(args) -> int:
         else:
             gradebook.write_gradebook(rows, text, args.layout, scoring, names, args.exercises)
     if args.out:
-        _atomic_write_text(args.out, write)            # a failed export leaves no half-written gradebook
+        _atomic.write_text(args.out, write)            # a failed export leaves no half-written gradebook
     else:
         write(sys.stdout)
     return 0

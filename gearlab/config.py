@@ -21,7 +21,8 @@ from dataclasses import dataclass
 
 import tomli_w
 
-from .io import _atomic_write, parameters_from_config
+from . import _atomic
+from .io import parameters_from_config
 from .params import GearPair, Operating, Scenario
 
 __all__ = ["RunConfig", "save_config", "load_config"]
@@ -78,7 +79,7 @@ def save_config(path, config: RunConfig) -> None:
     """Write ``config`` as TOML (atomically)."""
     from . import __version__
     text = to_toml(config, __version__).encode()
-    _atomic_write(path, lambda fh: fh.write(text))
+    _atomic.write(path, lambda fh: fh.write(text))
 
 
 #: the most bytes a configuration file may hold (one is about 2 kB)

@@ -2,7 +2,9 @@
 configuration (parameters, seed, step, gearlab version), so any figure can be regenerated.
 
 Files are written atomically (to a temporary file beside the target, then renamed), so an
-interrupted save never leaves a truncated file in place of a good one.
+interrupted save never leaves a truncated file in place of a good one. The writer,
+:func:`save_response` (and :func:`config_of`), lives beside :class:`~gearlab.simulate.Response`
+in :mod:`gearlab.simulate`, whose ``Response.save`` calls it; this module reads the files back.
 """
 
 from __future__ import annotations
@@ -11,31 +13,15 @@ import dataclasses
 import json
 import math
 import os
-import stat
-import tempfile
 import zipfile
 
 import numpy as np
 
-from typing import TYPE_CHECKING
-
 from .model import MeshTable
 from .params import Gear, GearPair, Operating, Scenario
-
-if TYPE_CHECKING:
-    from .simulate import Response
+from .simulate import Coordinates, Response, config_of, save_response
 
 __all__ = ["save_response", "load_response", "config_of", "parameters_from_config"]
-
-
-def config_of(response) -> dict:
-    """The configuration of a run as plain JSON-able data."""
-    return {"gearlab_version": response.version, "pair": dataclasses.asdict(response.pair),
-            "operating": dataclasses.asdict(response.operating),
-            "scenario": dataclasses.asdict(response.scenario), "dt": response.dt,
-            "transient": response.transient, "duration": float(response.t[-1] - response.t[0]),
-            "stability_limit": response.stability_limit, "limiting_mode": response.limiting_mode,
-            "unstable": response.unstable, "start": response.start}
 
 
 def _table(cls, table, where: str) -> dict:
@@ -73,83 +59,6 @@ def parameters_from_config(config: dict) -> tuple[GearPair, Operating, Scenario]
     pair["gear"] = Gear(**_table(Gear, pair.get("gear"), "pair.gear"))
     return (GearPair(**pair), Operating(**_table(Operating, config.get("operating"), "operating")),
             Scenario(**_table(Scenario, config.get("scenario"), "scenario")))
-
-
-def _umask() -> int:
-    """The process umask, read without changing it where the system allows (Linux)."""
-    try:
-        with open("/proc/self/status") as fh:
-            for line in fh:
-                if line.startswith("Umask:"):
-                    return int(line.split()[1], 8)
-    except OSError:
-        pass
-    mask = os.umask(0o022)
-    os.umask(mask)
-    return mask
-
-
-def _atomic_write(path, write) -> None:
-    """Write a file so that it is either the old one or the complete new one: ``write(fh)``
-    fills a temporary file beside ``path``, which is flushed to disk and renamed over it (the
-    directory entry is synced too). The new file gets the old file's permissions, or those of
-    an ordinary new file under the umask (0644 under 022), not the temporary file's 0600."""
-    target = os.path.abspath(os.fspath(path))
-    directory = os.path.dirname(target)
-    try:
-        mode = stat.S_IMODE(os.stat(target).st_mode)
-    except FileNotFoundError:
-        mode = 0o666 & ~_umask()
-    fd, tmp = tempfile.mkstemp(dir=directory, prefix="." + os.path.basename(target) + ".", suffix=".part")
-    try:
-        with os.fdopen(fd, "wb") as fh:
-            write(fh)
-            fh.flush()
-            os.fsync(fh.fileno())
-        os.chmod(tmp, mode)
-        os.replace(tmp, target)
-    except BaseException:
-        os.unlink(tmp)
-        raise
-    dir_fd = os.open(directory, os.O_RDONLY)
-    try:
-        os.fsync(dir_fd)
-    finally:
-        os.close(dir_fd)
-
-
-def _atomic_write_text(path, write) -> None:
-    """Like :func:`_atomic_write`, but ``write`` receives a text stream (UTF-8, no newline
-    translation, as the csv module wants)."""
-    import io as _io
-
-    def binary(fh):
-        text = _io.TextIOWrapper(fh, encoding="utf-8", newline="")
-        write(text)
-        text.flush()
-        text.detach()
-    _atomic_write(path, binary)
-
-
-def save_response(response: "Response", path: str | os.PathLike) -> None:
-    """Write a response, its mesh and its configuration to an NPZ file, atomically.
-
-    Parameters
-    ----------
-    response : Response
-    path : str or path-like
-        The file to write (``.npz``).
-    """
-    arrays = {"t": response.t, "displacement": response.displacement.array,
-              "velocity": response.velocity.array, "acceleration": response.acceleration.array,
-              "dte": response.dte, "te": response.te, "mu": response.mu, "mesh_force": response.mesh_force,
-              "average_mesh_force": response.average_mesh_force,
-              "pair_loads": response.pair_loads,
-              "mesh_breakpoints": response.mesh.breakpoints, "mesh_coefficients": response.mesh.coefficients,
-              "mesh_signs": response.mesh.signs, "config": np.array(json.dumps(config_of(response)))}
-    if response.acceleration_std is not None:
-        arrays["acceleration_std"] = response.acceleration_std
-    _atomic_write(path, lambda fh: np.savez_compressed(fh, **arrays))
 
 
 #: the most bytes a saved response may expand to (5 million samples of every array)
@@ -199,7 +108,7 @@ def _check_array_headers(archive: zipfile.ZipFile) -> None:
                              f"file holds {held} bytes for it")
 
 
-def load_response(path: str | os.PathLike) -> "Response":
+def load_response(path: str | os.PathLike) -> Response:
     """Read the response that :func:`save_response` wrote; its parameters are re-validated.
 
     Parameters
@@ -207,8 +116,6 @@ def load_response(path: str | os.PathLike) -> "Response":
     path : str or path-like
         The ``.npz`` file.
     """
-    from .simulate import Coordinates, Response
-
     name = os.fspath(path)
     try:
         with zipfile.ZipFile(path) as archive:         # refuse a zip bomb before expanding it

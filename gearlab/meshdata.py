@@ -29,6 +29,7 @@ from typing import TextIO
 import numpy as np
 from numpy.typing import ArrayLike
 
+from . import _atomic
 from .model import MeshTable, _contact_breakpoints, mesh_table
 from .params import GearPair, Operating
 from .stiffness import mesh_stiffness, tooth_pair_stiffness
@@ -281,14 +282,13 @@ def save_stiffness_csv(path: str | os.PathLike, pair: GearPair, n: int = 400, *,
     else:
         k = mesh_stiffness(pair, n)
         rows, head = zip(np.r_[k.phase, 1.0], np.r_[k.stiffness, k.stiffness[0]]), "phase"
-    from .io import _atomic_write_text
 
     def write(fh):
         fh.write(f"# gearlab potential-energy mesh stiffness, {n} rows\n")
         w = csv.writer(fh)
         w.writerow([head, "stiffness_N_per_m"])
         w.writerows((repr(float(a)), repr(float(b))) for a, b in rows)
-    _atomic_write_text(path, write)
+    _atomic.write_text(path, write)
 
 
 @dataclass(frozen=True)

@@ -14,7 +14,8 @@ import json
 import os
 
 from .analysis import psd, std_table
-from .io import _atomic_write, config_of
+from . import _atomic
+from .io import config_of
 from .plot import figure, views_of
 from .plot.views import describe
 
@@ -107,7 +108,7 @@ def save_report(response, path: str | os.PathLike, format: str | None = None) ->
     format = report_format(path, format)
     if format == "html":
         text = report_html(response).encode()
-        _atomic_write(path, lambda fh: fh.write(text))
+        _atomic.write(path, lambda fh: fh.write(text))
     else:
         fig = _figure(response)
-        _atomic_write(path, lambda fh: fig.savefig(fh, format=format, dpi=150))
+        _atomic.write(path, lambda fh: fig.savefig(fh, format=format, dpi=150))

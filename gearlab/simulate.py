@@ -3,17 +3,19 @@
 from __future__ import annotations
 
 import functools
+import json
 import math
+import os
 import threading
 import warnings
 from collections.abc import Mapping
 from typing import NamedTuple
-from dataclasses import dataclass, field
+from dataclasses import asdict, dataclass, field
 
 import numpy as np
 
+from . import _atomic, _kernels as K
 from ._plotting import Plottable
-from . import _kernels as K
 from .excitation import composite_te, random_excitation, tooth_table
 from .meshdata import TransmissionErrorTable
 from .model import (AUTO_OMEGA_DT, COORDINATES, GROWTH_LIMIT, MeshTable, kernel_parameters, mesh_damping,
@@ -174,7 +176,6 @@ class Response(Plottable):
     def save(self, path) -> None:
         """Write this response, its mesh and its configuration to an NPZ file (atomically);
         read it back with :func:`gearlab.load_response`."""
-        from .io import save_response
         save_response(self, path)
 
     @property
@@ -198,6 +199,37 @@ class Response(Plottable):
     def mesh_deflection(self) -> np.ndarray:
         """Mesh deflection δ = dte + e(t), m; the teeth are out of contact where δ ≤ 0."""
         return self.dte + self.te
+
+
+def config_of(response) -> dict:
+    """The configuration of a run as plain JSON-able data."""
+    return {"gearlab_version": response.version, "pair": asdict(response.pair),
+            "operating": asdict(response.operating),
+            "scenario": asdict(response.scenario), "dt": response.dt,
+            "transient": response.transient, "duration": float(response.t[-1] - response.t[0]),
+            "stability_limit": response.stability_limit, "limiting_mode": response.limiting_mode,
+            "unstable": response.unstable, "start": response.start}
+
+
+def save_response(response: Response, path: str | os.PathLike) -> None:
+    """Write a response, its mesh and its configuration to an NPZ file, atomically.
+
+    Parameters
+    ----------
+    response : Response
+    path : str or path-like
+        The file to write (``.npz``).
+    """
+    arrays = {"t": response.t, "displacement": response.displacement.array,
+              "velocity": response.velocity.array, "acceleration": response.acceleration.array,
+              "dte": response.dte, "te": response.te, "mu": response.mu, "mesh_force": response.mesh_force,
+              "average_mesh_force": response.average_mesh_force,
+              "pair_loads": response.pair_loads,
+              "mesh_breakpoints": response.mesh.breakpoints, "mesh_coefficients": response.mesh.coefficients,
+              "mesh_signs": response.mesh.signs, "config": np.array(json.dumps(config_of(response)))}
+    if response.acceleration_std is not None:
+        arrays["acceleration_std"] = response.acceleration_std
+    _atomic.write(path, lambda fh: np.savez_compressed(fh, **arrays))
 
 
 def _positive(name: str, value, hi: float, unit: str) -> float:
