@@ -21,14 +21,14 @@ import math
 import warnings
 from dataclasses import dataclass
 from functools import lru_cache
-from typing import Callable
+from typing import Callable, Mapping
 
 from . import presets, variants
 from .answers import Exercise, Feedback, Prediction, judge, parse_answer, si
 from .params import GearPair, ImplausibleWarning, Operating, Scenario
 
 __all__ = ["Exercise", "Prediction", "Feedback", "EXERCISES", "PREDICTIONS", "VARIED", "Varied", "check",
-           "solution", "exercise_for", "parse_answer", "si", "poincare_gallery", "GALLERY",
+           "solution", "exercise_for", "course_choices", "parse_answer", "si", "poincare_gallery", "GALLERY",
            "listening_pair", "LISTENING"]
 
 _TWO_PI = 2 * math.pi
@@ -775,6 +775,18 @@ VARIED: dict[str, Varied] = {
 }
 
 
+def course_choices(environ: Mapping[str, str] | None = None) -> variants.Course:
+    """The instructor's choices (:func:`gearlab.variants.course`), each variant the course fixes
+    checked against its exercise in :data:`VARIED`.
+
+    Parameters
+    ----------
+    environ : mapping of str to str, optional
+        The environment; ``os.environ`` by default.
+    """
+    return variants.course(environ, {name: varied.space for name, varied in VARIED.items()})
+
+
 def exercise_for(name: str, student: str | None = None,
                  course: variants.Course | None = None) -> tuple[Exercise, str]:
     """Exercise ``name`` as ``student`` gets it, and its variant as the class log keeps it.
@@ -786,7 +798,7 @@ def exercise_for(name: str, student: str | None = None,
     student : str, optional
         Who (:func:`gearlab.classroom.identify`); without one, the course's own numbers.
     course : gearlab.variants.Course, optional
-        The instructor's choices; by default :func:`gearlab.variants.course`.
+        The instructor's choices; by default :func:`course_choices`.
 
     Returns
     -------
@@ -796,7 +808,7 @@ def exercise_for(name: str, student: str | None = None,
     """
     if name not in EXERCISES:
         raise KeyError(f"no exercise {name!r}; the exercises are: {', '.join(EXERCISES)}")
-    course = variants.course() if course is None else course
+    course = course_choices() if course is None else course
     if name not in VARIED or not course.enabled or student is None:
         return EXERCISES[name], ""
     varied, fixed = VARIED[name], course.fixed.get(name)

@@ -105,9 +105,18 @@ class Course:
     fixed: Mapping[str, object] = field(default_factory=dict)
 
 
-def course(environ: Mapping[str, str] | None = None) -> Course:
+def course(environ: Mapping[str, str] | None = None, spaces: Mapping[str, Space] | None = None) -> Course:
     """The course's choices: the course file ``GEARLAB_COURSE`` names (if any), then
     ``GEARLAB_VARIANTS`` and ``GEARLAB_VARIANT_SALT`` over it.
+
+    Parameters
+    ----------
+    environ : mapping of str to str, optional
+        The environment; ``os.environ`` by default.
+    spaces : mapping of str to Space, optional
+        The exercises that vary, by name: a fixed variant must name one of them and lie in its
+        space. :func:`gearlab.lessons.course_choices` passes the course's; without them the
+        course file may fix no variant.
 
     Raises
     ------
@@ -133,13 +142,13 @@ def course(environ: Mapping[str, str] | None = None) -> Course:
             raise ValueError(f"{ENABLE_ENVIRONMENT}={switch!r}: it must be on or off")
         enabled = _SWITCH[switch]
     salt = env.get(SALT_ENVIRONMENT, salt)
-    from .lessons import VARIED
+    spaces = {} if spaces is None else spaces
     for name, choice in fixed.items():
-        if name not in VARIED:
+        if name not in spaces:
             raise ValueError(f"course file {path!r}: [variants.fixed] {name!r} is not an exercise that varies; "
-                             f"those are {', '.join(VARIED)}")
+                             f"those are {', '.join(spaces) or 'none given'}")
         if choice != "base":
-            problems = VARIED[name].space.problems(choice) if isinstance(choice, dict) else ["not a table"]
+            problems = spaces[name].problems(choice) if isinstance(choice, dict) else ["not a table"]
             if problems:
                 raise ValueError(f"course file {path!r}: [variants.fixed] {name}: {'; '.join(problems)} "
                                  "(give \"base\" or a table of its parameters)")

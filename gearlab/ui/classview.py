@@ -21,9 +21,9 @@ import time
 
 import ipywidgets as W
 
-from .. import classroom, variants
+from .. import classroom
 from ..answers import si
-from ..lessons import EXERCISES, PREDICTIONS, VARIED
+from ..lessons import EXERCISES, PREDICTIONS, VARIED, course_choices
 
 __all__ = ["ClassView"]
 
@@ -31,7 +31,7 @@ __all__ = ["ClassView"]
 def _title(question: str) -> str:
     kind, _, name = question.partition(":")
     item = (PREDICTIONS if kind == "prediction" else EXERCISES).get(name)
-    own = kind == "exercise" and name in VARIED and variants.course().enabled
+    own = kind == "exercise" and name in VARIED and course_choices().enabled
     return f"{kind} {name}" + (f": {item.text}" if item else "") + (
         " (each student has their own numbers; these are the course's)" if own else "")
 

@@ -36,8 +36,8 @@ import anywidget
 import ipywidgets as W
 import traitlets
 
-from .. import classroom, variants
-from ..lessons import EXERCISES, PREDICTIONS, VARIED, Feedback, exercise_for, judge, parse_answer, si
+from .. import classroom
+from ..lessons import EXERCISES, PREDICTIONS, VARIED, Feedback, course_choices, exercise_for, judge, parse_answer, si
 
 __all__ = ["Question", "Predict", "exercise", "predict"]
 
@@ -220,7 +220,7 @@ class Question(anywidget.AnyWidget):
         #: the variant's label in the class log ('' for the course's own numbers)
         self.variant = ""
         # a course with variants gives each student their own numbers, once the server says who
-        self._personal = kind == "exercise" and name in VARIED and variants.course().enabled
+        self._personal = kind == "exercise" and name in VARIED and course_choices().enabled
         unit = self.item.unit
         super().__init__(
             key=f"{kind}:{name}", label=label or ("Predict first." if kind == "prediction" else ""),

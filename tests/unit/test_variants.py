@@ -95,19 +95,21 @@ def test_the_course_file_and_the_environment(tmp_path, monkeypatch):
     course_file = tmp_path / "course.toml"
     course_file.write_text('[variants]\nenabled = true\nsalt = "ME412-2027"\n[variants.fixed]\n'
                            'mesh-frequency-3000 = { teeth = 33, speed = 2500.0 }\ncontact-ratio-unity = "base"\n')
-    c = variants.course({"GEARLAB_COURSE": str(course_file)})
+    c = lessons.course_choices({"GEARLAB_COURSE": str(course_file)})
     assert c.enabled and c.salt == "ME412-2027"
     ana, ben = (exercise_for("mesh-frequency-3000", s, c) for s in ("ana", "ben"))
     assert ana[1] == ben[1] == "speed=2500 teeth=33" and "2500 rpm" in ana[0].text      # the worked example
     assert exercise_for("contact-ratio-unity", "ana", c)[0].text == EXERCISES["contact-ratio-unity"].text
-    assert not variants.course({"GEARLAB_COURSE": str(course_file), "GEARLAB_VARIANTS": "off"}).enabled
+    assert not lessons.course_choices({"GEARLAB_COURSE": str(course_file), "GEARLAB_VARIANTS": "off"}).enabled
+    with pytest.raises(ValueError, match="not an exercise that varies"):   # fixed variants need the exercises
+        variants.course({"GEARLAB_COURSE": str(course_file)})
     for text, message in (('[variants]\nenabled = "yes"\n', "enabled must be"),
                           ('[variants.fixed]\nno-such = "base"\n', "not an exercise that varies"),
                           ('[variants.fixed]\nmesh-frequency-3000 = { teeth = 5, speed = 2500.0 }\n', "teeth = 5"),
                           ("[variants\n", "cannot be read")):
         course_file.write_text(text)
         with pytest.raises(ValueError, match=message):
-            variants.course({"GEARLAB_COURSE": str(course_file)})
+            lessons.course_choices({"GEARLAB_COURSE": str(course_file)})
     with pytest.raises(ValueError, match="on or off"):
         variants.course({"GEARLAB_VARIANTS": "maybe"})
     with pytest.raises(ValueError, match="cannot be read"):
@@ -136,7 +138,7 @@ def test_under_the_hub_the_user_name_seeds_the_variant(served, monkeypatch):
     for user in ("ana", "ben"):
         monkeypatch.setenv("JUPYTERHUB_USER", user)
         q = Question("mesh-frequency-3000")
-        mine = exercise_for("mesh-frequency-3000", user, variants.course())[0]
+        mine = exercise_for("mesh-frequency-3000", user, lessons.course_choices())[0]
         assert q.question == mine.text
         assert lessons.solution("mesh-frequency-3000", user) == mine.answer()        # the instructor's look-up
         texts[user] = q.question
@@ -148,7 +150,7 @@ def test_under_the_hub_the_user_name_seeds_the_variant(served, monkeypatch):
     assert log.settle(30)
     rows = gradebook.read_log(log.url)
     assert {(r.student, r.variant, r.correct) for r in rows} == {
-        (u, exercise_for("mesh-frequency-3000", u, variants.course())[1], True) for u in ("ana", "ben")}
+        (u, exercise_for("mesh-frequency-3000", u, lessons.course_choices())[1], True) for u in ("ana", "ben")}
     log.close()
 
 
@@ -162,7 +164,7 @@ def test_under_voila_the_pages_pseudonym_seeds_the_variant_once_the_page_says_wh
     q._message(None, {"hello": True, "token": ""}, [])                # a first visit: a pseudonym is issued
     token = sent[0]["token"]
     student = token.partition(".")[0]
-    mine = exercise_for("lower-gear-sideband", student, variants.course())[0]
+    mine = exercise_for("lower-gear-sideband", student, lessons.course_choices())[0]
     assert q.question == mine.text
     monkeypatch.setattr(classroom, "_PAGE_TOKEN", [])                 # the page reloaded: a new kernel
     again = Question("lower-gear-sideband")
@@ -170,7 +172,7 @@ def test_under_voila_the_pages_pseudonym_seeds_the_variant_once_the_page_says_wh
     assert again.question == q.question
     again._message(None, {"answer": _right(mine), "attempt": "b1"}, [])
     assert again.state == "right"
-    other = exercise_for("lower-gear-sideband", "someone-else", variants.course())[0]
+    other = exercise_for("lower-gear-sideband", "someone-else", lessons.course_choices())[0]
     if other.answer() != mine.answer():
         again._message(None, {"answer": _right(other), "attempt": "b2"}, [])
         assert again.state == "wrong"                                 # another student's answer is not mine
