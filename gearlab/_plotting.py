@@ -2,9 +2,16 @@
 
 from __future__ import annotations
 
+from typing import ClassVar
+
 
 class Plottable:
     """Mixin of the result classes: they draw themselves through :func:`gearlab.plot.plot`."""
+
+    #: the function of :mod:`gearlab.plot.views` that makes this result's standard view (or list of
+    #: views), named here so that the plotting layer needs no result module (see
+    #: :func:`gearlab.plot.views_of`)
+    _views: ClassVar[str]
 
     def plot(self, backend: str | None = None, baseline=None, **options):
         """This result's standard figure: interactive (bqplot) in a notebook, a static

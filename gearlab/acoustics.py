@@ -260,6 +260,8 @@ class SoundLevels(Plottable):
     member: str
     transfer_functions: TransferFunctions
 
+    _views = "sound"
+
     @property
     def mesh_frequency(self) -> float:
         """Mesh frequency, Hz."""
@@ -417,6 +419,8 @@ class NoiseSweep(Plottable):
     frequencies: np.ndarray
     levels: np.ndarray
     source: str
+
+    _views = "noise_sweep"
 
     @property
     def overall(self) -> np.ndarray:

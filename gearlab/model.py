@@ -18,13 +18,11 @@ import numpy as np
 from ._plotting import Plottable
 from . import _kernels as K
 from .params import GearPair, Operating, Scenario
+from .signals import COORDINATES
 from .stiffness import slot_positions, tooth_pair_stiffness
 
 __all__ = ["COORDINATES", "MeshTable", "mesh_table", "Modes", "modes", "stability_limit",
            "RK4_STABILITY", "waviness_wavenumber"]
-
-#: names of the six coordinates, in the kernel's order
-COORDINATES = ("pinion_x", "pinion_y", "pinion_theta", "gear_x", "gear_y", "gear_theta")
 
 #: RK4 reaches this |ω dt| on the imaginary axis: 2√2
 RK4_STABILITY = 2 * math.sqrt(2)
@@ -58,6 +56,8 @@ class MeshTable(Plottable):
     breakpoints: np.ndarray
     coefficients: np.ndarray
     signs: np.ndarray
+
+    _views = "stiffness"
 
     def slot_stiffness(self, phase) -> np.ndarray:
         """Stiffness of each pair slot at the given phases (taken modulo 1), N/m, shape (n, S)."""

@@ -67,6 +67,8 @@ class MonteCarloResult(Plottable):
     scenarios: tuple
     seeds: tuple
 
+    _views = "monte_carlo_views"
+
     def std(self, coordinate: str, scenario: int = 0) -> Estimate:
         """Ensemble mean of the acceleration std of ``coordinate``, with its 95 % interval."""
         return _estimate(self.samples[scenario, :, COORDINATES.index(coordinate)])

@@ -14,7 +14,7 @@ from dataclasses import asdict, dataclass, field
 
 import numpy as np
 
-from . import _atomic, _kernels as K
+from . import _atomic, _kernels as K, spectra
 from ._plotting import Plottable
 from .excitation import composite_te, random_excitation, tooth_table
 from .meshdata import TransmissionErrorTable
@@ -156,6 +156,8 @@ class Response(Plottable):
     start: str = ""
     acceleration_std: np.ndarray | None = field(default=None, repr=False)
 
+    _views = "response_views"
+
     @property
     def mesh_frequency(self) -> float:
         """Mesh frequency of the run, Hz."""
@@ -172,6 +174,19 @@ class Response(Plottable):
         natural frequency, not the speed, so at high speed it falls to a few: enough for the
         integration, too few to draw a waveform (a figure joins its samples with straight lines)."""
         return self.sample_rate / self.mesh_frequency
+
+    def psd(self, quantity: str = "pinion_theta", kind: str = "acceleration",
+            resolution: float | None = None) -> spectra.Spectrum:
+        """Welch power spectral density of one series (:func:`gearlab.psd`).
+
+        Parameters
+        ----------
+        quantity, kind : str
+            As for :func:`gearlab.analysis.signal`.
+        resolution : float, optional
+            Frequency spacing, Hz (see :func:`gearlab.psd`).
+        """
+        return spectra.psd(self, quantity, kind, resolution)
 
     def save(self, path) -> None:
         """Write this response, its mesh and its configuration to an NPZ file (atomically);

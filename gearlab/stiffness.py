@@ -225,6 +225,8 @@ class MeshStiffness(Plottable):
     pairs: np.ndarray
     position: np.ndarray
 
+    _views = "stiffness"
+
     @property
     def mean(self) -> float:
         """Mean mesh stiffness over the period, N/m."""

@@ -56,6 +56,8 @@ class SpeedSweep(Plottable):
     separated: np.ndarray
     direction: str = "independent"
 
+    _views = "speed_sweep"
+
     def peak(self) -> tuple[float, float]:
         """(mesh frequency in Hz, speed in rpm) of the largest RMS DTE."""
         i = int(np.argmax(self.rms_dte))

@@ -31,34 +31,9 @@ __all__ = ["plot", "views_of", "views", "View", "Panel", "Grid", "figure", "defa
 BACKENDS = ("bqplot", "matplotlib")
 
 
-def _response_views(r, coordinate: str = "y", periods: float | None = 10) -> list:
-    from ..analysis import psd
-    return [views.trace(r, coordinate, periods), views.spectrum(psd(r, f"pinion_{coordinate}")), views.phase(r)]
-
-
-def _monte_carlo_views(result, coordinates=("pinion_x", "pinion_y", "pinion_theta")) -> list:
-    return [views.distribution(result, c) for c in coordinates]
-
-
-def _kinds():
-    from ..acoustics import NoiseSweep, SoundLevels
-    from ..analysis import Spectrum
-    from ..model import MeshTable
-    from ..montecarlo import MonteCarloResult
-    from ..simulate import Response
-    from ..stiffness import MeshStiffness
-    from ..sweep import SpeedSweep
-    return {Response: _response_views, Spectrum: lambda s, **kw: [views.spectrum(s, **kw)],
-            SoundLevels: lambda s, **kw: [views.sound(s, **kw)],
-            NoiseSweep: lambda s, **kw: [views.noise_sweep(s, **kw)],
-            SpeedSweep: lambda s, **kw: [views.speed_sweep(s, **kw)],
-            MonteCarloResult: _monte_carlo_views,
-            MeshTable: lambda m, **kw: [views.stiffness(m, **kw)],
-            MeshStiffness: lambda m, **kw: [views.stiffness(m, **kw)]}
-
-
 def views_of(result: object, **options) -> list[View]:
-    """The standard views of a gearlab result.
+    """The standard views of a gearlab result: those of the function of :mod:`gearlab.plot.views`
+    its class names (``_views``).
 
     Parameters
     ----------
@@ -71,10 +46,11 @@ def views_of(result: object, **options) -> list[View]:
         return [result]
     if isinstance(result, (list, tuple)) and all(isinstance(v, View) for v in result):
         return list(result)
-    for kind, make in _kinds().items():
-        if isinstance(result, kind):
-            return make(result, **options)
-    raise TypeError(f"gearlab.plot cannot draw a {type(result).__name__}")
+    make = getattr(views, getattr(result, "_views", ""), None)
+    if make is None:
+        raise TypeError(f"gearlab.plot cannot draw a {type(result).__name__}")
+    made = make(result, **options)
+    return made if isinstance(made, list) else [made]
 
 
 def default_backend() -> str:

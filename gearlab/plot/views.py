@@ -17,21 +17,20 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from ..analysis import envelope, phase_portrait, poincare_section
-from ..model import COORDINATES
+from ..signals import COORDINATES, envelope, phase_portrait, poincare_section
 
 if TYPE_CHECKING:
     from ..acoustics import NoiseSweep, SoundLevels
-    from ..analysis import Spectrum
     from ..model import MeshTable
     from ..montecarlo import MonteCarloResult
     from ..params import GearPair
     from ..simulate import Response
+    from ..spectra import Spectrum
     from ..stiffness import MeshStiffness
     from ..sweep import SpeedSweep
 
 __all__ = ["Series", "View", "trace", "spectrum", "phase", "stiffness", "sound", "pair_loads",
-           "speed_sweep", "noise_sweep", "distribution", "POINTS", "GREY", "COLORS",
+           "speed_sweep", "noise_sweep", "distribution", "response_views", "monte_carlo_views", "POINTS", "GREY", "COLORS",
            "Reading", "readings", "describe", "table", "number"]
 
 #: the most points a view gives any one series
@@ -390,6 +389,35 @@ def distribution(result: "MonteCarloResult", coordinate: str = "pinion_y", bins:
     unit = _unit(coordinate.split("_")[1])
     return View(f"{coordinate} acceleration std over {samples.shape[1]} realisations (mean, 95 % interval)",
                 f"{coordinate} acceleration std ({unit})", "realisations (count)", tuple(series))
+
+
+def response_views(response: "Response", coordinate: str = "y", periods: float | None = 10) -> list[View]:
+    """A response's standard views: the :func:`trace` of one coordinate, the :func:`spectrum` of the
+    pinion's acceleration in it, and the DTE's :func:`phase` portrait.
+
+    Parameters
+    ----------
+    response : Response
+    coordinate : str
+        ``"x"``, ``"y"`` or ``"theta"``.
+    periods : float or None
+        The trace's last this number of mesh periods (None: the whole run).
+    """
+    return [trace(response, coordinate, periods), spectrum(response.psd(f"pinion_{coordinate}")), phase(response)]
+
+
+def monte_carlo_views(result: "MonteCarloResult",
+                      coordinates: tuple[str, ...] = ("pinion_x", "pinion_y", "pinion_theta")) -> list[View]:
+    """A Monte Carlo ensemble's standard views: the :func:`distribution` of each coordinate's
+    acceleration std.
+
+    Parameters
+    ----------
+    result : MonteCarloResult
+    coordinates : tuple of str
+        ``pinion_x`` … ``gear_theta``, one view each.
+    """
+    return [distribution(result, c) for c in coordinates]
 
 
 # -- text alternatives ---------------------------------------------------------------------
