@@ -1,6 +1,7 @@
 """The kernel managers of gearlab's servers: :class:`LeanMappingKernelManager` (every server's:
-a cap on its kernels, a lean reading of their activity, a pool that never makes a page wait for
-its refill, each kernel started hardened) and :class:`YieldingKernelManager` (a class server's
+a cap on its kernels, a lean reading of their activity, a culler that never takes the kernel of
+a page being drawn, a pool that never makes a page wait for its refill, each kernel started
+hardened) and :class:`YieldingKernelManager` (a class server's
 kernels: the pool preheats a few at a time, each kernel yields the cores to the server).
 A server-side module: the settings name them (:mod:`gearlab.serving.settings`)."""
 
@@ -15,6 +16,7 @@ from jupyter_server.services.kernels.kernelmanager import AsyncMappingKernelMana
 from tornado.web import HTTPError
 from traitlets import Float, Int, Set
 
+from .client import open_clients
 from .kernel import KERNEL_ARGUMENTS
 
 __all__ = ["YieldingKernelManager", "LeanMappingKernelManager"]
@@ -107,6 +109,10 @@ class LeanMappingKernelManager(AsyncMappingKernelManager):
     jupyter-server's (``untracked_message_types``, a busy kernel active throughout, a status
     after start read as idle).
 
+    The idle culler takes a kernel no page is connected to once it has been idle for
+    ``cull_idle_timeout``, but never one whose page Voila is still drawing
+    (:meth:`cull_kernel_if_idle`).
+
     Every kernel starts with :data:`gearlab.serving.kernel.KERNEL_ARGUMENTS`: hardened if it is
     served (no tracebacks or versions sent to its page, its memory capped).
 
@@ -195,6 +201,23 @@ class LeanMappingKernelManager(AsyncMappingKernelManager):
             return await super().start_kernel(*args, **kwargs)
         finally:
             self._starting -= 1
+
+    async def cull_kernel_if_idle(self, kernel_id: str) -> None:
+        """Shut kernel ``kernel_id`` down if jupyter-server's culler would (no page connected,
+        not busy, idle for ``cull_idle_timeout``), unless Voila is drawing a page of it: then it
+        is active now, and its page has the whole timeout to connect once drawn.
+
+        Voila's executor runs the page's cells over sockets of its own (a kernel client,
+        :func:`gearlab.serving.client.open_clients`), which the count of connections (the
+        pages' websockets) does not see, so that the culler otherwise keeps a page being drawn
+        only while the status messages it has read say the kernel is busy: not between cells,
+        nor past a busy status it missed (2 minutes took the kernel of lesson 10's page mid-draw).
+        """
+        kernel = self._kernels.get(kernel_id)
+        if kernel is not None and open_clients(kernel):
+            kernel.last_activity = utcnow()
+            return
+        await super().cull_kernel_if_idle(kernel_id)
 
     def start_watching_activity(self, kernel_id: str) -> None:
         """Record the activity of kernel ``kernel_id`` from its IOPub messages."""
