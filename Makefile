@@ -22,7 +22,7 @@ HUB_PASSWORD ?=
 HUB_ADMIN_PASSWORD ?=
 CHP := .hub/node_modules/.bin/configurable-http-proxy
 # every server's settings are gearlab.serving.settings' table: a personal server's as flags (loopback, no
-# tracebacks, 8 kernels at most, kernels of closed pages culled after 10 idle minutes, the repolling kernel
+# tracebacks, 8 kernels at most, kernels of closed pages culled after 2 idle minutes, the repolling kernel
 # client, each page's messages metered); make serve's from apps/voila.py
 SETTINGS = $(abspath $(PY)) -m gearlab.serving.settings --flags
 

@@ -45,7 +45,7 @@ singleuser:
     - --VoilaConfiguration.strip_sources=True
     - --ServerApp.kernel_manager_class=gearlab.serving.managers.LeanMappingKernelManager
     - --LeanMappingKernelManager.max_kernels=3
-    - --MappingKernelManager.cull_idle_timeout=600
+    - --MappingKernelManager.cull_idle_timeout=120
     - --MappingKernelManager.cull_interval=30
     - --MappingKernelManager.cull_connected=False
     - --KernelManager.client_class=gearlab.serving.client.RepollingKernelClient

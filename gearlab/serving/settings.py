@@ -38,10 +38,9 @@ TABLE: dict[str, tuple[Any, Any, Any]] = {
     "VoilaConfiguration.multi_kernel_manager_class": (_LEAN, _LEAN, None),
     "ServerApp.kernel_manager_class": (None, None, _LEAN),
     "LeanMappingKernelManager.max_kernels": (8, 40, 3),
-    # a kernel whose page has gone is shut down after 10 idle minutes (2 took the kernel of a page
-    # still being drawn, its cell computing silently: the activity is read from its messages); an
-    # open page keeps its own
-    "MappingKernelManager.cull_idle_timeout": (600, 600, 600),
+    # a kernel whose page has gone is shut down after 2 idle minutes; an open page keeps its own,
+    # and so does a page still being drawn (LeanMappingKernelManager.cull_kernel_if_idle)
+    "MappingKernelManager.cull_idle_timeout": (120, 120, 120),
     "MappingKernelManager.cull_interval": (30, 30, 30),
     "MappingKernelManager.cull_connected": (False, False, False),
     # a class's pool preheats a kernel at a time, each yielding the cores to the server

@@ -25,7 +25,7 @@ def test_the_shipped_configuration_serves_a_class_safely():
     assert vc["show_tracebacks"] is False and vc["strip_sources"] is True
     assert cfg["Voila"]["ip"] == "127.0.0.1"
     cull = cfg["MappingKernelManager"]
-    assert 0 < cull["cull_idle_timeout"] <= 600 and cull["cull_connected"] is False   # open pages are kept
+    assert 0 < cull["cull_idle_timeout"] <= 150 and cull["cull_connected"] is False   # open pages are kept
     assert cfg["LeanMappingKernelManager"]["max_kernels"] > vc["default_pool_size"]
     assert cfg["VoilaKernelManager"]["fill_delay"] >= 10     # refill after the rush, not during it
     assert cfg["KernelManager"]["transport"] == "ipc"        # kernels on Unix sockets, not TCP ports
@@ -202,7 +202,7 @@ def _kernels(server: psutil.Process) -> list[psutil.Process]:
 
 
 def test_the_kernel_of_a_closed_page_is_shut_down_once_idle_and_an_open_one_is_kept():
-    """Every gearlab server culls (gearlab.serving.settings: after 10 idle minutes), here
+    """Every gearlab server culls (gearlab.serving.settings: after 2 idle minutes), here
     after 4 s: a page that has gone gives its kernel back within that grace; one still open
     keeps it."""
     OUTPUT.mkdir(parents=True, exist_ok=True)
@@ -229,6 +229,39 @@ def test_the_kernel_of_a_closed_page_is_shut_down_once_idle_and_an_open_one_is_k
         stop(proc)
     # back within the grace, the culler's interval and a shutdown (the wait's 40 s are for a loaded machine)
     assert left == 1, taken
+
+
+def test_a_page_being_drawn_keeps_its_kernel_past_the_grace_and_gives_it_back_once_drawn(tmp_path):
+    """The culler never takes the kernel of a page Voila is still drawing, even with the server
+    reading no busy status of it (``execute_request`` untracked here, as when one is missed: what
+    took lesson 10's kernel mid-draw, 'Culling idle kernel with 0 connections', then 'Kernel died
+    while waiting for execute reply'): a cell silent for four times the 2 s grace runs to its end
+    and the page is drawn whole. No browser connects to it, so once drawn its kernel is culled."""
+    import nbformat
+    import urllib.request
+    OUTPUT.mkdir(parents=True, exist_ok=True)
+    notebook = tmp_path / "silent.ipynb"
+    nb = nbformat.v4.new_notebook(metadata={"kernelspec": {"name": "python3", "display_name": "Python 3",
+                                                           "language": "python"}})
+    nb.cells = [nbformat.v4.new_code_cell("import time"),
+                nbformat.v4.new_code_cell("time.sleep(8)\nprint('drawn ' + 'to its end')")]
+    nbformat.write(nb, notebook)
+    log = OUTPUT / "voila-drawing.log"
+    proc, url = start_voila(notebook, log, flags=("--MappingKernelManager.cull_idle_timeout=2",
+                                                  "--MappingKernelManager.cull_interval=1",
+                                                  "--MappingKernelManager.untracked_message_types=execute_request"))
+    server = psutil.Process(proc.pid)
+    try:
+        page = urllib.request.urlopen(url, timeout=180).read().decode()      # returns once drawn
+        deadline = time.monotonic() + 60                                      # (a loaded machine's bound)
+        while _kernels(server) and time.monotonic() < deadline:
+            time.sleep(0.25)
+        left = _kernels(server)
+    finally:
+        stop(proc)
+    assert "drawn to its end" in page and "voila_finish" in page
+    assert "Kernel died" not in log.read_text()
+    assert not left and "Culling 'idle' kernel" in log.read_text()
 
 
 def test_fifty_page_loads_never_hold_more_kernels_than_the_cap(tmp_path):

@@ -143,3 +143,45 @@ def test_a_pool_kernel_is_at_work_until_its_cpu_goes_quiet_or_it_settles(monkeyp
     assert not tick(29.0, used=0.9) and tick(2.0, used=0.9)  # busy past settle: done all the same
     monkeypatch.setattr(cls, "_at_work", [[8, clock[0], []]])
     assert manager._one_done()                      # a kernel gone (no CPU time to read): done
+
+
+def test_the_culler_never_takes_a_kernel_whose_page_is_being_drawn():
+    """A kernel idle past ``cull_idle_timeout`` with no page connected is culled, except while a
+    client of its own (Voila's executor drawing its page) has its channels open: then it counts
+    as active now. The idleness is set by hand an hour back (no waiting on a clock)."""
+    from datetime import timedelta
+
+    from jupyter_server._tz import utcnow
+    from traitlets.config import Config
+
+    from gearlab.serving.client import RepollingKernelClient, open_clients
+
+    async def check() -> dict:
+        config = Config({"KernelManager": {"client_class": "gearlab.serving.client.RepollingKernelClient"}})
+        manager = LeanMappingKernelManager(config=config, cull_idle_timeout=60)
+        kid = await manager.start_kernel()
+        kernel = manager.get_kernel(kid)
+        drawing = kernel.client()                     # as Voila's executor makes its client
+        seen = {"a client of the server's class": isinstance(drawing, RepollingKernelClient)}
+        drawing.start_channels()
+        try:
+            await drawing.wait_for_ready(timeout=60)
+            seen["open while drawing"] = open_clients(kernel)
+            long_ago = utcnow() - timedelta(hours=1)
+            kernel.last_activity, kernel.execution_state = long_ago, "idle"
+            await manager.cull_kernel_if_idle(kid)
+            seen["kept while drawing"] = kid in manager
+            seen["active now"] = kernel.last_activity > long_ago
+        finally:
+            drawing.stop_channels()
+        seen["open once drawn"] = open_clients(kernel)
+        kernel.last_activity = utcnow() - timedelta(hours=1)
+        await manager.cull_kernel_if_idle(kid)
+        seen["culled once drawn"] = kid not in manager
+        if kid in manager:
+            await manager.shutdown_kernel(kid, now=True)
+        return seen
+
+    assert in_thread(check) == {"a client of the server's class": True, "open while drawing": 1,
+                                "kept while drawing": True, "active now": True, "open once drawn": 0,
+                                "culled once drawn": True}
