@@ -230,7 +230,7 @@ class LeanMappingKernelManager(AsyncMappingKernelManager):
         def record_activity(msg_list: list) -> None:
             _, parts = session.feed_identities(msg_list)      # signature, header, parent, metadata, content
             msg_type = session.unpack(parts[1]).get("msg_type")
-            parent_type = session.unpack(parts[2]).get("msg_type")
+            parent_type = (session.unpack(parts[2]) or {}).get("msg_type")       # (a null parent: none)
             if self.track_message_type(msg_type) or self.track_message_type(parent_type) \
                     or kernel.execution_state == "busy":
                 self.last_kernel_activity = kernel.last_activity = utcnow()

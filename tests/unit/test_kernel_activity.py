@@ -185,3 +185,29 @@ def test_the_culler_never_takes_a_kernel_whose_page_is_being_drawn():
     assert in_thread(check) == {"a client of the server's class": True, "open while drawing": 1,
                                 "kept while drawing": True, "active now": True, "open once drawn": 0,
                                 "culled once drawn": True}
+
+
+def test_a_status_without_a_parent_header_is_read_as_jupyter_server_reads_it():
+    """A kernel may send a message whose parent header is null (the protocol allows an empty
+    one; jupyter-server reads a null one as none): both managers' readings record it alike, and
+    the lean one does not raise (an exception in the reading would leave its stream unread)."""
+    from datetime import timedelta
+
+    from jupyter_server._tz import utcnow
+
+    async def read(manager_class) -> tuple:
+        manager = manager_class()
+        kid = await manager.start_kernel()
+        try:
+            kernel = manager.get_kernel(kid)
+            msg = kernel.session.msg("status", {"execution_state": "busy"})
+            msg["parent_header"] = None
+            frames = kernel.session.serialize(msg)
+            long_ago = utcnow() - timedelta(hours=1)
+            kernel.last_activity, kernel.execution_state = long_ago, "idle"
+            kernel._activity_stream._recv_callback(frames)
+            return kernel.execution_state, kernel.last_activity > long_ago
+        finally:
+            await manager.shutdown_kernel(kid, now=True)
+
+    assert in_thread(lambda: read(LeanMappingKernelManager)) == in_thread(lambda: read(AsyncMappingKernelManager))
