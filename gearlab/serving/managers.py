@@ -107,7 +107,9 @@ class LeanMappingKernelManager(AsyncMappingKernelManager):
     pages sending changes nonstop, measured with py-spy). Here the header, the parent's header
     and a status message's content are unpacked and nothing else; what is recorded, and when, is
     jupyter-server's (``untracked_message_types``, a busy kernel active throughout, a status
-    after start read as idle).
+    after start read as idle). A message it cannot read is logged and skipped: an exception in
+    the stream's callback would leave every later message unread (pyzmq's ``ZMQStream``), the
+    kernel's state and activity frozen.
 
     The idle culler takes a kernel no page is connected to once it has been idle for
     ``cull_idle_timeout``, but never one whose page Voila is still drawing
@@ -228,14 +230,18 @@ class LeanMappingKernelManager(AsyncMappingKernelManager):
         session = kernel.session
 
         def record_activity(msg_list: list) -> None:
-            _, parts = session.feed_identities(msg_list)      # signature, header, parent, metadata, content
-            msg_type = session.unpack(parts[1]).get("msg_type")
-            parent_type = (session.unpack(parts[2]) or {}).get("msg_type")       # (a null parent: none)
+            try:
+                _, parts = session.feed_identities(msg_list)      # signature, header, parent, metadata, content
+                msg_type = session.unpack(parts[1]).get("msg_type")
+                parent_type = (session.unpack(parts[2]) or {}).get("msg_type")       # (a null parent: none)
+                state = session.unpack(parts[4])["execution_state"] if msg_type == "status" else None
+            except Exception as exc:        # raised here, it would leave the stream unread for good
+                self.log.warning("gearlab: an IOPub message of kernel %s not read (%r)", kernel_id, exc)
+                return
             if self.track_message_type(msg_type) or self.track_message_type(parent_type) \
                     or kernel.execution_state == "busy":
                 self.last_kernel_activity = kernel.last_activity = utcnow()
             if msg_type == "status":
-                state = session.unpack(parts[4])["execution_state"]
                 if self.track_message_type(parent_type):
                     kernel.execution_state = state
                 elif kernel.execution_state == "starting" and state != "starting":

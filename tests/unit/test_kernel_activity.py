@@ -211,3 +211,28 @@ def test_a_status_without_a_parent_header_is_read_as_jupyter_server_reads_it():
             await manager.shutdown_kernel(kid, now=True)
 
     assert in_thread(lambda: read(LeanMappingKernelManager)) == in_thread(lambda: read(AsyncMappingKernelManager))
+
+
+def test_a_message_the_lean_reading_cannot_read_is_skipped_and_the_next_ones_are_read():
+    """An exception in an activity stream's callback leaves every later message unread (pyzmq's
+    ZMQStream): the lean reading logs a message it cannot read and goes on with the next."""
+    from datetime import timedelta
+
+    from jupyter_server._tz import utcnow
+
+    async def read() -> tuple:
+        manager = LeanMappingKernelManager()
+        kid = await manager.start_kernel()
+        try:
+            kernel = manager.get_kernel(kid)
+            kernel._activity_stream._recv_callback([b"not a message"])
+            status = kernel.session.msg("status", {"execution_state": "busy"},
+                                        parent=kernel.session.msg("execute_request", {}))
+            long_ago = utcnow() - timedelta(hours=1)
+            kernel.last_activity = long_ago
+            kernel._activity_stream._recv_callback(kernel.session.serialize(status))
+            return kernel.execution_state, kernel.last_activity > long_ago
+        finally:
+            await manager.shutdown_kernel(kid, now=True)
+
+    assert in_thread(read) == ("busy", True)
