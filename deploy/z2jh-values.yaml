@@ -51,7 +51,6 @@ singleuser:
     - --KernelManager.client_class=gearlab.serving.client.RepollingKernelClient
     - --ServerApp.kernel_websocket_connection_class=gearlab.serving.meter.MeteredConnection
     - --MeteredConnection.rate=5
-    - --ServerApp.contents_manager_class=gearlab.serving.contents.ReadOnlyContents
     - --ServerApp.terminals_enabled=False
     - --ServerApp.authorizer_class=gearlab.hubauth.VoilaOnlyAuthorizer
     - --MappingKernelManager.allowed_message_types=comm_open

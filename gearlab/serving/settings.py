@@ -54,7 +54,6 @@ TABLE: dict[str, tuple[Any, Any, Any]] = {
     # a hub student's server shows the course's files read-only, and serves Voila only: no
     # terminal, no kernel started nor code run from the REST API (gearlab.hubauth), and on a
     # page's kernel connection only the widgets' messages (as Voila's own server)
-    "ServerApp.contents_manager_class": (None, None, "gearlab.serving.contents.ReadOnlyContents"),
     "ServerApp.terminals_enabled": (None, None, False),
     "ServerApp.authorizer_class": (None, None, "gearlab.hubauth.VoilaOnlyAuthorizer"),
     "MappingKernelManager.allowed_message_types": (None, None, [

@@ -306,7 +306,10 @@ def test_a_students_server_runs_no_code_sent_to_it_and_not_as_root(hub):
                          ("POST", f"api/kernels/{kernel}/restart"), ("POST", f"api/kernels/{kernel}/interrupt"),
                          ("GET", "api/contents/deploy/jupyterhub_config.py"),
                          ("GET", "files/deploy/jupyterhub_config.py"),
-                         ("PUT", "api/contents/mine.ipynb"), ("GET", "api/terminals")]:
+                         ("PUT", "api/contents/mine.ipynb"), ("PUT", "api/contents/lessons/00_index.ipynb"),
+                         ("POST", "api/contents/lessons"), ("PATCH", "api/contents/lessons/00_index.ipynb"),
+                         ("DELETE", "api/contents/lessons/00_index.ipynb"),
+                         ("POST", "api/contents/lessons/00_index.ipynb/checkpoints"), ("GET", "api/terminals")]:
         response = _api(url, token, method, base + path, json={})
         assert response.status_code in (403, 404), (method, path, response.status_code, response.text[:200])
 

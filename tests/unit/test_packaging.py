@@ -99,7 +99,7 @@ def test_the_servers_settings_load_no_numerics_and_the_package_keeps_its_names()
     script = """
 import sys, types
 import gearlab.serving.settings, gearlab.serving.managers, gearlab.serving.meter, gearlab.serving.client
-import gearlab.serving.contents, gearlab.hubauth
+import gearlab.hubauth
 print(sorted(m for m in ("numpy", "scipy", "numba") if m in sys.modules))
 import gearlab
 from gearlab import Response                       # loads the module gearlab.simulate
