@@ -45,15 +45,26 @@ def test_a_preheated_kernel_still_starts_from_the_students_url(tmp_path):
     proc, url = start_voila(apps / "explorer.ipynb", OUTPUT / "voila-classroom.log", classroom=True)
     try:
         server = psutil.Process(proc.pid)
-        deadline = time.time() + 120
-        while not [c for c in server.children(recursive=True) if "ipykernel" in " ".join(c.cmdline())]:
-            assert time.time() < deadline, "no pool kernel"
+
+        def data_limit():
+            kernels = [c for c in server.children(recursive=True) if "ipykernel" in " ".join(c.cmdline())]
+            return next((line for line in pathlib.Path(f"/proc/{kernels[0].pid}/limits").read_text().splitlines()
+                         if line.startswith("Max data size")), "") if kernels else ""
+        # the kernel caps itself as it starts, at the lowest priority: on a busy machine that
+        # can take minutes (Voila says the pool is filled once the kernel is launched, before)
+        deadline = time.time() + 300
+        while "unlimited" in data_limit() or not data_limit():
+            assert time.time() < deadline and proc.poll() is None, f"no capped pool kernel: {data_limit()!r}"
             time.sleep(0.5)
-        time.sleep(8)                                    # let it warm up and wait for a request
-        kernel = next(c for c in server.children(recursive=True) if "ipykernel" in " ".join(c.cmdline()))
-        data = next(line for line in pathlib.Path(f"/proc/{kernel.pid}/limits").read_text().splitlines()
-                    if line.startswith("Max data size"))
+        data = data_limit()
         assert data.split()[3] == str(1500 << 20), data
+        kernel = next(c for c in server.children(recursive=True) if "ipykernel" in " ".join(c.cmdline()))
+        busy = 1.0                                      # then it preheats, and waits for its student
+        while busy > 0.05:
+            assert time.time() < deadline, "the pool kernel did not finish preheating"
+            before = sum(kernel.cpu_times()[:2])
+            time.sleep(1.0)
+            busy = sum(kernel.cpu_times()[:2]) - before
 
         async def visit():
             async with await DashboardClient.open(url, "?preset=unity&torque=45.2") as c:
