@@ -21,6 +21,10 @@ GEARLAB_HUB_PYTHON          the Python the students' servers run (their system u
                             must be able to run it and read its packages)
 GEARLAB_HUB_IDLE            a student's server idle this long is stopped, s             1800
 GEARLAB_CLASS_LOG           the class log every student's kernels write to              (none)
+GEARLAB_VARIANTS            each student's own numbers, seeded by their user name       off
+                            (``on``/``off``: gearlab.variants)
+GEARLAB_VARIANT_SALT        the course's salt for the variants                          (none)
+GEARLAB_COURSE              the course file (TOML: variants on, salt, fixed variants)   (none)
 ==========================  ==========================================================  ==============
 """
 
@@ -31,6 +35,7 @@ import sys
 
 from gearlab.hubauth import ClassAuthenticator, normalize
 from gearlab.serving.settings import flags, kernel_env
+from gearlab.variants import COURSE_ENVIRONMENT, ENABLE_ENVIRONMENT, SALT_ENVIRONMENT
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
 env = os.environ.get
@@ -103,8 +108,9 @@ c.Spawner.default_url = "/voila/render/lessons/00_index.ipynb"
 # closed pages' kernels culled, each page's messages metered, the files read-only)
 c.Spawner.args = list(flags("hub"))
 # (NUMBA_CACHE_DIR: ClassSpawner gives each student's its own)
-c.Spawner.environment = {**kernel_env("hub"),
-                         **({"GEARLAB_CLASS_LOG": env("GEARLAB_CLASS_LOG")} if env("GEARLAB_CLASS_LOG") else {})}
+# (the class log and the course's variants: the hub's own settings of them passed on)
+COURSE = ("GEARLAB_CLASS_LOG", ENABLE_ENVIRONMENT, SALT_ENVIRONMENT, COURSE_ENVIRONMENT)
+c.Spawner.environment = {**kernel_env("hub"), **{k: env(k) for k in COURSE if env(k)}}
 # per student (docs/classroom.md: the server and one page ~450 MB, each further page ~170 MB, so
 # the three pages of max_kernels ~800 MB; one run of the default dashboard ~60 ms of a core). The
 # local spawner passes them on as MEM_LIMIT/CPU_LIMIT; spawners that run containers (KubeSpawner,

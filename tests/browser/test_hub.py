@@ -1,6 +1,7 @@
 """JupyterHub for real (``make hub``'s deploy/jupyterhub_config.py, its spawner, the real
 configurable-http-proxy): three students log in, each gets a server of their own and works the
-explorer through the hub; no one can open another's server; the culler stops idle servers. And
+explorer through the hub; no one can open another's server; the culler stops idle servers; with
+the course's variants on, each student's user name seeds the numbers of their exercises. And
 its doors (gearlab.hubauth), tried as a student would: the class password never makes an admin,
 guessing is locked out, a student's token reaches nothing of the hub's nor another's, a
 student's server runs no code it is sent and as an unprivileged user, and logout kills the
@@ -33,6 +34,7 @@ OUT = OUTPUT / "browser"
 IDLE = 20          # s: the culler's idle time here (a class's is 1800)
 PASSWORD = "gear-pair-2026"
 ADMIN_PASSWORD = "her-own-7f3a-long"
+SALT = "hub-test-2026"     # the course's variant salt (the hub's students get variants on)
 CHP = ROOT / ".hub" / "node_modules" / ".bin" / "configurable-http-proxy"
 
 
@@ -79,7 +81,8 @@ def hub(tmp_path_factory):
            "GEARLAB_HUB_PASSWORD": PASSWORD, "GEARLAB_HUB_ADMIN_PASSWORD": ADMIN_PASSWORD,
            "GEARLAB_HUB_PORT": str(port),
            "GEARLAB_HUB_API_PORT": str(free_port()), "GEARLAB_HUB_PROXY_API_PORT": str(free_port()),
-           "GEARLAB_HUB_IDLE": str(IDLE), "GEARLAB_HUB_PYTHON": _students_python(homes)}
+           "GEARLAB_HUB_IDLE": str(IDLE), "GEARLAB_HUB_PYTHON": _students_python(homes),
+           "GEARLAB_VARIANTS": "on", "GEARLAB_VARIANT_SALT": SALT}
     OUT.mkdir(parents=True, exist_ok=True)
     hub_bin = os.path.join(os.path.dirname(sys.executable), "jupyterhub")
     proc = subprocess.Popen([hub_bin, "-f", str(ROOT / "deploy" / "jupyterhub_config.py")], env=env,
@@ -189,6 +192,41 @@ def test_three_students_each_get_their_own_server_and_work_the_explorer(hub, bro
     assert not _servers(proc), "idle servers still running"
     (OUT / "hub_times.json").write_text(json.dumps({"login_to_drawn_explorer_s": times,
                                                      "student_rss_mb": student_mb}, indent=1))
+
+
+@pytest.mark.slow  # ~2-4 min: two students' servers start and draw lesson 1
+def test_the_hub_user_name_seeds_each_students_variant(hub, browser):
+    from gearlab.lessons import EXERCISES, exercise_for
+    from gearlab.variants import Course
+    url, proc, _ = hub
+    lesson = "lessons/01_spur_pair.ipynb"
+    students = {name: exercise_for("mesh-frequency-3000", name, Course(enabled=True, salt=SALT))[0]
+                for name in ("kai", "lena")}
+    # this salt gives these two numbers of their own, neither the course's (what variants off shows)
+    assert len({students["kai"].text, students["lena"].text, EXERCISES["mesh-frequency-3000"].text}) == 3
+
+    def question(page):
+        q = page.locator(".gearlab-question", has_text="Exercise 1.2.")
+        q.wait_for(timeout=240_000)
+        page.wait_for_function("q => /rpm\\?/.test(q.innerText)", arg=q.element_handle(), timeout=120_000)
+        return q
+
+    # one after the other: a page left waiting on a busy machine would be idle for the culler
+    for name, item in students.items():
+        context, page = _log_in(browser, url, name, f"/user/{name}/voila/render/{lesson}")
+        q = question(page)
+        assert item.text in q.inner_text(), (name, item.text, q.inner_text())
+        q.locator("input.gearlab-answer").fill(f"{item.answer():.6g} Hz")
+        q.locator("button.gearlab-check").click()
+        page.wait_for_function("q => q.dataset.state === 'right'", arg=q.element_handle(), timeout=60_000)
+        page.reload(wait_until="domcontentloaded", timeout=120_000)
+        again = question(page)
+        assert item.text in again.inner_text(), (name, again.inner_text())
+        page.wait_for_function("q => q.dataset.state === 'right'", arg=again.element_handle(), timeout=60_000)
+        assert "Traceback" not in page.inner_text("body")
+        page.goto(url + "hub/logout", wait_until="domcontentloaded", timeout=120_000)   # stops the server
+        context.close()
+        assert name not in _servers(proc)
 
 
 # --- the doors, tried as a student would (without a browser: what a script sends) ----------------
