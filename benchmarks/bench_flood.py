@@ -150,14 +150,17 @@ def main() -> None:
                 alone.append(first_dashboard(student, url, log))
                 if not isinstance(alone[-1], float):
                     sys.exit(f"a first dashboard alone failed: {alone[-1]}")
-            got: list[str] = []
+            done: dict = {}
             t0 = time.perf_counter()
-            loads = threading.Thread(target=lambda: got.extend(flood(url, args.loads, args.flood)))
+
+            def loads_at_once() -> None:
+                done["got"] = flood(url, args.loads, args.flood)
+                done["took"] = time.perf_counter() - t0
+            loads = threading.Thread(target=loads_at_once)
             loads.start()
             time.sleep(2.0)
             during = first_dashboard(student, url)
             loads.join()
-            flood_s = time.perf_counter() - t0
             student.close()
         kept = kernels(server)
         started.update(kept)
@@ -180,8 +183,8 @@ def main() -> None:
               f"{during / median:.1f}x alone (target: within 2x)")
     else:
         print(f"first dashboard during a flood of {args.loads} page loads ({args.flood}): refused: {during}")
-    codes = ", ".join(f"{code} x{n}" for code, n in collections.Counter(got).most_common())
-    print(f"the flood's loads got: {codes} (all done in {flood_s:.0f} s); the server kept {len(kept)} kernels "
+    codes = ", ".join(f"{code} x{n}" for code, n in collections.Counter(done["got"]).most_common())
+    print(f"the flood's loads got: {codes} (all done in {done['took']:.0f} s); the server kept {len(kept)} kernels "
           f"at the end, {memory:.1f} GiB resident")
 
 
