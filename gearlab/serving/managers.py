@@ -10,6 +10,7 @@ from __future__ import annotations
 import asyncio
 import os
 import time
+import uuid
 
 from jupyter_server._tz import utcnow
 from jupyter_server.services.kernels.kernelmanager import AsyncMappingKernelManager, ServerKernelManager
@@ -131,7 +132,7 @@ class LeanMappingKernelManager(AsyncMappingKernelManager):
 
     def __init__(self, **kwargs):
         super().__init__(**kwargs)
-        self._starting = 0                          # kernels being started
+        self._starting: set = set()                 # ids of the kernels being started
         self._leaving: set = set()                  # ids of the kernels being shut down for a new page
         if hasattr(type(self), "get_pool_size"):
             # Voila's pool manager subclasses this one, so its methods would come first: an
@@ -178,20 +179,24 @@ class LeanMappingKernelManager(AsyncMappingKernelManager):
         """
         self._had_page &= set(self.list_kernel_ids())        # (those shut down since)
         oldest = None
-        kept = len(self) - len(self._leaving) + self._starting
-        if self.max_kernels and kwargs.get("kernel_id") not in self and kept >= self.max_kernels:
+        if kwargs.get("kernel_id") in self:                   # (an existing kernel: jupyter-server's to reuse)
+            return await super().start_kernel(*args, **kwargs)
+        kernel_id = kwargs.setdefault("kernel_id", str(uuid.uuid4()))
+        # a kernel is listed before it is ready (and before start_kernel returns): counted once
+        kept = len((set(self.list_kernel_ids()) | self._starting) - self._leaving)
+        if self.max_kernels and kept >= self.max_kernels:
             closed = [k for k in self.list_kernel_ids()
                       if k in self._had_page and k not in self._leaving and not self._kernel_connections.get(k)]
             if not closed:
                 n = kept
-                which = f"{n} are open. Close one of their tabs" if n > 1 else "it is open. Close its tab"
-                message = (f"Too many pages open: this server keeps {n} page{'s' * (n > 1)} of yours running at once, "
-                           f"and {which}, then reload this page.")
+                message = (f"Too many pages open: this server keeps {n} page{'s' * (n > 1)} running at once and "
+                           f"every one is still open. Close a tab of this course you no longer need, or wait a "
+                           f"few minutes, then reload this page.")
                 self.log.warning("gearlab: a page refused, %d kernels with their pages open (max_kernels)", n)
                 raise HTTPError(503, message, reason=message)           # (Voila's error page shows the reason)
             oldest = min(closed, key=lambda k: self._kernels[k].last_activity)
             self._leaving.add(oldest)
-        self._starting += 1
+        self._starting.add(kernel_id)
         try:
             if oldest is not None:
                 self.log.info("gearlab: %d kernels (max_kernels): shutting down %s, its page closed", kept, oldest)
@@ -202,7 +207,7 @@ class LeanMappingKernelManager(AsyncMappingKernelManager):
             kwargs["extra_arguments"] = [*kwargs.get("extra_arguments", []), *KERNEL_ARGUMENTS]   # hardened
             return await super().start_kernel(*args, **kwargs)
         finally:
-            self._starting -= 1
+            self._starting.discard(kernel_id)
 
     async def cull_kernel_if_idle(self, kernel_id: str) -> None:
         """Shut kernel ``kernel_id`` down if jupyter-server's culler would (no page connected,

@@ -372,6 +372,5 @@ def test_a_server_keeps_max_kernels_a_new_page_taking_the_kernel_of_a_closed_one
     finally:
         stop(proc)
     assert refused is not None and refused.code == 503
-    assert "keeps 2 pages of yours running at once, and 2 are open. Close one of their tabs, then reload" \
-        in refused.response.body.decode()
+    assert "keeps 2 pages running at once and every one is still open. Close a tab" in refused.response.body.decode()
     assert redrawn is not None

@@ -236,3 +236,30 @@ def test_a_message_the_lean_reading_cannot_read_is_skipped_and_the_next_ones_are
             await manager.shutdown_kernel(kid, now=True)
 
     assert in_thread(read) == ("busy", True)
+
+
+def test_a_kernel_listed_before_it_is_ready_counts_once_against_max_kernels():
+    """jupyter-server lists a kernel before it is ready: a page coming meanwhile must see one
+    kernel, not two, and the cap refuses only past it (it said 65 of 40 under a flood)."""
+    from tornado.web import HTTPError
+
+    async def run():
+        manager = LeanMappingKernelManager(max_kernels=2)
+        first = asyncio.ensure_future(manager.start_kernel())
+        while not manager.list_kernel_ids():
+            await asyncio.sleep(0.01)
+        listed_before_ready = not first.done()
+        second = await manager.start_kernel()
+        await first
+        try:
+            await manager.start_kernel()
+            refused = None
+        except HTTPError as exc:
+            refused = exc
+        ids = set(manager.list_kernel_ids())
+        await manager.shutdown_all()
+        return listed_before_ready, second in ids and first.result() in ids, refused
+
+    listed_before_ready, both, refused = in_thread(run)
+    assert listed_before_ready and both
+    assert refused is not None and refused.status_code == 503 and "keeps 2 pages running" in refused.reason
