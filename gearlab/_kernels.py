@@ -753,16 +753,26 @@ def integrate(y0, t0, dt, n_steps, stride, P, bp, coef, sign, ext, teeth, out_y,
 
 
 @njit(cache=True, error_model="numpy")
-def ornstein_uhlenbeck(w, a, scale, out):
+def ornstein_uhlenbeck(w, a):
     """In place, the white unit normals w into the stationary unit-variance AR(1) samples
     x_0 = w_0, x_k = a x_(k−1) + sqrt(1 − a²) w_k (the exact discretisation of an
-    Ornstein–Uhlenbeck process, a = exp(−h/τ) for a sample interval h and a time constant τ),
-    and ``scale`` times them into ``out`` (a column of the excitation table)."""
+    Ornstein–Uhlenbeck process, a = exp(−h/τ) for a sample interval h and a time constant τ)."""
     b = math.sqrt(1.0 - a * a)
-    out[0] = scale * w[0]
     for k in range(1, w.shape[0]):
         w[k] = a * w[k - 1] + b * w[k]
-        out[k] = scale * w[k]
+
+
+@njit(cache=True, error_model="numpy")
+def noise_table(xi, own, shared, out):
+    """The excitation table out (n, 3) from the unit noises xi (3, n), in one pass over its rows:
+    out[k, c] = own[c] xi[c, k] + shared[c] xi[0, k], column c taking its own noise and a share
+    of the TE noise's. A noise whose weight is zero is not read (it need not be drawn)."""
+    for k in range(out.shape[0]):
+        for c in range(3):
+            v = own[c] * xi[c, k] if own[c] != 0.0 else 0.0
+            if shared[c] != 0.0:
+                v += shared[c] * xi[0, k]
+            out[k, c] = v
 
 
 @njit(cache=True, error_model="numpy")

@@ -18,7 +18,7 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
-from ._kernels import ornstein_uhlenbeck
+from ._kernels import noise_table, ornstein_uhlenbeck
 from .model import MeshTable
 from .params import GearPair, Operating, Scenario
 
@@ -84,28 +84,23 @@ def iso1328_tolerances(module: float, diameter: float, grade: int) -> Iso1328Tol
         profile_slope=(2 * math.sqrt(m) + 0.14 * math.sqrt(d) + 0.5) * scale)
 
 
-def _ou(rng: np.random.Generator, n: int, h: float, bandwidth: float, scale: float = 1.0,
-        out: np.ndarray | None = None) -> np.ndarray:
-    """Unit-variance stationary Ornstein–Uhlenbeck samples every h seconds (``scale`` times them
-    also into ``out``).
+def _ou(rng: np.random.Generator, n: int, h: float, bandwidth: float, out: np.ndarray | None = None) -> np.ndarray:
+    """Unit-variance stationary Ornstein–Uhlenbeck samples every h seconds (into ``out`` if given).
 
     Exact discretisation x_{k+1} = a x_k + sqrt(1 − a²) w_k, a = exp(−2π B h): the
     statistics are those of the continuous process whatever h is.
     """
-    w = rng.standard_normal(n)                  # w[0] starts it in the stationary distribution
-    ornstein_uhlenbeck(w, math.exp(-2 * math.pi * bandwidth * h), scale, np.empty(n) if out is None else out)
+    w = rng.standard_normal(out=np.empty(n) if out is None else out)   # w[0] starts it stationary
+    ornstein_uhlenbeck(w, math.exp(-2 * math.pi * bandwidth * h))
     return w
 
 
-def _unit_noise(rng: np.random.Generator, n_steps: int, dt: float, scenario: Scenario, scale: float,
-                out: np.ndarray) -> np.ndarray:
-    """Unit-variance noise on the half-step grid for the step or band-limited model, and
-    ``scale`` times it into ``out``."""
+def _unit_noise(rng: np.random.Generator, n_steps: int, dt: float, scenario: Scenario, out: np.ndarray) -> None:
+    """Unit-variance noise on the half-step grid for the step or band-limited model, into ``out``."""
     if scenario.noise_model == "step":
-        xi = np.repeat(rng.standard_normal(n_steps + 1), 2)[: 2 * n_steps + 1]      # held through each step
-        np.multiply(xi, scale, out=out)
-        return xi
-    return _ou(rng, 2 * n_steps + 1, dt / 2, scenario.noise_bandwidth, scale, out)
+        out[:] = np.repeat(rng.standard_normal(n_steps + 1), 2)[: 2 * n_steps + 1]      # held through each step
+    else:
+        _ou(rng, 2 * n_steps + 1, dt / 2, scenario.noise_bandwidth, out)
 
 
 @dataclass(frozen=True)
@@ -244,19 +239,21 @@ def random_excitation(pair: GearPair, operating: Operating, scenario: Scenario, 
     """
     if not scenario.is_random:
         return np.zeros((0, 3))
-    n = 2 * n_steps + 1
-    ext = np.zeros((n, 3))
     rng_e, rng_mu, rng_s = _streams(scenario.seed)[:3]
     # per-tooth errors are deterministic in time once drawn; friction noise is then band-limited
     friction_scenario = (replace(scenario, noise_model="band-limited")
                          if scenario.noise_model == "per-tooth" else scenario)
     rho = scenario.friction_correlation if scenario.random_friction else 0.0
     te_std = scenario.te_noise_std if scenario.random_error and scenario.noise_model != "per-tooth" else 0.0
-    xi_e = _unit_noise(rng_e, n_steps, dt, friction_scenario, te_std, ext[:, 0]) if te_std or rho else None
+    xi = np.empty((3, 2 * n_steps + 1))                   # the unit noises, drawn where they are used
+    own, shared = np.zeros(3), np.zeros(3)
+    if te_std or rho:
+        _unit_noise(rng_e, n_steps, dt, friction_scenario, xi[0])
+        own[0] = te_std
     if scenario.random_friction:
-        own = math.sqrt(1 - rho * rho)
         for column, rng, std in ((1, rng_mu, scenario.mu_std), (2, rng_s, scenario.contact_noise_std)):
-            _unit_noise(rng, n_steps, dt, friction_scenario, own * std, ext[:, column])
-            if rho:
-                ext[:, column] += rho * std * xi_e
+            _unit_noise(rng, n_steps, dt, friction_scenario, xi[column])
+            own[column], shared[column] = math.sqrt(1 - rho * rho) * std, rho * std
+    ext = np.empty((xi.shape[1], 3))
+    noise_table(xi, own, shared, ext)
     return ext
