@@ -766,13 +766,13 @@ def ornstein_uhlenbeck(w, a):
 def noise_table(xi, own, shared, out):
     """The excitation table out (n, 3) from the unit noises xi (3, n), in one pass over its rows:
     out[k, c] = own[c] xi[c, k] + shared[c] xi[0, k], column c taking its own noise and a share
-    of the TE noise's. A noise whose weight is zero is not read (it need not be drawn)."""
+    of the TE noise's (a noise not drawn must be zeros)."""
+    o0, o1, o2, s1, s2 = own[0], own[1], own[2], shared[1], shared[2]
     for k in range(out.shape[0]):
-        for c in range(3):
-            v = own[c] * xi[c, k] if own[c] != 0.0 else 0.0
-            if shared[c] != 0.0:
-                v += shared[c] * xi[0, k]
-            out[k, c] = v
+        x0 = xi[0, k]
+        out[k, 0] = o0 * x0
+        out[k, 1] = o1 * xi[1, k] + s1 * x0
+        out[k, 2] = o2 * xi[2, k] + s2 * x0
 
 
 @njit(cache=True, error_model="numpy")

@@ -245,15 +245,19 @@ def random_excitation(pair: GearPair, operating: Operating, scenario: Scenario, 
                          if scenario.noise_model == "per-tooth" else scenario)
     rho = scenario.friction_correlation if scenario.random_friction else 0.0
     te_std = scenario.te_noise_std if scenario.random_error and scenario.noise_model != "per-tooth" else 0.0
-    xi = np.empty((3, 2 * n_steps + 1))                   # the unit noises, drawn where they are used
+    xi = np.empty((3, 2 * n_steps + 1))                   # the unit noises (zeros where none is drawn)
     own, shared = np.zeros(3), np.zeros(3)
     if te_std or rho:
         _unit_noise(rng_e, n_steps, dt, friction_scenario, xi[0])
         own[0] = te_std
+    else:
+        xi[0] = 0.0
     if scenario.random_friction:
         for column, rng, std in ((1, rng_mu, scenario.mu_std), (2, rng_s, scenario.contact_noise_std)):
             _unit_noise(rng, n_steps, dt, friction_scenario, xi[column])
             own[column], shared[column] = math.sqrt(1 - rho * rho) * std, rho * std
+    else:
+        xi[1:] = 0.0
     ext = np.empty((xi.shape[1], 3))
     noise_table(xi, own, shared, ext)
     return ext
