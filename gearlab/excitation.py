@@ -161,8 +161,13 @@ def _per_tooth_te(pair: GearPair, operating: Operating, table: MeshTable, t: np.
 def _streams(seed: int) -> list[np.random.Generator]:
     """The run's independent random streams: TE noise, friction coefficient, contact
     position, per-tooth errors, waviness phases (spawned children are fixed by their
-    index, so adding a stream leaves the others' draws unchanged)."""
-    return [np.random.default_rng(s) for s in np.random.SeedSequence(seed).spawn(5)]
+    index, so adding a stream leaves the others' draws unchanged). The three processes in time
+    draw two normals per step each, which numpy draws from SFC64 in about 0.7 the time it
+    takes from its default PCG64 (both pass the standard test batteries); the per-tooth
+    draws are few and keep PCG64."""
+    children = np.random.SeedSequence(seed).spawn(5)
+    return ([np.random.Generator(np.random.SFC64(s)) for s in children[:3]]
+            + [np.random.default_rng(s) for s in children[3:]])
 
 
 #: per-tooth waviness phase draws, each scaled to a mean of π rad (taken modulo 2π after)
