@@ -426,20 +426,33 @@ def simulate(pair: GearPair, operating: Operating, scenario: Scenario | None = N
         n_out = stopped
     y, acc, force, pair_loads, average, acc_std = arrays
     recorded = ext[round(2 * t0 / dt):]
-    t = t0 + dt * stride * np.arange(n_out)
-    at_samples = (recorded[: 2 * stride * (n_out - 1) + 1: 2 * stride] if len(recorded)
-                  else np.zeros((n_out, 3)))
+    at_samples = recorded[: 2 * stride * (n_out - 1) + 1: 2 * stride] if len(recorded) else None
+    t = np.arange(n_out) * (dt * stride)
+    t += t0
+    # te, mu and dte computed in place: on a busy machine each fresh temporary of a long run costs
+    # more in page faults than its arithmetic
     rb = pair.base_radius
     disp = y[:, :6]
-    te = (scenario.te_mean + scenario.te_amplitude * np.sin(P[K.OMEGA_M] * t + scenario.te_phase)
-          + at_samples[:, K.EXT_E])
+    te = P[K.OMEGA_M] * t
+    te += scenario.te_phase
+    np.sin(te, out=te)
+    te *= scenario.te_amplitude
+    te += scenario.te_mean
+    if at_samples is not None:
+        te += at_samples[:, K.EXT_E]
+        mu = np.maximum(scenario.mu_mean + at_samples[:, K.EXT_MU], 0.0)
+    else:
+        mu = np.full(n_out, max(scenario.mu_mean, 0.0))
     if P[K.TOOTH_ERRORS]:
-        te = te + composite_te(pair, operating, table, t, teeth)
+        te += composite_te(pair, operating, table, t, teeth)
+    dte = disp[:, 1] - disp[:, 4]
+    arm = rb.pinion * disp[:, 2]
+    dte += arm
+    np.multiply(disp[:, 5], rb.gear, out=arm)
+    dte -= arm
     response = Response(
         t=t, dt=dt, displacement=Coordinates(disp), velocity=Coordinates(y[:, 6:]),
-        acceleration=Coordinates(acc),
-        dte=disp[:, 1] - disp[:, 4] + rb.pinion * disp[:, 2] - rb.gear * disp[:, 5],
-        te=te, mu=np.maximum(scenario.mu_mean + at_samples[:, K.EXT_MU], 0.0), mesh_force=force,
+        acceleration=Coordinates(acc), dte=dte, te=te, mu=mu, mesh_force=force,
         average_mesh_force=average, pair_loads=pair_loads,
         pair=pair, operating=operating, scenario=scenario, mesh=table,
         transient=t0, stability_limit=dt_max, limiting_mode=mode, version=__version__,
