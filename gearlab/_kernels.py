@@ -162,7 +162,7 @@ def rhs(t, y, dy, P, bp, coef, sign, piece, kper, ext, t0, half, teeth, work):
     scratch = np.empty((3, n_slots + 2))
     geo = np.empty((1, GEO_BLOCKS * n_slots + 1))
     _geometry(t, piece, kper, P, bp, coef, sign, geo, 0)
-    n = _forces(t, y, dy, P, geo, 0, kper, ext, t0, half, teeth, scratch, contact, True)
+    n = _forces(y, dy, P, geo, 0, kper, _noise(t, ext, t0, half), teeth, scratch, contact, True)
     for r in range(2):
         for j in range(n_slots):
             work[r, j] = scratch[r, j]
@@ -238,9 +238,10 @@ def _gaps(t, q, qd, P, geo, row, kper, ext, t0, half, teeth, work):
 
 
 @_leaf
-def _forces(t, y, dy, P, geo, row, kper, ext, t0, half, teeth, work, contact, decide):
-    """Right-hand side of the equations of motion at instant t, whose mesh geometry ``geo[row]``
-    (of mesh period ``kper``, see :func:`_geometry`) is given; writes dy and returns the mesh force N.
+def _forces(y, dy, P, geo, row, kper, noise, teeth, work, contact, decide):
+    """Right-hand side of the equations of motion at an instant whose mesh geometry ``geo[row]``
+    (of mesh period ``kper``, see :func:`_geometry`) and random excitation ``noise`` (:func:`_noise`:
+    the RK4 stages that share an instant share it) are given; writes dy and returns the mesh force N.
 
     Contact and friction direction are constant within a piece of the mesh table, which is
     what lets RK4 keep its order across contact changes. ``teeth`` holds, per pinion and gear
@@ -257,7 +258,7 @@ def _forces(t, y, dy, P, geo, row, kper, ext, t0, half, teeth, work, contact, de
     rbp = P[RB_P]
     rbg = P[RB_G]
     n_slots = (geo.shape[1] - 1) // GEO_BLOCKS
-    e_noise, mu_noise, s_noise = _noise(t, ext, t0, half)
+    e_noise, mu_noise, s_noise = noise
     e = P[E_MEAN] + P[E_AMP] * geo[row, GEO_BLOCKS * n_slots] + e_noise
     mu = P[MU0] + mu_noise
     if mu < 0.0:
@@ -350,19 +351,22 @@ def _forces(t, y, dy, P, geo, row, kper, ext, t0, half, teeth, work, contact, de
 def _rk4(t, h, y, P, geo, mid, end, kper, ext, t0, half, teeth, work, contact, k1, k2, k3, k4, tmp, n1):
     """One classical RK4 step of length h from (t, y), in place, with the mesh geometry at its
     middle and end in rows ``mid`` and ``end`` of ``geo``; k1 must hold f(t, y) and n1 the mesh force there. Returns the impulse
-    of the mesh force over the step by the same quadrature, h (n1 + 2 n2 + 2 n3 + n4) / 6, N·s."""
+    of the mesh force over the step by the same quadrature, h (n1 + 2 n2 + 2 n3 + n4) / 6, N·s, and the random
+    excitation at the step's end (for the right-hand side there)."""
+    noise = _noise(t + 0.5 * h, ext, t0, half)
     for i in range(12):
         tmp[i] = y[i] + 0.5 * h * k1[i]
-    n2 = _forces(t + 0.5 * h, tmp, k2, P, geo, mid, kper, ext, t0, half, teeth, work, contact, False)
+    n2 = _forces(tmp, k2, P, geo, mid, kper, noise, teeth, work, contact, False)
     for i in range(12):
         tmp[i] = y[i] + 0.5 * h * k2[i]
-    n3 = _forces(t + 0.5 * h, tmp, k3, P, geo, mid, kper, ext, t0, half, teeth, work, contact, False)
+    n3 = _forces(tmp, k3, P, geo, mid, kper, noise, teeth, work, contact, False)
+    noise = _noise(t + h, ext, t0, half)
     for i in range(12):
         tmp[i] = y[i] + h * k3[i]
-    n4 = _forces(t + h, tmp, k4, P, geo, end, kper, ext, t0, half, teeth, work, contact, False)
+    n4 = _forces(tmp, k4, P, geo, end, kper, noise, teeth, work, contact, False)
     for i in range(12):
         y[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
-    return h / 6.0 * (n1 + 2.0 * n2 + 2.0 * n3 + n4)
+    return h / 6.0 * (n1 + 2.0 * n2 + 2.0 * n3 + n4), noise
 
 
 @_leaf
@@ -667,7 +671,7 @@ def integrate(y0, t0, dt, n_steps, stride, P, bp, coef, sign, ext, teeth, out_y,
             mid = 3 * r + 1                              # the geometry at the sub-step's start, middle, end
             end_row = mid + 1                            # (the start's is row mid − 1)
             if not have_k1:
-                fn = _forces(ta, y, k1, P, geo, 3 * r, kp, ext, t0, dt / 2, teeth, work, contact, True)
+                fn = _forces(y, k1, P, geo, 3 * r, kp, _noise(ta, ext, t0, dt / 2), teeth, work, contact, True)
             have_k1 = False
             if r == first[i]:
                 if n == 0:
@@ -705,10 +709,9 @@ def integrate(y0, t0, dt, n_steps, stride, P, bp, coef, sign, ext, teeth, out_y,
                     for c in range(12):
                         ya[c] = y[c]
                         fa[c] = k1[c]
-                step_impulse = _rk4(ta, h, y, P, geo, mid, end_row, kp, ext, t0, dt / 2, teeth, work, contact,
-                                    k1, k2, k3, k4, tmp, fn)
-                fn_end = _forces(ta + h, y, fb, P, geo, end_row, kp, ext, t0, dt / 2, teeth, work, contact,
-                                 at_end and not locate)
+                step_impulse, noise = _rk4(ta, h, y, P, geo, mid, end_row, kp, ext, t0, dt / 2, teeth, work,
+                                           contact, k1, k2, k3, k4, tmp, fn)
+                fn_end = _forces(y, fb, P, geo, end_row, kp, noise, teeth, work, contact, at_end and not locate)
                 jf = _first_flip(work, contact, sign, pc, n_slots, per_pair, backlash) if locate else -1
                 if jf < 0:
                     if n < n_steps:
@@ -735,10 +738,11 @@ def integrate(y0, t0, dt, n_steps, stride, P, bp, coef, sign, ext, teeth, out_y,
                     y[c] = ya[c]
                     k1[c] = fa[c]
                 _geometry(ta + 0.5 * h_cross, pc, kp, P, bp, coef, sign, geo, cut + 1)
-                impulse += _rk4(ta, h_cross, y, P, geo, cut + 1, cut, kp, ext, t0, dt / 2, teeth, work, contact,
-                                k1, k2, k3, k4, tmp, fn)
+                cross_impulse, noise = _rk4(ta, h_cross, y, P, geo, cut + 1, cut, kp, ext, t0, dt / 2, teeth, work,
+                                            contact, k1, k2, k3, k4, tmp, fn)
+                impulse += cross_impulse
                 if n < n_steps:                              # (with the accelerations there before the switch)
-                    _forces(ta + h_cross, y, fb, P, geo, cut, kp, ext, t0, dt / 2, teeth, work, contact, False)
+                    _forces(y, fb, P, geo, cut, kp, noise, teeth, work, contact, False)
                     _add_moments(h_cross, k1, k2, k3, k4, fb, moments)
                 contact[jf] = 1.0 - contact[jf]              # and switch it there
                 # the rest of the sub-step, from the crossing (row cut) to its end (row end_row)
@@ -746,7 +750,7 @@ def integrate(y0, t0, dt, n_steps, stride, P, bp, coef, sign, ext, teeth, out_y,
                 ta = ta + h_cross
                 _geometry(ta + 0.5 * h, pc, kp, P, bp, coef, sign, geo, cut + 1)
                 mid = cut + 1
-                fn = _forces(ta, y, k1, P, geo, cut, kp, ext, t0, dt / 2, teeth, work, contact, False)
+                fn = _forces(y, k1, P, geo, cut, kp, noise, teeth, work, contact, False)
                 events += 1
             impulse += step_impulse
     return stored
