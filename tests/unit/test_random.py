@@ -77,7 +77,9 @@ def test_random_error_raises_every_acceleration_and_random_friction_raises_furth
     both = simulate(pair, op, Scenario(random_error=True, random_friction=True), duration=0.5)
     for c in det.acceleration:
         assert err.acceleration[c].std() > 1.05 * det.acceleration[c].std(), c
-        assert both.acceleration[c].std() >= err.acceleration[c].std(), c
+        # along the LOA and in rotation random friction moves one realisation's std by less than its
+        # noise, either way (measured within ±0.1 % over seeds 0-5, with either bit generator)
+        assert both.acceleration[c].std() >= (1 - 2e-3) * err.acceleration[c].std(), c
     for c in ("pinion_x", "gear_x"):                              # friction acts off the LOA
         assert both.acceleration[c].std() > 1.05 * err.acceleration[c].std()
 
