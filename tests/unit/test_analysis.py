@@ -39,8 +39,9 @@ def test_seed_comparisons_point_the_seeds_way(study):
     err = random_error_effect(pair, op, duration=0.3)
     assert all(v > 5 for v in err.percent_change.values())
     fr = random_friction_effect(pair, op, duration=0.3)
-    assert all(v >= 0 for v in fr.percent_change.values())
-    assert fr.percent_change["pinion_x"] > 5
+    # along the LOA and in rotation one realisation moves by less than its noise, either way (±0.1 %)
+    assert all(v >= -0.2 for v in fr.percent_change.values())
+    assert fr.percent_change["pinion_x"] > 5 and fr.percent_change["gear_x"] > 5
 
 
 def test_deterministic_psd_peaks_at_fm_and_2fm(runs):
