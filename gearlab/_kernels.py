@@ -766,6 +766,56 @@ def ornstein_uhlenbeck(w, a):
         w[k] = a * w[k - 1] + b * w[k]
 
 
+_U64 = np.uint64
+
+
+@njit(cache=True, error_model="numpy")
+def ziggurat_normals(bits, k, w, f, r, out):
+    """Standard normals into ``out`` from the random 64-bit words ``bits``, by Marsaglia and Tsang's
+    ziggurat of 256 layers (J. Stat. Softw. 5(8), 2000), whose tables ``k``, ``w``, ``f`` and tail
+    start ``r`` :func:`gearlab.excitation._ziggurat` computes: a word gives the layer (8 bits),
+    the sign (1) and the abscissa (52); 99 % of them are accepted at once, the others take one or a
+    few more words (uniforms of 53 bits) for the wedge or tail test. Returns how many entries were
+    filled and how many words they used: fewer than ``out`` holds when the words ran out (the last
+    normal is then begun again, from its first word, by the next call)."""
+    j = 0
+    for i in range(out.shape[0]):
+        start = j
+        while True:
+            if j >= bits.shape[0]:
+                return i, start
+            word = bits[j]
+            j += 1
+            layer = int(word & _U64(0xFF))
+            negative = (word >> _U64(8)) & _U64(1)
+            mantissa = word >> _U64(12)
+            x = mantissa * w[layer]
+            if mantissa < k[layer]:
+                break
+            if layer == 0:                       # the base strip past r: the tail, by exponentials
+                xx = -1.0                            # (drawn until accepted: the strip's share is the tail's)
+                while xx < 0.0:
+                    if j + 2 > bits.shape[0]:
+                        return i, start
+                    u1 = (bits[j] >> _U64(11)) * (1.0 / 9007199254740992.0)
+                    u2 = (bits[j + 1] >> _U64(11)) * (1.0 / 9007199254740992.0)
+                    j += 2
+                    xx = -math.log1p(-u1) / r
+                    if -2.0 * math.log1p(-u2) <= xx * xx:
+                        xx = -1.0
+                x = r + xx
+                break
+            else:                                # a wedge: under the curve between the layer's edges
+                if j >= bits.shape[0]:
+                    return i, start
+                u = (bits[j] >> _U64(11)) * (1.0 / 9007199254740992.0)
+                j += 1
+                if f[layer] + u * (f[layer - 1] - f[layer]) < math.exp(-0.5 * x * x):
+                    break
+        out[i] = -x if negative else x
+    return out.shape[0], j
+
+
 @njit(cache=True, error_model="numpy")
 def noise_table(xi, own, shared, out):
     """The excitation table out (n, 3) from the unit noises xi (3, n), in one pass over its rows:

@@ -13,12 +13,14 @@ unchanged: that is how the seeds' "with versus without" comparisons are made.
 
 from __future__ import annotations
 
+import decimal
+import functools
 import math
 from dataclasses import dataclass, replace
 
 import numpy as np
 
-from ._kernels import noise_table, ornstein_uhlenbeck
+from ._kernels import noise_table, ornstein_uhlenbeck, ziggurat_normals
 from .model import MeshTable
 from .params import GearPair, Operating, Scenario
 
@@ -84,13 +86,54 @@ def iso1328_tolerances(module: float, diameter: float, grade: int) -> Iso1328Tol
         profile_slope=(2 * math.sqrt(m) + 0.14 * math.sqrt(d) + 0.5) * scale)
 
 
+#: where the tail of the 256-layer ziggurat starts (Marsaglia and Tsang 2000)
+ZIGGURAT_R = 3.6541528853610088
+
+
+@functools.cache
+def _ziggurat() -> tuple:
+    """The tables of :func:`gearlab._kernels.ziggurat_normals`: per layer the acceptance bound of the
+    52-bit abscissa, the abscissa's scale and the density at the layer's outer edge, then r. Layers
+    of equal area v under f(x) = exp(−x²/2) from the base strip (its rectangle to r and the tail)
+    up, their edges x_i by x_(i−1) = f⁻¹(v / x_i + f(x_i)), worked out to 40 digits."""
+    with decimal.localcontext(prec=40):
+        D = decimal.Decimal
+        r = D(ZIGGURAT_R)
+        f = lambda x: (-x * x / 2).exp()
+        v = r * f(r) + D(math.sqrt(math.pi / 2) * math.erfc(ZIGGURAT_R / math.sqrt(2)))
+        x = [D(0)] * 256
+        x[255] = r
+        for i in range(255, 1, -1):
+            x[i - 1] = (-2 * (v / x[i] + f(x[i])).ln()).sqrt()
+        base = v / f(r)                                   # the base strip's width, tail included
+        scale = D(2) ** 52
+        k = np.array([int(r / base * scale)] + [int(x[i - 1] / x[i] * scale) for i in range(1, 256)], np.uint64)
+        w = np.array([float(base / scale)] + [float(x[i] / scale) for i in range(1, 256)])
+        fx = np.array([1.0] + [float(f(x[i])) for i in range(1, 256)])
+    return k, w, fx, ZIGGURAT_R
+
+
+def _normals(rng: np.random.Generator, n: int, out: np.ndarray | None = None) -> np.ndarray:
+    """``n`` standard normals (into ``out`` if given) from ``rng``'s words by the compiled ziggurat,
+    in about 0.3 the time ``rng.standard_normal`` takes (not its numbers: it uses the words otherwise)."""
+    out = np.empty(n) if out is None else out
+    bits = rng.bit_generator.random_raw(n + n // 32 + 16)
+    done = 0
+    while True:
+        filled, used = ziggurat_normals(bits, *_ziggurat(), out[done:])
+        done += filled
+        if done == n:
+            return out
+        bits = np.concatenate([bits[used:], rng.bit_generator.random_raw(n // 32 + 16)])
+
+
 def _ou(rng: np.random.Generator, n: int, h: float, bandwidth: float, out: np.ndarray | None = None) -> np.ndarray:
     """Unit-variance stationary Ornstein–Uhlenbeck samples every h seconds (into ``out`` if given).
 
     Exact discretisation x_{k+1} = a x_k + sqrt(1 − a²) w_k, a = exp(−2π B h): the
     statistics are those of the continuous process whatever h is.
     """
-    w = rng.standard_normal(out=np.empty(n) if out is None else out)   # w[0] starts it stationary
+    w = _normals(rng, n, out)                   # w[0] starts it in the stationary distribution
     ornstein_uhlenbeck(w, math.exp(-2 * math.pi * bandwidth * h))
     return w
 
@@ -98,7 +141,7 @@ def _ou(rng: np.random.Generator, n: int, h: float, bandwidth: float, out: np.nd
 def _unit_noise(rng: np.random.Generator, n_steps: int, dt: float, scenario: Scenario, out: np.ndarray) -> None:
     """Unit-variance noise on the half-step grid for the step or band-limited model, into ``out``."""
     if scenario.noise_model == "step":
-        out[:] = np.repeat(rng.standard_normal(n_steps + 1), 2)[: 2 * n_steps + 1]      # held through each step
+        out[:] = np.repeat(_normals(rng, n_steps + 1), 2)[: 2 * n_steps + 1]      # held through each step
     else:
         _ou(rng, 2 * n_steps + 1, dt / 2, scenario.noise_bandwidth, out)
 
@@ -161,13 +204,8 @@ def _per_tooth_te(pair: GearPair, operating: Operating, table: MeshTable, t: np.
 def _streams(seed: int) -> list[np.random.Generator]:
     """The run's independent random streams: TE noise, friction coefficient, contact
     position, per-tooth errors, waviness phases (spawned children are fixed by their
-    index, so adding a stream leaves the others' draws unchanged). The three processes in time
-    draw two normals per step each, which numpy draws from SFC64 in about 0.7 the time it
-    takes from its default PCG64 (both pass the standard test batteries); the per-tooth
-    draws are few and keep PCG64."""
-    children = np.random.SeedSequence(seed).spawn(5)
-    return ([np.random.Generator(np.random.SFC64(s)) for s in children[:3]]
-            + [np.random.default_rng(s) for s in children[3:]])
+    index, so adding a stream leaves the others' draws unchanged)."""
+    return [np.random.default_rng(s) for s in np.random.SeedSequence(seed).spawn(5)]
 
 
 #: per-tooth waviness phase draws, each scaled to a mean of π rad (taken modulo 2π after)

@@ -7,6 +7,8 @@ import numpy as np
 import pytest
 
 from gearlab import Scenario, iso1328_tolerances, mesh_table, monte_carlo, psd, simulate
+from gearlab import excitation
+from gearlab._kernels import ziggurat_normals
 from gearlab.excitation import _ou, _per_tooth_te, random_excitation, tooth_errors
 from gearlab.montecarlo import spawn_seeds
 
@@ -192,23 +194,44 @@ def test_an_ensembles_realisation_is_simulates_run_of_its_seed_to_the_bit(study)
             assert np.array_equal(mc.samples[k, i], r.acceleration_std), (scenario.noise_model, seed)
 
 
-def test_an_ensembles_statistics_are_those_of_the_pcg64_streams_within_monte_carlo_noise(study, monkeypatch):
-    """The processes in time draw from SFC64 (numpy's fastest normals); before, every stream was
-    numpy's default PCG64. Two independent ensembles, one with each, give the same statistics
-    within Monte Carlo noise: the mean and the spread over the realisations of each acceleration
-    std within four standard errors of the difference (measured: |z| < 1.2 for the six)."""
-    from gearlab import excitation
-
+def test_an_ensembles_statistics_are_those_of_numpys_normals_within_monte_carlo_noise(study, monkeypatch):
+    """The processes in time draw their normals by the compiled ziggurat from the PCG64 streams'
+    words; before, by numpy's ``standard_normal`` from the same streams. Two independent ensembles,
+    one each way, give the same statistics within Monte Carlo noise: the mean and the spread over
+    the realisations of each acceleration std within four standard errors of the difference (about
+    0.5 % of the mean: a 2 % change fails it; measured |z| < 1 for the six)."""
     pair, op = study
     scenario = Scenario(random_error=True, random_friction=True, seed=11)
     n = 60
     fast = monte_carlo(pair, op, scenario, n=n, duration=0.1, workers=1).samples[0]
-    monkeypatch.setattr(excitation, "_streams", lambda seed: [np.random.default_rng(s) for s in
-                                                             np.random.SeedSequence(seed).spawn(5)])
-    pcg = monte_carlo(pair, op, dataclasses.replace(scenario, seed=12), n=n, duration=0.1, workers=1).samples[0]
-    assert not np.any(np.isin(fast, pcg))                         # two different ensembles
-    z_mean = (fast.mean(axis=0) - pcg.mean(axis=0)) / np.sqrt((fast.var(axis=0, ddof=1) + pcg.var(axis=0, ddof=1)) / n)
-    sd_fast, sd_pcg = fast.std(axis=0, ddof=1), pcg.std(axis=0, ddof=1)   # a std's standard error: sd / sqrt(2 (n − 1))
-    z_spread = (sd_fast - sd_pcg) / np.sqrt((sd_fast ** 2 + sd_pcg ** 2) / (2 * (n - 1)))
+    monkeypatch.setattr(excitation, "_normals", lambda rng, size, out=None: rng.standard_normal(size, out=out))
+    numpy_ = monte_carlo(pair, op, dataclasses.replace(scenario, seed=12), n=n, duration=0.1, workers=1).samples[0]
+    assert not np.any(np.isin(fast, numpy_))                      # two different ensembles
+    z_mean = (fast.mean(axis=0) - numpy_.mean(axis=0)) / np.sqrt((fast.var(axis=0, ddof=1)
+                                                                  + numpy_.var(axis=0, ddof=1)) / n)
+    sd_fast, sd_numpy = fast.std(axis=0, ddof=1), numpy_.std(axis=0, ddof=1)   # a std's standard error: sd / sqrt(2 (n − 1))
+    z_spread = (sd_fast - sd_numpy) / np.sqrt((sd_fast ** 2 + sd_numpy ** 2) / (2 * (n - 1)))
     assert np.all(np.abs(z_mean) < 4), z_mean
     assert np.all(np.abs(z_spread) < 4), z_spread
+
+
+def test_the_compiled_ziggurat_draws_standard_normals_whatever_the_words_chunks():
+    """Two million draws: mean, variance, the tail past the ziggurat's last layer and the whole
+    distribution (Kolmogorov–Smirnov) those of N(0, 1) within their sampling noise; and a draw split
+    where the words run out continues as one (the unfinished normal begun again)."""
+    from scipy import stats
+
+    n = 2_000_000
+    x = excitation._normals(np.random.default_rng(0), n)
+    assert abs(x.mean()) < 5 / math.sqrt(n) and abs(x.var() - 1) < 5 * math.sqrt(2 / n)
+    tail = 2 * stats.norm.sf(excitation.ZIGGURAT_R)              # 2.6e-4: the exponential tail's samples
+    assert abs(np.mean(np.abs(x) > excitation.ZIGGURAT_R) - tail) < 5 * math.sqrt(tail / n)
+    assert stats.kstest(x, "norm").pvalue > 1e-3
+    words = np.random.default_rng(1).bit_generator.random_raw(3000)
+    tables = excitation._ziggurat()
+    whole, split = np.empty(2000), np.empty(2000)
+    assert ziggurat_normals(words, *tables, whole)[0] == 2000
+    filled, used = ziggurat_normals(words[:1000], *tables, split)
+    assert filled < 1000
+    assert ziggurat_normals(words[used:], *tables, split[filled:])[0] == 2000 - filled
+    assert np.array_equal(whole, split)
