@@ -756,16 +756,6 @@ def integrate(y0, t0, dt, n_steps, stride, P, bp, coef, sign, ext, teeth, out_y,
     return stored
 
 
-@njit(cache=True, error_model="numpy")
-def ornstein_uhlenbeck(w, a):
-    """In place, the white unit normals w into the stationary unit-variance AR(1) samples
-    x_0 = w_0, x_k = a x_(k−1) + sqrt(1 − a²) w_k (the exact discretisation of an
-    Ornstein–Uhlenbeck process, a = exp(−h/τ) for a sample interval h and a time constant τ)."""
-    b = math.sqrt(1.0 - a * a)
-    for k in range(1, w.shape[0]):
-        w[k] = a * w[k - 1] + b * w[k]
-
-
 _U64 = np.uint64
 
 
@@ -817,16 +807,24 @@ def ziggurat_normals(bits, k, w, f, r, out):
 
 
 @njit(cache=True, error_model="numpy")
-def noise_table(xi, own, shared, out):
-    """The excitation table out (n, 3) from the unit noises xi (3, n), in one pass over its rows:
-    out[k, c] = own[c] xi[c, k] + shared[c] xi[0, k], column c taking its own noise and a share
-    of the TE noise's (a noise not drawn must be zeros)."""
-    o0, o1, o2, s1, s2 = own[0], own[1], own[2], shared[1], shared[2]
+def noise_table(w, a, own, shared, out):
+    """The excitation table out (n, 3) from the white unit normals w (3, n), in one pass over its
+    rows (the whole of it in memory once: on a busy machine the passes cost more than the
+    arithmetic). Row c of w becomes the stationary unit-variance AR(1) samples x_0 = w_0,
+    x_k = a_c x_(k−1) + sqrt(1 − a_c²) w_k (the exact discretisation of an Ornstein–Uhlenbeck
+    process, a = exp(−h/τ) for a sample interval h and a time constant τ; a_c = 0 keeps w as it
+    is), and out[k, c] = own[c] x_c + shared[c] x_0: column c its own noise and a share of the TE
+    noise's (a noise not drawn must be zeros)."""
+    b0, b1, b2 = math.sqrt(1.0 - a[0] * a[0]), math.sqrt(1.0 - a[1] * a[1]), math.sqrt(1.0 - a[2] * a[2])
+    x0, x1, x2 = w[0, 0], w[1, 0], w[2, 0]
     for k in range(out.shape[0]):
-        x0 = xi[0, k]
-        out[k, 0] = o0 * x0
-        out[k, 1] = o1 * xi[1, k] + s1 * x0
-        out[k, 2] = o2 * xi[2, k] + s2 * x0
+        if k > 0:
+            x0 = a[0] * x0 + b0 * w[0, k]
+            x1 = a[1] * x1 + b1 * w[1, k]
+            x2 = a[2] * x2 + b2 * w[2, k]
+        out[k, 0] = own[0] * x0
+        out[k, 1] = own[1] * x1 + shared[1] * x0
+        out[k, 2] = own[2] * x2 + shared[2] * x0
 
 
 @njit(cache=True, error_model="numpy")

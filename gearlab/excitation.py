@@ -20,7 +20,7 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
-from ._kernels import noise_table, ornstein_uhlenbeck, ziggurat_normals
+from ._kernels import noise_table, ziggurat_normals
 from .model import MeshTable
 from .params import GearPair, Operating, Scenario
 
@@ -113,37 +113,36 @@ def _ziggurat() -> tuple:
     return k, w, fx, ZIGGURAT_R
 
 
+#: words drawn at a time for the normals: few enough to stay in the cache
+_WORDS = 8192
+
+
 def _normals(rng: np.random.Generator, n: int, out: np.ndarray | None = None) -> np.ndarray:
     """``n`` standard normals (into ``out`` if given) from ``rng``'s words by the compiled ziggurat,
-    in about 0.3 the time ``rng.standard_normal`` takes (not its numbers: it uses the words otherwise)."""
+    in about 0.3 the time ``rng.standard_normal`` takes (not its numbers: it uses the words otherwise).
+    The words are drawn a few thousand at a time, those left over carried to the next: the normals
+    are the same however they are cut."""
     out = np.empty(n) if out is None else out
-    bits = rng.bit_generator.random_raw(n + n // 32 + 16)
-    done = 0
-    while True:
-        filled, used = ziggurat_normals(bits, *_ziggurat(), out[done:])
+    done, spare = 0, np.empty(0, np.uint64)
+    while done < n:
+        want = min(n - done, _WORDS)
+        words = np.concatenate((spare, rng.bit_generator.random_raw(want + want // 32 + 16)))
+        filled, used = ziggurat_normals(words, *_ziggurat(), out[done:done + want])
         done += filled
-        if done == n:
-            return out
-        bits = np.concatenate([bits[used:], rng.bit_generator.random_raw(n // 32 + 16)])
+        spare = words[used:]
+    return out
 
 
-def _ou(rng: np.random.Generator, n: int, h: float, bandwidth: float, out: np.ndarray | None = None) -> np.ndarray:
-    """Unit-variance stationary Ornstein–Uhlenbeck samples every h seconds (into ``out`` if given).
-
-    Exact discretisation x_{k+1} = a x_k + sqrt(1 − a²) w_k, a = exp(−2π B h): the
-    statistics are those of the continuous process whatever h is.
-    """
-    w = _normals(rng, n, out)                   # w[0] starts it in the stationary distribution
-    ornstein_uhlenbeck(w, math.exp(-2 * math.pi * bandwidth * h))
-    return w
-
-
-def _unit_noise(rng: np.random.Generator, n_steps: int, dt: float, scenario: Scenario, out: np.ndarray) -> None:
-    """Unit-variance noise on the half-step grid for the step or band-limited model, into ``out``."""
+def _unit_noise(rng: np.random.Generator, n_steps: int, dt: float, scenario: Scenario, out: np.ndarray) -> float:
+    """White unit normals on the half-step grid into ``out``, and the AR(1) coefficient that turns them
+    into the scenario's noise (:func:`gearlab._kernels.noise_table`): the band-limited model's
+    exp(−2π B dt/2), whose statistics are those of the continuous process whatever dt is; or 0 for
+    the per-step model's, one normal held through each step."""
     if scenario.noise_model == "step":
-        out[:] = np.repeat(_normals(rng, n_steps + 1), 2)[: 2 * n_steps + 1]      # held through each step
-    else:
-        _ou(rng, 2 * n_steps + 1, dt / 2, scenario.noise_bandwidth, out)
+        out[:] = np.repeat(_normals(rng, n_steps + 1), 2)[: 2 * n_steps + 1]
+        return 0.0
+    _normals(rng, 2 * n_steps + 1, out)                  # out[0] starts it in the stationary distribution
+    return math.exp(-2 * math.pi * scenario.noise_bandwidth * dt / 2)
 
 
 @dataclass(frozen=True)
@@ -288,19 +287,19 @@ def random_excitation(pair: GearPair, operating: Operating, scenario: Scenario, 
                          if scenario.noise_model == "per-tooth" else scenario)
     rho = scenario.friction_correlation if scenario.random_friction else 0.0
     te_std = scenario.te_noise_std if scenario.random_error and scenario.noise_model != "per-tooth" else 0.0
-    xi = np.empty((3, 2 * n_steps + 1))                   # the unit noises (zeros where none is drawn)
-    own, shared = np.zeros(3), np.zeros(3)
+    w = np.empty((3, 2 * n_steps + 1))                    # the white normals (zeros where none is drawn)
+    a, own, shared = np.zeros(3), np.zeros(3), np.zeros(3)
     if te_std or rho:
-        _unit_noise(rng_e, n_steps, dt, friction_scenario, xi[0])
+        a[0] = _unit_noise(rng_e, n_steps, dt, friction_scenario, w[0])
         own[0] = te_std
     else:
-        xi[0] = 0.0
+        w[0] = 0.0
     if scenario.random_friction:
         for column, rng, std in ((1, rng_mu, scenario.mu_std), (2, rng_s, scenario.contact_noise_std)):
-            _unit_noise(rng, n_steps, dt, friction_scenario, xi[column])
+            a[column] = _unit_noise(rng, n_steps, dt, friction_scenario, w[column])
             own[column], shared[column] = math.sqrt(1 - rho * rho) * std, rho * std
     else:
-        xi[1:] = 0.0
-    ext = np.empty((xi.shape[1], 3))
-    noise_table(xi, own, shared, ext)
+        w[1:] = 0.0
+    ext = np.empty((w.shape[1], 3))
+    noise_table(w, a, own, shared, ext)
     return ext

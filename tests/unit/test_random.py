@@ -9,7 +9,7 @@ import pytest
 from gearlab import Scenario, iso1328_tolerances, mesh_table, monte_carlo, psd, simulate
 from gearlab import excitation
 from gearlab._kernels import ziggurat_normals
-from gearlab.excitation import _ou, _per_tooth_te, random_excitation, tooth_errors
+from gearlab.excitation import _per_tooth_te, random_excitation, tooth_errors
 from gearlab.montecarlo import spawn_seeds
 
 MODELS = ("band-limited", "step", "per-tooth")
@@ -35,11 +35,12 @@ def test_spawned_seeds_are_distinct_and_their_noises_uncorrelated(study):
     assert abs(np.corrcoef(x)[0, 1]) < 0.05
 
 
-def test_band_limited_noise_has_its_stated_std_and_correlation_time():
-    rng = np.random.default_rng(0)
+def test_band_limited_noise_has_its_stated_std_and_correlation_time(study):
+    pair, op = study
     bw = 1000.0
     for h in (1e-5, 2.5e-6):
-        x = _ou(rng, 2_000_000, h, bw)
+        x = random_excitation(pair, op, Scenario(random_error=True, noise_bandwidth=bw, te_noise_std=1e-6),
+                              mesh_table(pair), 2 * h, 1_000_000)[:, 0] / 1e-6
         assert np.std(x) == pytest.approx(1.0, abs=0.02)
         lag = round(1 / (2 * math.pi * bw) / h)                  # one correlation time
         assert np.corrcoef(x[:-lag], x[lag:])[0, 1] == pytest.approx(math.exp(-1), abs=0.02)
