@@ -653,13 +653,23 @@ def integrate(y0, t0, dt, n_steps, stride, P, bp, coef, sign, ext, teeth, out_y,
     impulse = 0.0
     fn = 0.0
     have_k1 = False                                      # k1 (and fn, work) already hold f at the step start
+    # the step within its mesh period and the mesh periods before it, and the steps since the last
+    # sample (n % stride), counted rather than divided for (three integer divisions a step cost 4-9 % of it)
+    i = n0 % n_per if n_per > 0 else 0
+    periods = n0 // n_per if n_per > 0 else 0
+    since = 0
     for n in range(end + 1):
         t = t0 + n * dt
+        if n > 0:
+            since = since + 1 if since + 1 < stride else 0
+            if n_per > 0:
+                i += 1
+                if i == n_per:
+                    i = 0
+                    periods += 1
         if n_per > 0:
-            i = (n0 + n) % n_per
-            k_base = float((n0 + n) // n_per)
+            k_base = float(periods)
         else:
-            i = 0
             k_base = 0.0
             count, goes_on[0] = _plan_step(t, dt, P, bp, coef, sign, offset, length, piece, kper, geo, 0)
             first[1] = count
@@ -677,10 +687,10 @@ def integrate(y0, t0, dt, n_steps, stride, P, bp, coef, sign, ext, teeth, out_y,
                 if n == 0:
                     for c in range(6):
                         moments[2, c] = k1[6 + c]
-                if n > 0 and n % stride == 0:
+                if n > 0 and since == 0:
                     out_avg[stored - 1] = impulse / (stride * dt)  # the sample interval that has just ended
                     impulse = 0.0
-                if n % stride == 0 and n <= last:
+                if since == 0 and n <= last:
                     for c in range(12):
                         out_y[stored, c] = y[c]
                         if not math.isfinite(y[c]):
