@@ -7,9 +7,11 @@ there is none to start on.
 """
 
 import dataclasses
+import math
 
 import numpy as np
 import pytest
+from scipy import stats
 
 import gearlab
 from gearlab import Operating, Scenario, presets, simulate
@@ -125,8 +127,10 @@ def test_a_response_without_a_stable_periodic_orbit_falls_back_to_a_transient(rp
 
 
 def test_a_random_run_settles_its_noise_after_the_periodic_start_and_keeps_its_statistics():
-    """Same seeds: the standard deviations from the periodic start lie within the confidence
-    intervals of those after the full transient of before (and the other way round)."""
+    """Same seeds: the standard deviations from the periodic start agree with those after the full
+    transient of before within three standard errors of their difference (the records are different
+    stretches of each seed's noise, so the two ensembles are nearly independent; 'each mean inside
+    the other's 95 % interval' would fail by chance for one coordinate in six or so)."""
     sc = Scenario(random_error=True, random_friction=True)
     op = presets.study_operating()
     new = gearlab.monte_carlo(STUDY, op, sc, n=24, duration=0.1, workers=1)
@@ -137,7 +141,8 @@ def test_a_random_run_settles_its_noise_after_the_periodic_start_and_keeps_its_s
     assert r.start.startswith("on its periodic steady state") and "settle" in r.start and r.transient > 0
     for i, coordinate in enumerate(COORDINATES):
         a, b = new.std(coordinate), _estimate(old[:, i])
-        assert b.low <= a.mean <= b.high and a.low <= b.mean <= a.high, coordinate
+        se = [(e.high - e.low) / (2 * stats.t.ppf(0.975, len(new.seeds) - 1)) for e in (a, b)]
+        assert abs(a.mean - b.mean) < 3 * math.hypot(*se), coordinate
 
 
 def test_a_saved_response_keeps_how_it_started(tmp_path):
