@@ -7,7 +7,7 @@ Run: ``.venv/bin/python benchmarks/bench_random.py [n [repeat]]`` (1000 and 3 by
 * ``monte_carlo(study pair, Scenario(random_error=True, random_friction=True), n, duration=1.0,
   workers=2)`` on local processes, ``repeat`` times, each beside the *bare-kernel estimate*: n
   times the minimal RK4 of one second (:func:`bench_kernel.minimal_rk4`) over two cores, timed
-  just before in two worker processes at once (so that it meets the machine as the ensemble's
+  just before and just after it in two worker processes at once (so that it meets the machine as the ensemble's
   workers do: on a shared machine a single thread's time would not, its session's two processes
   sharing one autogroup's weight). Target: 1000 in <= 5 s where the estimate is 1.7 s, i.e. a
   ratio <= 2.9. The pool's forkserver starts (and loads gearlab) once per process: its start is
@@ -69,12 +69,19 @@ def randomness_cost():
         print(f"  {label:44s} {w * 1e3:7.1f} ms   {w / base:.2f}x")
 
 
+def estimate(n):
+    """The bare-kernel estimate of n realisations on two cores, s."""
+    return n * statistics.median(t for _, t in run_jobs(bare_job, [5, 5], workers=2)) / 2
+
+
 def ensemble(n, **kw):
-    """Wall time of the ensemble and the bare-kernel estimate taken just before it, s."""
-    estimate = n * statistics.median(t for _, t in run_jobs(bare_job, [5, 5], workers=2)) / 2
+    """Wall time of the ensemble and the bare-kernel estimate, the mean of those taken just before
+    and just after it (a shared machine's load drifts over the minute an ensemble takes), s."""
+    before = estimate(n)
     t0 = time.perf_counter()
     result = gearlab.monte_carlo(PAIR, OP, ENSEMBLE, n=n, duration=1.0, workers=2, **kw)
-    return time.perf_counter() - t0, estimate, result
+    wall = time.perf_counter() - t0
+    return wall, (before + estimate(n)) / 2, result
 
 
 def main(n=1000, repeat=3):
