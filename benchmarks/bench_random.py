@@ -12,6 +12,8 @@ Run: ``.venv/bin/python benchmarks/bench_random.py [n [repeat]]`` (1000 and 3 by
   sharing one autogroup's weight). Target: 1000 in <= 5 s where the estimate is 1.7 s, i.e. a
   ratio <= 2.9. The pool's forkserver starts (and loads gearlab) once per process: its start is
   printed apart;
+* each realisation against a bare second timed just before it in the same worker, both workers
+  busy (the ensemble's ratio freed of the load's drift over the minute it takes);
 * the same ensemble on a Dask cluster started before (as a lab's would be), and that the numbers
   are the same on both.
 """
@@ -28,6 +30,7 @@ import numpy as np
 import gearlab
 from bench_kernel import best_of, kernel_arguments, minimal_rk4   # (this directory is on a script's path)
 from gearlab import Scenario
+from gearlab.montecarlo import spawn_seeds
 from gearlab.parallel import run_jobs
 
 PAIR, OP = gearlab.presets.study_pair(), gearlab.presets.study_operating()
@@ -50,6 +53,23 @@ def bare_job(k):
     bare = bare_second()
     bare()
     return statistics.median(best_of(bare, 1) for _ in range(k))
+
+
+def paired_job(seeds):
+    """In a worker: each realisation's time over that of a bare second timed just before it in the
+    same process, one ratio per seed (what the ensemble's ratio is, freed of the load's drift)."""
+    from dataclasses import replace
+    from gearlab.simulate import acceleration_std
+
+    bare = bare_second()
+    ratios = []
+    for seed in seeds:
+        t0 = time.perf_counter()
+        bare()
+        t1 = time.perf_counter()
+        acceleration_std(PAIR, OP, replace(ENSEMBLE, seed=seed), 1.0)
+        ratios.append((time.perf_counter() - t1) / (t1 - t0))
+    return ratios
 
 
 def randomness_cost():
@@ -99,6 +119,10 @@ def main(n=1000, repeat=3):
         print(f"  {wall:6.2f} s, bare-kernel estimate {estimate:5.2f} s: {ratios[-1]:.2f}x", flush=True)
     print(f"  median {statistics.median(walls):.2f} s, {statistics.median(ratios):.2f}x the bare-kernel estimate "
           f"(target <= 2.9x); pinion y acceleration std {local.std('pinion_y')} m/s²")
+    seeds = spawn_seeds(1, 60)
+    paired = [r for _, rs in run_jobs(paired_job, [seeds[:30], seeds[30:]], workers=2) for r in rs]
+    print(f"  a realisation against a bare second timed just before it in the same worker, both workers busy: "
+          f"median {statistics.median(paired):.2f}x over {len(paired)}", flush=True)
 
     from distributed import Client, LocalCluster
 
