@@ -162,7 +162,7 @@ def rhs(t, y, dy, P, bp, coef, sign, piece, kper, ext, t0, half, teeth, work):
     scratch = np.empty((3, n_slots + 2))
     geo = np.empty((1, GEO_BLOCKS * n_slots + 1))
     _geometry(t, piece, kper, P, bp, coef, sign, geo, 0)
-    n = _forces(t, y, dy, P, geo, 0, kper, ext, t0, half, teeth, scratch, contact, True)
+    n = _forces(y, dy, P, geo, 0, kper, _noise(t, ext, t0, half), teeth, scratch, contact, True)
     for r in range(2):
         for j in range(n_slots):
             work[r, j] = scratch[r, j]
@@ -238,9 +238,10 @@ def _gaps(t, q, qd, P, geo, row, kper, ext, t0, half, teeth, work):
 
 
 @_leaf
-def _forces(t, y, dy, P, geo, row, kper, ext, t0, half, teeth, work, contact, decide):
-    """Right-hand side of the equations of motion at instant t, whose mesh geometry ``geo[row]``
-    (of mesh period ``kper``, see :func:`_geometry`) is given; writes dy and returns the mesh force N.
+def _forces(y, dy, P, geo, row, kper, noise, teeth, work, contact, decide):
+    """Right-hand side of the equations of motion at an instant whose mesh geometry ``geo[row]``
+    (of mesh period ``kper``, see :func:`_geometry`) and random excitation ``noise`` (:func:`_noise`:
+    the RK4 stages that share an instant share it) are given; writes dy and returns the mesh force N.
 
     Contact and friction direction are constant within a piece of the mesh table, which is
     what lets RK4 keep its order across contact changes. ``teeth`` holds, per pinion and gear
@@ -257,7 +258,7 @@ def _forces(t, y, dy, P, geo, row, kper, ext, t0, half, teeth, work, contact, de
     rbp = P[RB_P]
     rbg = P[RB_G]
     n_slots = (geo.shape[1] - 1) // GEO_BLOCKS
-    e_noise, mu_noise, s_noise = _noise(t, ext, t0, half)
+    e_noise, mu_noise, s_noise = noise
     e = P[E_MEAN] + P[E_AMP] * geo[row, GEO_BLOCKS * n_slots] + e_noise
     mu = P[MU0] + mu_noise
     if mu < 0.0:
@@ -350,19 +351,22 @@ def _forces(t, y, dy, P, geo, row, kper, ext, t0, half, teeth, work, contact, de
 def _rk4(t, h, y, P, geo, mid, end, kper, ext, t0, half, teeth, work, contact, k1, k2, k3, k4, tmp, n1):
     """One classical RK4 step of length h from (t, y), in place, with the mesh geometry at its
     middle and end in rows ``mid`` and ``end`` of ``geo``; k1 must hold f(t, y) and n1 the mesh force there. Returns the impulse
-    of the mesh force over the step by the same quadrature, h (n1 + 2 n2 + 2 n3 + n4) / 6, N·s."""
+    of the mesh force over the step by the same quadrature, h (n1 + 2 n2 + 2 n3 + n4) / 6, N·s, and the random
+    excitation at the step's end (for the right-hand side there)."""
+    noise = _noise(t + 0.5 * h, ext, t0, half)
     for i in range(12):
         tmp[i] = y[i] + 0.5 * h * k1[i]
-    n2 = _forces(t + 0.5 * h, tmp, k2, P, geo, mid, kper, ext, t0, half, teeth, work, contact, False)
+    n2 = _forces(tmp, k2, P, geo, mid, kper, noise, teeth, work, contact, False)
     for i in range(12):
         tmp[i] = y[i] + 0.5 * h * k2[i]
-    n3 = _forces(t + 0.5 * h, tmp, k3, P, geo, mid, kper, ext, t0, half, teeth, work, contact, False)
+    n3 = _forces(tmp, k3, P, geo, mid, kper, noise, teeth, work, contact, False)
+    noise = _noise(t + h, ext, t0, half)
     for i in range(12):
         tmp[i] = y[i] + h * k3[i]
-    n4 = _forces(t + h, tmp, k4, P, geo, end, kper, ext, t0, half, teeth, work, contact, False)
+    n4 = _forces(tmp, k4, P, geo, end, kper, noise, teeth, work, contact, False)
     for i in range(12):
         y[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
-    return h / 6.0 * (n1 + 2.0 * n2 + 2.0 * n3 + n4)
+    return h / 6.0 * (n1 + 2.0 * n2 + 2.0 * n3 + n4), noise
 
 
 @_leaf
@@ -649,13 +653,23 @@ def integrate(y0, t0, dt, n_steps, stride, P, bp, coef, sign, ext, teeth, out_y,
     impulse = 0.0
     fn = 0.0
     have_k1 = False                                      # k1 (and fn, work) already hold f at the step start
+    # the step within its mesh period and the mesh periods before it, and the steps since the last
+    # sample (n % stride), counted rather than divided for (three integer divisions a step cost 4-9 % of it)
+    i = n0 % n_per if n_per > 0 else 0
+    periods = n0 // n_per if n_per > 0 else 0
+    since = 0
     for n in range(end + 1):
         t = t0 + n * dt
+        if n > 0:
+            since = since + 1 if since + 1 < stride else 0
+            if n_per > 0:
+                i += 1
+                if i == n_per:
+                    i = 0
+                    periods += 1
         if n_per > 0:
-            i = (n0 + n) % n_per
-            k_base = float((n0 + n) // n_per)
+            k_base = float(periods)
         else:
-            i = 0
             k_base = 0.0
             count, goes_on[0] = _plan_step(t, dt, P, bp, coef, sign, offset, length, piece, kper, geo, 0)
             first[1] = count
@@ -667,16 +681,16 @@ def integrate(y0, t0, dt, n_steps, stride, P, bp, coef, sign, ext, teeth, out_y,
             mid = 3 * r + 1                              # the geometry at the sub-step's start, middle, end
             end_row = mid + 1                            # (the start's is row mid − 1)
             if not have_k1:
-                fn = _forces(ta, y, k1, P, geo, 3 * r, kp, ext, t0, dt / 2, teeth, work, contact, True)
+                fn = _forces(y, k1, P, geo, 3 * r, kp, _noise(ta, ext, t0, dt / 2), teeth, work, contact, True)
             have_k1 = False
             if r == first[i]:
                 if n == 0:
                     for c in range(6):
                         moments[2, c] = k1[6 + c]
-                if n > 0 and n % stride == 0:
+                if n > 0 and since == 0:
                     out_avg[stored - 1] = impulse / (stride * dt)  # the sample interval that has just ended
                     impulse = 0.0
-                if n % stride == 0 and n <= last:
+                if since == 0 and n <= last:
                     for c in range(12):
                         out_y[stored, c] = y[c]
                         if not math.isfinite(y[c]):
@@ -705,10 +719,9 @@ def integrate(y0, t0, dt, n_steps, stride, P, bp, coef, sign, ext, teeth, out_y,
                     for c in range(12):
                         ya[c] = y[c]
                         fa[c] = k1[c]
-                step_impulse = _rk4(ta, h, y, P, geo, mid, end_row, kp, ext, t0, dt / 2, teeth, work, contact,
-                                    k1, k2, k3, k4, tmp, fn)
-                fn_end = _forces(ta + h, y, fb, P, geo, end_row, kp, ext, t0, dt / 2, teeth, work, contact,
-                                 at_end and not locate)
+                step_impulse, noise = _rk4(ta, h, y, P, geo, mid, end_row, kp, ext, t0, dt / 2, teeth, work,
+                                           contact, k1, k2, k3, k4, tmp, fn)
+                fn_end = _forces(y, fb, P, geo, end_row, kp, noise, teeth, work, contact, at_end and not locate)
                 jf = _first_flip(work, contact, sign, pc, n_slots, per_pair, backlash) if locate else -1
                 if jf < 0:
                     if n < n_steps:
@@ -735,10 +748,11 @@ def integrate(y0, t0, dt, n_steps, stride, P, bp, coef, sign, ext, teeth, out_y,
                     y[c] = ya[c]
                     k1[c] = fa[c]
                 _geometry(ta + 0.5 * h_cross, pc, kp, P, bp, coef, sign, geo, cut + 1)
-                impulse += _rk4(ta, h_cross, y, P, geo, cut + 1, cut, kp, ext, t0, dt / 2, teeth, work, contact,
-                                k1, k2, k3, k4, tmp, fn)
+                cross_impulse, noise = _rk4(ta, h_cross, y, P, geo, cut + 1, cut, kp, ext, t0, dt / 2, teeth, work,
+                                            contact, k1, k2, k3, k4, tmp, fn)
+                impulse += cross_impulse
                 if n < n_steps:                              # (with the accelerations there before the switch)
-                    _forces(ta + h_cross, y, fb, P, geo, cut, kp, ext, t0, dt / 2, teeth, work, contact, False)
+                    _forces(y, fb, P, geo, cut, kp, noise, teeth, work, contact, False)
                     _add_moments(h_cross, k1, k2, k3, k4, fb, moments)
                 contact[jf] = 1.0 - contact[jf]              # and switch it there
                 # the rest of the sub-step, from the crossing (row cut) to its end (row end_row)
@@ -746,23 +760,81 @@ def integrate(y0, t0, dt, n_steps, stride, P, bp, coef, sign, ext, teeth, out_y,
                 ta = ta + h_cross
                 _geometry(ta + 0.5 * h, pc, kp, P, bp, coef, sign, geo, cut + 1)
                 mid = cut + 1
-                fn = _forces(ta, y, k1, P, geo, cut, kp, ext, t0, dt / 2, teeth, work, contact, False)
+                fn = _forces(y, k1, P, geo, cut, kp, noise, teeth, work, contact, False)
                 events += 1
             impulse += step_impulse
     return stored
 
 
+_U64 = np.uint64
+
+
 @njit(cache=True, error_model="numpy")
-def ornstein_uhlenbeck(w, a, scale, out):
-    """In place, the white unit normals w into the stationary unit-variance AR(1) samples
-    x_0 = w_0, x_k = a x_(k−1) + sqrt(1 − a²) w_k (the exact discretisation of an
-    Ornstein–Uhlenbeck process, a = exp(−h/τ) for a sample interval h and a time constant τ),
-    and ``scale`` times them into ``out`` (a column of the excitation table)."""
-    b = math.sqrt(1.0 - a * a)
-    out[0] = scale * w[0]
-    for k in range(1, w.shape[0]):
-        w[k] = a * w[k - 1] + b * w[k]
-        out[k] = scale * w[k]
+def ziggurat_normals(bits, k, w, f, r, out):
+    """Standard normals into ``out`` from the random 64-bit words ``bits``, by Marsaglia and Tsang's
+    ziggurat of 256 layers (J. Stat. Softw. 5(8), 2000), whose tables ``k``, ``w``, ``f`` and tail
+    start ``r`` :func:`gearlab.excitation._ziggurat` computes: a word gives the layer (8 bits),
+    the sign (1) and the abscissa (52); 99 % of them are accepted at once, the others take one or a
+    few more words (uniforms of 53 bits) for the wedge or tail test. Returns how many entries were
+    filled and how many words they used: fewer than ``out`` holds when the words ran out (the last
+    normal is then begun again, from its first word, by the next call)."""
+    j = 0
+    for i in range(out.shape[0]):
+        start = j
+        while True:
+            if j >= bits.shape[0]:
+                return i, start
+            word = bits[j]
+            j += 1
+            layer = int(word & _U64(0xFF))
+            negative = (word >> _U64(8)) & _U64(1)
+            mantissa = word >> _U64(12)
+            x = mantissa * w[layer]
+            if mantissa < k[layer]:
+                break
+            if layer == 0:                       # the base strip past r: the tail, by exponentials
+                xx = -1.0                            # (drawn until accepted: the strip's share is the tail's)
+                while xx < 0.0:
+                    if j + 2 > bits.shape[0]:
+                        return i, start
+                    u1 = (bits[j] >> _U64(11)) * (1.0 / 9007199254740992.0)
+                    u2 = (bits[j + 1] >> _U64(11)) * (1.0 / 9007199254740992.0)
+                    j += 2
+                    xx = -math.log1p(-u1) / r
+                    if -2.0 * math.log1p(-u2) <= xx * xx:
+                        xx = -1.0
+                x = r + xx
+                break
+            else:                                # a wedge: under the curve between the layer's edges
+                if j >= bits.shape[0]:
+                    return i, start
+                u = (bits[j] >> _U64(11)) * (1.0 / 9007199254740992.0)
+                j += 1
+                if f[layer] + u * (f[layer - 1] - f[layer]) < math.exp(-0.5 * x * x):
+                    break
+        out[i] = -x if negative else x
+    return out.shape[0], j
+
+
+@njit(cache=True, error_model="numpy")
+def noise_table(w, a, own, shared, out):
+    """The excitation table out (n, 3) from the white unit normals w (3, n), in one pass over its
+    rows (the whole of it in memory once: on a busy machine the passes cost more than the
+    arithmetic). Row c of w becomes the stationary unit-variance AR(1) samples x_0 = w_0,
+    x_k = a_c x_(k−1) + sqrt(1 − a_c²) w_k (the exact discretisation of an Ornstein–Uhlenbeck
+    process, a = exp(−h/τ) for a sample interval h and a time constant τ; a_c = 0 keeps w as it
+    is), and out[k, c] = own[c] x_c + shared[c] x_0: column c its own noise and a share of the TE
+    noise's (a noise not drawn must be zeros)."""
+    b0, b1, b2 = math.sqrt(1.0 - a[0] * a[0]), math.sqrt(1.0 - a[1] * a[1]), math.sqrt(1.0 - a[2] * a[2])
+    x0, x1, x2 = w[0, 0], w[1, 0], w[2, 0]
+    for k in range(out.shape[0]):
+        if k > 0:
+            x0 = a[0] * x0 + b0 * w[0, k]
+            x1 = a[1] * x1 + b1 * w[1, k]
+            x2 = a[2] * x2 + b2 * w[2, k]
+        out[k, 0] = own[0] * x0
+        out[k, 1] = own[1] * x1 + shared[1] * x0
+        out[k, 2] = own[2] * x2 + shared[2] * x0
 
 
 @njit(cache=True, error_model="numpy")

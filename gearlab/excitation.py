@@ -13,12 +13,14 @@ unchanged: that is how the seeds' "with versus without" comparisons are made.
 
 from __future__ import annotations
 
+import decimal
+import functools
 import math
 from dataclasses import dataclass, replace
 
 import numpy as np
 
-from ._kernels import ornstein_uhlenbeck
+from ._kernels import noise_table, ziggurat_normals
 from .model import MeshTable
 from .params import GearPair, Operating, Scenario
 
@@ -84,28 +86,63 @@ def iso1328_tolerances(module: float, diameter: float, grade: int) -> Iso1328Tol
         profile_slope=(2 * math.sqrt(m) + 0.14 * math.sqrt(d) + 0.5) * scale)
 
 
-def _ou(rng: np.random.Generator, n: int, h: float, bandwidth: float, scale: float = 1.0,
-        out: np.ndarray | None = None) -> np.ndarray:
-    """Unit-variance stationary Ornstein–Uhlenbeck samples every h seconds (``scale`` times them
-    also into ``out``).
-
-    Exact discretisation x_{k+1} = a x_k + sqrt(1 − a²) w_k, a = exp(−2π B h): the
-    statistics are those of the continuous process whatever h is.
-    """
-    w = rng.standard_normal(n)                  # w[0] starts it in the stationary distribution
-    ornstein_uhlenbeck(w, math.exp(-2 * math.pi * bandwidth * h), scale, np.empty(n) if out is None else out)
-    return w
+#: where the tail of the 256-layer ziggurat starts (Marsaglia and Tsang 2000)
+ZIGGURAT_R = 3.6541528853610088
 
 
-def _unit_noise(rng: np.random.Generator, n_steps: int, dt: float, scenario: Scenario, scale: float,
-                out: np.ndarray) -> np.ndarray:
-    """Unit-variance noise on the half-step grid for the step or band-limited model, and
-    ``scale`` times it into ``out``."""
+@functools.cache
+def _ziggurat() -> tuple:
+    """The tables of :func:`gearlab._kernels.ziggurat_normals`: per layer the acceptance bound of the
+    52-bit abscissa, the abscissa's scale and the density at the layer's outer edge, then r. Layers
+    of equal area v under f(x) = exp(−x²/2) from the base strip (its rectangle to r and the tail)
+    up, their edges x_i by x_(i−1) = f⁻¹(v / x_i + f(x_i)), worked out to 40 digits."""
+    with decimal.localcontext(prec=40):
+        D = decimal.Decimal
+        r = D(ZIGGURAT_R)
+        f = lambda x: (-x * x / 2).exp()
+        v = r * f(r) + D(math.sqrt(math.pi / 2) * math.erfc(ZIGGURAT_R / math.sqrt(2)))
+        x = [D(0)] * 256
+        x[255] = r
+        for i in range(255, 1, -1):
+            x[i - 1] = (-2 * (v / x[i] + f(x[i])).ln()).sqrt()
+        base = v / f(r)                                   # the base strip's width, tail included
+        scale = D(2) ** 52
+        k = np.array([int(r / base * scale)] + [int(x[i - 1] / x[i] * scale) for i in range(1, 256)], np.uint64)
+        w = np.array([float(base / scale)] + [float(x[i] / scale) for i in range(1, 256)])
+        fx = np.array([1.0] + [float(f(x[i])) for i in range(1, 256)])
+    return k, w, fx, ZIGGURAT_R
+
+
+#: words drawn at a time for the normals: few enough to stay in the cache
+_WORDS = 8192
+
+
+def _normals(rng: np.random.Generator, n: int, out: np.ndarray | None = None) -> np.ndarray:
+    """``n`` standard normals (into ``out`` if given) from ``rng``'s words by the compiled ziggurat,
+    in about 0.3 the time ``rng.standard_normal`` takes (not its numbers: it uses the words otherwise).
+    The words are drawn a few thousand at a time, those left over carried to the next: the normals
+    are the same however they are cut."""
+    out = np.empty(n) if out is None else out
+    done, spare = 0, np.empty(0, np.uint64)
+    while done < n:
+        want = min(n - done, _WORDS)
+        words = np.concatenate((spare, rng.bit_generator.random_raw(want + want // 32 + 16)))
+        filled, used = ziggurat_normals(words, *_ziggurat(), out[done:done + want])
+        done += filled
+        spare = words[used:]
+    return out
+
+
+def _unit_noise(rng: np.random.Generator, n_steps: int, dt: float, scenario: Scenario, out: np.ndarray) -> float:
+    """White unit normals on the half-step grid into ``out``, and the AR(1) coefficient that turns them
+    into the scenario's noise (:func:`gearlab._kernels.noise_table`): the band-limited model's
+    exp(−2π B dt/2), whose statistics are those of the continuous process whatever dt is; or 0 for
+    the per-step model's, one normal held through each step."""
     if scenario.noise_model == "step":
-        xi = np.repeat(rng.standard_normal(n_steps + 1), 2)[: 2 * n_steps + 1]      # held through each step
-        np.multiply(xi, scale, out=out)
-        return xi
-    return _ou(rng, 2 * n_steps + 1, dt / 2, scenario.noise_bandwidth, scale, out)
+        out[:] = np.repeat(_normals(rng, n_steps + 1), 2)[: 2 * n_steps + 1]
+        return 0.0
+    _normals(rng, 2 * n_steps + 1, out)                  # out[0] starts it in the stationary distribution
+    return math.exp(-2 * math.pi * scenario.noise_bandwidth * dt / 2)
 
 
 @dataclass(frozen=True)
@@ -244,19 +281,25 @@ def random_excitation(pair: GearPair, operating: Operating, scenario: Scenario, 
     """
     if not scenario.is_random:
         return np.zeros((0, 3))
-    n = 2 * n_steps + 1
-    ext = np.zeros((n, 3))
     rng_e, rng_mu, rng_s = _streams(scenario.seed)[:3]
     # per-tooth errors are deterministic in time once drawn; friction noise is then band-limited
     friction_scenario = (replace(scenario, noise_model="band-limited")
                          if scenario.noise_model == "per-tooth" else scenario)
     rho = scenario.friction_correlation if scenario.random_friction else 0.0
     te_std = scenario.te_noise_std if scenario.random_error and scenario.noise_model != "per-tooth" else 0.0
-    xi_e = _unit_noise(rng_e, n_steps, dt, friction_scenario, te_std, ext[:, 0]) if te_std or rho else None
+    w = np.empty((3, 2 * n_steps + 1))                    # the white normals (zeros where none is drawn)
+    a, own, shared = np.zeros(3), np.zeros(3), np.zeros(3)
+    if te_std or rho:
+        a[0] = _unit_noise(rng_e, n_steps, dt, friction_scenario, w[0])
+        own[0] = te_std
+    else:
+        w[0] = 0.0
     if scenario.random_friction:
-        own = math.sqrt(1 - rho * rho)
         for column, rng, std in ((1, rng_mu, scenario.mu_std), (2, rng_s, scenario.contact_noise_std)):
-            _unit_noise(rng, n_steps, dt, friction_scenario, own * std, ext[:, column])
-            if rho:
-                ext[:, column] += rho * std * xi_e
+            a[column] = _unit_noise(rng, n_steps, dt, friction_scenario, w[column])
+            own[column], shared[column] = math.sqrt(1 - rho * rho) * std, rho * std
+    else:
+        w[1:] = 0.0
+    ext = np.empty((w.shape[1], 3))
+    noise_table(w, a, own, shared, ext)
     return ext
