@@ -84,7 +84,7 @@ def preheat() -> None:
     A preheated kernel (``make serve``) calls it before :func:`wait_for_request`. It loads in a
     thread at the lowest priority (which counts where the system shares the cores out per
     thread); the server launches the pool's kernels a few at a time
-    (:class:`gearlab.serving.managers.YieldingKernelManager`), so a pool refilling during a class does not
+    (:class:`gearlab.serving.managers.TurnTakingKernelManager`), so a pool refilling during a class does not
     take the cores from the students.
     """
     import importlib

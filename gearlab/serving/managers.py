@@ -1,8 +1,8 @@
 """The kernel managers of gearlab's servers: :class:`LeanMappingKernelManager` (every server's:
 a cap on its kernels, a lean reading of their activity, a culler that never takes the kernel of
 a page being drawn, a pool that never makes a page wait for its refill, each kernel started
-hardened) and :class:`YieldingKernelManager` (a class server's
-kernels: the pool preheats a few at a time, each kernel yields the cores to the server).
+hardened) and :class:`TurnTakingKernelManager` (a class server's
+kernels: the pool preheats a few at a time).
 A server-side module: the settings name them (:mod:`gearlab.serving.settings`)."""
 
 from __future__ import annotations
@@ -20,7 +20,7 @@ from traitlets import Float, Int, Set
 from .client import open_clients
 from .kernel import KERNEL_ARGUMENTS
 
-__all__ = ["YieldingKernelManager", "LeanMappingKernelManager"]
+__all__ = ["TurnTakingKernelManager", "LeanMappingKernelManager"]
 
 
 def _cpu_seconds(pid: int) -> float | None:
@@ -34,14 +34,8 @@ def _cpu_seconds(pid: int) -> float | None:
     return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
 
 
-class YieldingKernelManager(ServerKernelManager):
-    """jupyter-server's kernel manager, whose kernels yield the cores to the server, and whose
-    pool kernels preheat one at a time.
-
-    Linux shares the cores out per session (autogroups), and every kernel is a session of its
-    own: each kernel's session is given the lowest priority when it starts
-    (``/proc/<pid>/autogroup``, which a process may always raise for its own user), so the one
-    server process that carries every student's messages takes what it needs first.
+class TurnTakingKernelManager(ServerKernelManager):
+    """jupyter-server's kernel manager, whose pool kernels preheat one at a time.
 
     Voila refills its pool all at once a minute after a class has come: twenty kernels starting
     and preheating together took 1.3-1.9 of the two cores for 40 s, and a student's kernel, one
@@ -61,7 +55,7 @@ class YieldingKernelManager(ServerKernelManager):
     _at_work: list = []                           # [pid, launched, [(when, CPU s) over the last second]]
 
     async def _async_launch_kernel(self, kernel_cmd, **kw):
-        cls = YieldingKernelManager
+        cls = TurnTakingKernelManager
         if kw.get("env", {}).get("VOILA_PREHEAT") != "True":
             await super()._async_launch_kernel(kernel_cmd, **kw)
         else:
@@ -73,18 +67,12 @@ class YieldingKernelManager(ServerKernelManager):
                     await asyncio.sleep(0.25)
                 await super()._async_launch_kernel(kernel_cmd, **kw)
                 cls._at_work.append([getattr(self.provisioner, "pid", None), time.monotonic(), []])
-        pid = getattr(self.provisioner, "pid", None)
-        try:
-            with open(f"/proc/{pid}/autogroup", "w") as group:
-                group.write("19")
-        except OSError as exc:                      # no autogroups here, or the kernel already gone
-            self.log.debug("gearlab: kernel %s keeps its priority (%s)", pid, exc)
 
     def _one_done(self) -> bool:
         """Look at the pool kernels at work once more; True if one of them has done its work."""
-        now, before = time.monotonic(), len(YieldingKernelManager._at_work)
+        now, before = time.monotonic(), len(TurnTakingKernelManager._at_work)
         kept = []
-        for pid, launched, seen in YieldingKernelManager._at_work:
+        for pid, launched, seen in TurnTakingKernelManager._at_work:
             cpu = _cpu_seconds(pid) if pid is not None else None
             seen.append((now, cpu))
             while now - seen[0][0] > 1.0:
@@ -93,7 +81,7 @@ class YieldingKernelManager(ServerKernelManager):
                 now - seen[0][0] >= 0.75 and cpu - seen[0][1] < self.quiet * (now - seen[0][0]))
             if not done:
                 kept.append([pid, launched, seen])
-        YieldingKernelManager._at_work = kept
+        TurnTakingKernelManager._at_work = kept
         return len(kept) < before
 
 

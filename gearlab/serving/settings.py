@@ -44,7 +44,7 @@ TABLE: dict[str, tuple[Any, Any, Any]] = {
     "MappingKernelManager.cull_interval": (30, 30, 30),
     "MappingKernelManager.cull_connected": (False, False, False),
     # a class's pool preheats a kernel at a time, each yielding the cores to the server
-    "MappingKernelManager.kernel_manager_class": (None, "gearlab.serving.managers.YieldingKernelManager", None),
+    "MappingKernelManager.kernel_manager_class": (None, "gearlab.serving.managers.TurnTakingKernelManager", None),
     "KernelManager.client_class": ("gearlab.serving.client.RepollingKernelClient",) * 3,
     "KernelManager.transport": (None, "ipc", None),        # Unix sockets, not TCP ports
     # each page's messages to its kernel metered; a shared server's to 5 a second after a burst

@@ -46,18 +46,18 @@ def test_a_preheated_kernel_still_starts_from_the_students_url(tmp_path):
     try:
         server = psutil.Process(proc.pid)
 
-        def data_limit():
+        def data_limit():                                # the kernel's soft limit, or None before it
             kernels = [c for c in server.children(recursive=True) if "ipykernel" in " ".join(c.cmdline())]
-            return next((line for line in pathlib.Path(f"/proc/{kernels[0].pid}/limits").read_text().splitlines()
-                         if line.startswith("Max data size")), "") if kernels else ""
-        # the kernel caps itself as it starts, at the lowest priority: on a busy machine that
-        # can take minutes (Voila says the pool is filled once the kernel is launched, before)
+            lines = pathlib.Path(f"/proc/{kernels[0].pid}/limits").read_text().splitlines() if kernels else []
+            soft = next((line.split()[3] for line in lines if line.startswith("Max data size")), "unlimited")
+            return None if soft == "unlimited" else soft
+        # the kernel caps itself as it starts: on a busy machine that can take a minute (Voila
+        # says the pool is filled once the kernel is launched, before)
         deadline = time.time() + 300
-        while "unlimited" in data_limit() or not data_limit():
-            assert time.time() < deadline and proc.poll() is None, f"no capped pool kernel: {data_limit()!r}"
+        while data_limit() is None:
+            assert time.time() < deadline and proc.poll() is None, "no pool kernel capped its memory"
             time.sleep(0.5)
-        data = data_limit()
-        assert data.split()[3] == str(1500 << 20), data
+        assert data_limit() == str(1500 << 20), data_limit()
         kernel = next(c for c in server.children(recursive=True) if "ipykernel" in " ".join(c.cmdline()))
         busy = 1.0                                      # then it preheats, and waits for its student
         while busy > 0.05:
@@ -76,27 +76,19 @@ def test_a_preheated_kernel_still_starts_from_the_students_url(tmp_path):
         stop(proc)
 
 
-def autogroup_nice(pid) -> int:
-    """The nice value of a process's autogroup. Linux prints nothing for the root autogroup (that of
-    a process whose session began before autogroups, as in some CI containers), whose nice is 0."""
-    fields = pathlib.Path(f"/proc/{pid}/autogroup").read_text().split()
-    return int(fields[-1]) if fields else 0
-
-
-def test_the_pools_kernels_preheat_one_at_a_time_and_yield_the_cores_to_the_server(tmp_path):
-    """gearlab.serving.managers.YieldingKernelManager (a class server's) fills a pool, each
-    kernel's session (Linux autogroup) at the lowest priority while the server keeps its own, so
-    that a pool refilling during a class cannot take the cores from the students' kernels nor
-    starve the process that carries every student's messages. (When a pool kernel counts as done
-    with its preheating is tested on a fake clock in tests/unit/test_kernel_activity.py; what the
-    turns buy a class is measured by benchmarks/load_test.py.)"""
+def test_the_pools_kernels_preheat_one_at_a_time(tmp_path):
+    """gearlab.serving.managers.TurnTakingKernelManager (a class server's) fills a pool of three, a
+    kernel at a time, and every kernel keeps the priority of the server: at the lowest (Linux
+    autogroup nice 19, as once) a kernel got no core while any other program used them, and took
+    over a minute to start ('Kernel didn't respond in 60 seconds'). (When a pool kernel counts as
+    done with its preheating is tested on a fake clock in tests/unit/test_kernel_activity.py.)"""
     apps = tmp_path / "apps"
     apps.mkdir()
     (apps / "explorer.ipynb").write_text((ROOT / "apps" / "explorer.ipynb").read_text())
     cfg = config("serve")
-    assert cfg["MappingKernelManager"]["kernel_manager_class"] == "gearlab.serving.managers.YieldingKernelManager"
+    assert cfg["MappingKernelManager"]["kernel_manager_class"] == "gearlab.serving.managers.TurnTakingKernelManager"
     cfg["VoilaConfiguration"]["default_pool_size"] = 3
-    cfg["YieldingKernelManager"] = {"turns": 1}             # as on two cores, whatever this machine has
+    cfg["TurnTakingKernelManager"] = {"turns": 1}             # as on two cores, whatever this machine has
     (apps / "voila.json").write_text(json.dumps(cfg))
     OUTPUT.mkdir(parents=True, exist_ok=True)
     log = OUTPUT / "voila-yielding.log"
@@ -111,10 +103,10 @@ def test_the_pools_kernels_preheat_one_at_a_time_and_yield_the_cores_to_the_serv
                     kernels[c.pid] = c
             time.sleep(0.1)
         assert len(kernels) == 3, kernels
-        if pathlib.Path("/proc/self/autogroup").exists():          # Linux with autogroups
-            nice = {pid: autogroup_nice(pid) for pid in kernels}
-            assert set(nice.values()) == {19}, nice
-            assert autogroup_nice(proc.pid) == autogroup_nice("self")
+        if pathlib.Path("/proc/self/autogroup").exists():          # Linux with autogroups: each kernel a
+            nice = {pid: (pathlib.Path(f"/proc/{pid}/autogroup").read_text().split() or ["0"])[-1]
+                    for pid in kernels}                         # session of its own, at the default nice
+            assert set(nice.values()) == {"0"}, nice
     finally:
         stop(proc)
 

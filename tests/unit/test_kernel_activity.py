@@ -116,7 +116,7 @@ def test_the_lean_manager_starts_every_kernel_hardened_if_it_is_served():
 
 
 def test_a_pool_kernel_is_at_work_until_its_cpu_goes_quiet_or_it_settles(monkeypatch):
-    """YieldingKernelManager's turn-taking on a fake clock and fake CPU times: a pool kernel
+    """TurnTakingKernelManager's turn-taking on a fake clock and fake CPU times: a pool kernel
     using its core is at work; one that used less than ``quiet`` CPU s a second over the last
     second has done its preheating; one still busy ``settle`` s after its launch counts as done
     anyway (a kernel that never goes quiet cannot hold the pool back)."""
@@ -124,7 +124,7 @@ def test_a_pool_kernel_is_at_work_until_its_cpu_goes_quiet_or_it_settles(monkeyp
     clock, cpu = [100.0], {7: 0.0}
     monkeypatch.setattr(managers.time, "monotonic", lambda: clock[0])
     monkeypatch.setattr(managers, "_cpu_seconds", lambda pid: cpu.get(pid))
-    cls = managers.YieldingKernelManager
+    cls = managers.TurnTakingKernelManager
     monkeypatch.setattr(cls, "_at_work", [[7, clock[0], []]])
     manager = cls.__new__(cls)                      # the traits' defaults: quiet 0.05, settle 30
     manager._trait_values = {"quiet": 0.05, "settle": 30.0}
