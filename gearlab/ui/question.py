@@ -321,19 +321,20 @@ class Question(anywidget.AnyWidget):
         answer = answer[:MAX_ANSWER]
         if self._personal and not self.variant:
             self._choose(student or classroom.identify()[0])
-        self.attempts += 1
         verdict = judge(self.item, answer) if self.kind == "exercise" else self._predicted(answer)
         self._log(answer, verdict, attempt, student)
         # marks every text font has (an emoji font is not on every student's machine)
         mark = "<b style='color:#1a7f37'>✔</b>" if verdict.ok else (
             "<b style='color:#b00020'>✘</b>" if self.kind == "exercise" else "<b>▶</b>")
-        self.feedback = f"{mark} {html.escape(verdict.message)}"
-        if self.kind == "prediction":
-            self.explanation = self.item.explain()
-            self.state = "committed"
-        else:
-            self.state = "right" if verdict.ok else "wrong"
-            self.can_reveal = self.can_reveal or (not verdict.ok and self.attempts >= ATTEMPTS_BEFORE_SOLUTION)
+        with self.hold_sync():           # one message: the page never shows a verdict half drawn
+            self.attempts += 1
+            self.feedback = f"{mark} {html.escape(verdict.message)}"
+            if self.kind == "prediction":
+                self.explanation = self.item.explain()
+                self.state = "committed"
+            else:
+                self.state = "right" if verdict.ok else "wrong"
+                self.can_reveal = self.can_reveal or (not verdict.ok and self.attempts >= ATTEMPTS_BEFORE_SOLUTION)
         return verdict
 
     def _log(self, answer: str, verdict: Feedback | None, attempt: object, student: str | None) -> None:
