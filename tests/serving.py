@@ -16,8 +16,8 @@ from typing import Callable
 
 from gearlab.serving.settings import VOILA_FLAGS
 
-__all__ = ["VOILA_FLAGS", "CHROMIUM", "CHROMIUM_FLAGS", "OPEN", "DRAWN_JS", "AXE_TAGS", "axe_violations", "free_port", "start_voila", "stop",
-           "start_postgres"]
+__all__ = ["VOILA_FLAGS", "CHROMIUM", "CHROMIUM_FLAGS", "OPEN", "DRAWN_JS", "AXE_TAGS", "axe_violations",
+           "as_a_student", "free_port", "start_voila", "stop", "start_postgres"]
 
 #: Debian's Chromium, and the flags it needs headless on a closed network
 CHROMIUM = "/usr/bin/chromium"
@@ -36,8 +36,52 @@ AXE_TAGS = ["wcag2a", "wcag2aa", "wcag21a", "wcag21aa"]
 def axe_violations(page) -> list:
     """axe-core's violations (:data:`AXE_TAGS`) on a Playwright page now: [(rule, impact, [targets])]."""
     from axe_playwright_python.sync_playwright import Axe
-    result = Axe().run(page, options={"runOnly": {"type": "tag", "values": AXE_TAGS}})
+    # (only the violations' nodes come back: the passes' would double a scan's time on a long page)
+    result = Axe().run(page, options={"runOnly": {"type": "tag", "values": AXE_TAGS}, "resultTypes": ["violations"]})
     return [(v["id"], v["impact"], [n["target"] for n in v["nodes"]]) for v in result.response["violations"]]
+
+
+def as_a_student(page):
+    """On a drawn lesson page, do what a student does, yielding what was just done: ``"drawn"``
+    first, then ``"prediction committed"`` (its first prediction, the first choice), ``"answer
+    checked"`` (its first exercise, a wrong answer) and ``"worked solution revealed"`` (wrong
+    answers until it is offered), each as the page has it; a page without a prediction or an
+    exercise skips those steps. The widgets are found by role and name, as a screen reader finds
+    them (``gearlab.ui.question``)."""
+    # (Voila's placeholder, until a widget's view is drawn: the last cell may be there before it)
+    widgets_drawn = "() => !document.body.innerText.includes('Loading widget...')"
+    page.wait_for_function(widgets_drawn, timeout=180_000)
+    yield "drawn"
+    questions = page.locator(".gearlab-question")
+    prediction = questions.filter(has=page.get_by_role("button", name="Commit my prediction")).first
+    if prediction.count():
+        choices = prediction.get_by_role("radio")
+        (choices.first.check() if choices.count() else prediction.get_by_role("textbox").fill("1"))
+        prediction.get_by_role("button", name="Commit my prediction").click()
+        page.wait_for_function("q => q.dataset.state === 'committed'", arg=prediction.element_handle(),
+                               timeout=60_000)
+        prediction.locator(".gearlab-explanation").wait_for(state="visible", timeout=30_000)
+        page.wait_for_function(widgets_drawn, timeout=60_000)
+        yield "prediction committed"
+    exercise = questions.filter(has=page.get_by_role("button", name="Check", exact=True)).first
+    if not exercise.count():
+        return
+    choices, reveal = exercise.get_by_role("radio"), exercise.get_by_role("button", name="Show the worked solution")
+    for attempt in range(1, 2 * max(choices.count(), 1) + 3):      # a choice may be the right one: go round
+        if choices.count():
+            choices.nth((attempt - 1) % choices.count()).check()
+        else:
+            exercise.get_by_role("textbox").fill("123456789")
+        exercise.get_by_role("button", name="Check", exact=True).click()
+        page.wait_for_function(f"q => q.dataset.attempts === '{attempt}'", arg=exercise.element_handle(),
+                               timeout=60_000)
+        if attempt == 1:
+            yield "answer checked"
+        if reveal.is_visible():
+            break
+    reveal.click()
+    exercise.locator(".gearlab-solution").wait_for(state="visible", timeout=30_000)
+    yield "worked solution revealed"
 
 
 #: JavaScript ``i => d``: the drawn data of the i-th bqplot figure on the page (the longest

@@ -1,15 +1,15 @@
 """WCAG 2.1 AA in a real browser: axe-core (axe-playwright-python, tags wcag2a, wcag2aa, wcag21a,
 wcag21aa) finds no violation on the explorer, the noise dashboard, the class view and lessons 01
-and 02, served as `make app`, `make noise`, `make class` and `make lessons` serve them, each once
-drawn and again after the interactions a student makes; and the explorer works from the keyboard
-alone."""
+and 02 (every lesson: the every-lesson test of test_lessons.py, marked slow), served as `make app`,
+`make noise`, `make class` and `make lessons` serve them, each once drawn and again after the
+interactions a student makes; and the explorer works from the keyboard alone."""
 
 import time
 
 import pytest
 
 from helpers import OUTPUT
-from serving import axe_violations, start_voila, stop
+from serving import as_a_student, axe_violations, start_voila, stop
 
 OUT = OUTPUT / "browser"
 ROOT = OUTPUT.parent
@@ -77,29 +77,26 @@ def test_the_class_view_has_no_violations(class_server, browser):
     page.close()
 
 
-@pytest.mark.parametrize("lesson, exercise, answer", [("01_spur_pair", "Exercise 1.2.", "99 kHz"),
-                                                      ("02_mesh_stiffness", None, None)])
-def test_lessons_have_no_violations(lessons_server, browser, lesson, exercise, answer):
+@pytest.mark.parametrize("lesson, hides_the_mesh", [("01_spur_pair", True), ("02_mesh_stiffness", False)])
+def test_lessons_have_no_violations(lessons_server, browser, lesson, hides_the_mesh):
+    """Lessons 01 and 02 scanned drawn and after each step of ``serving.as_a_student`` (every
+    lesson: the every-lesson test of test_lessons.py, marked slow). Lesson 01's mesh picture,
+    which shows how many pairs carry the load, appears only once its prediction is committed
+    (kept as screenshots to look at)."""
     page = browser.new_page(viewport={"width": 1280, "height": 1000})
     page.goto(lessons_server + f"voila/render/{lesson}.ipynb", **OPEN)
-    page.wait_for_selector(".gearlab-mesh", timeout=180_000)
+    mesh = page.locator(".gearlab-mesh").first
+    mesh.wait_for(state="attached", timeout=180_000)
     page.wait_for_function("() => document.querySelectorAll('a[href=\"00_index.ipynb\"]').length >= 2",
                            timeout=180_000)                     # the last cell is on the page
-    clean(page, f"lesson {lesson} drawn")
-    if exercise:
-        q = page.locator(".gearlab-question", has_text=exercise)
-        q.locator("input.gearlab-answer").fill(answer)
-        q.locator("button.gearlab-check").click()
-        page.wait_for_function("q => q.dataset.attempts === '1'", arg=q.element_handle(), timeout=30_000)
-        clean(page, f"lesson {lesson} after a check")
-        for attempt in ("2", "3"):                              # three tries offer the worked solution
-            q.locator("input.gearlab-answer").fill(answer)
-            q.locator("button.gearlab-check").click()
-            page.wait_for_function(f"q => q.dataset.attempts === '{attempt}'", arg=q.element_handle(),
-                                   timeout=30_000)
-        q.get_by_role("button", name="Show the worked solution").click()
-        q.locator(".gearlab-solution").wait_for(state="visible", timeout=30_000)
-        clean(page, f"lesson {lesson} with a worked solution revealed")
+    for step in as_a_student(page):
+        if step == "drawn" and hides_the_mesh:
+            assert not mesh.is_visible(), "the mesh picture gives the prediction's answer away"
+        else:
+            mesh.wait_for(state="visible", timeout=30_000)
+        if hides_the_mesh and step in ("drawn", "prediction committed"):
+            page.screenshot(path=str(OUT / f"{lesson}_{step.replace(' ', '_')}.png"), full_page=True)
+        clean(page, f"lesson {lesson}, {step}")
     page.close()
 
 
