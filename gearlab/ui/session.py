@@ -7,7 +7,9 @@
 * pings the kernel every few seconds; when the kernel stops answering (it died and the server
   restarted it empty, or the server went away), it says so on the page and reloads it with the
   settings, which gives the student a fresh kernel. The reloaded page says the session was
-  restored.
+  restored. Stopped answering means over ``timeout_ms`` *and* as many pings as fit in it: a page
+  that its own script held for longer (a long layout, an accessibility checker's scan) keeps its
+  kernel.
 
 The ping comes from the page, so a tab that is closed stops pinging and its kernel can be culled.
 """
@@ -36,11 +38,15 @@ function render({ model, el }) {
   };
   model.on("change:query", address);
   address();
-  let answered = Date.now();
-  model.on("msg:custom", (msg) => { if (msg && msg.pong) answered = Date.now(); });
+  let answered = Date.now(), unanswered = 0;
+  model.on("msg:custom", (msg) => { if (msg && msg.pong) { answered = Date.now(); unanswered = 0; } });
   const timer = setInterval(() => {
     try { model.send({ ping: Date.now() }); } catch (e) { /* the connection is gone */ }
-    if (Date.now() - answered > model.get("timeout_ms")) {
+    // lost: no answer for timeout_ms and to as many pings as fit in it (a page whose own script
+    // held it for a while, its timer and the answers waiting, has not lost its kernel)
+    unanswered += 1;
+    if (Date.now() - answered > model.get("timeout_ms")
+        && unanswered > model.get("timeout_ms") / model.get("interval_ms")) {
       clearInterval(timer);
       banner.textContent = "⚠ The server lost this session (its kernel stopped). " +
                            "Reloading with your settings…";
