@@ -33,7 +33,7 @@ function render({ model, el }) {
   text.style.cssText = "margin:2px 8px;font-size:12px;color:#333;max-width:60em";
   const more = document.createElement("details"); more.className = "gearlab-alt-table";
   more.style.cssText = "margin:0 8px 6px;font-size:12px;color:#333";
-  const summary = document.createElement("summary"); summary.textContent = "numbers of this figure as a table";
+  const summary = document.createElement("summary");
   const body = document.createElement("div");
   more.append(summary, body); el.append(text, more);
   const name = () => {
@@ -46,7 +46,12 @@ function render({ model, el }) {
     for (const svg of fig.querySelectorAll("svg")) svg.setAttribute("aria-hidden", "true");
     return true;
   };
-  const update = () => { text.textContent = model.get("description"); body.innerHTML = model.get("table"); name(); };
+  const update = () => {
+    text.textContent = model.get("description"); body.innerHTML = model.get("table");
+    // named by its figure: three panels are not three alike "numbers of this figure"
+    summary.textContent = "numbers of “" + model.get("label") + "” as a table";
+    name();
+  };
   for (const trait of ["label", "description", "table"]) model.on("change:" + trait, update);
   update();
   // the figure is drawn after this view or later (and again when the panel is redrawn)

@@ -25,7 +25,8 @@ the page's first message has said who the student is; the answers, slips and wor
 that variant's, and the class log keeps it with each attempt.
 
 The verdict, the worked solution and a prediction's explanation are live regions (a screen reader
-announces them), and the answer field has a label of its own.
+announces them), and the answer field has a label of its own; the question's label ("Exercise
+1.2.") is part of the names of its field and its buttons ("Check Exercise 1.2.").
 """
 
 from __future__ import annotations
@@ -73,7 +74,9 @@ function render({ model, el }) {
                       "padding:8px 12px;margin:6px 0;max-width:820px;font-size:14px;background:#fbfcfe";
   const head = document.createElement("div");
   head.id = uid + "-q";
-  const ask = () => { head.innerHTML = "<b>" + model.get("label") + "</b> " + model.get("question"); };
+  // the label ("Exercise 1.2.") also names the answer field and the buttons: a page of exercises
+  // is not a list of identical "Check" buttons to a screen reader
+  const ask = () => { head.innerHTML = "<b id='" + uid + "-l'>" + model.get("label") + "</b> " + model.get("question"); };
   ask();
   model.on("change:question", ask);            // a student's own variant, once the kernel knows who
   box.appendChild(head);
@@ -101,7 +104,8 @@ function render({ model, el }) {
     input.type = "text"; input.className = "gearlab-answer"; input.id = uid + "-a";
     input.setAttribute("aria-describedby", head.id);
     const label = document.createElement("label");
-    label.htmlFor = input.id; label.textContent = model.get("answer_label");
+    label.htmlFor = input.id; label.id = uid + "-al"; label.textContent = model.get("answer_label");
+    input.setAttribute("aria-labelledby", label.id + " " + uid + "-l");
     row.appendChild(label);
     input.placeholder = model.get("placeholder");
     input.style.cssText = "width:220px;padding:3px 6px;font-size:14px";
@@ -111,8 +115,9 @@ function render({ model, el }) {
     read.set = (v) => { input.value = v; };
   }
   const button = document.createElement("button");
-  button.className = "gearlab-check";
+  button.className = "gearlab-check"; button.id = uid + "-c";
   button.textContent = model.get("button");
+  button.setAttribute("aria-labelledby", button.id + " " + uid + "-l");
   button.style.cssText = "padding:3px 14px;font-size:14px;cursor:pointer";
   row.appendChild(button);
   box.appendChild(row);
@@ -122,8 +127,9 @@ function render({ model, el }) {
   feedback.setAttribute("aria-atomic", "true");
   box.appendChild(feedback);
   const reveal = document.createElement("button");
-  reveal.className = "gearlab-reveal";
+  reveal.className = "gearlab-reveal"; reveal.id = uid + "-r";
   reveal.textContent = "Show the worked solution";
+  reveal.setAttribute("aria-labelledby", reveal.id + " " + uid + "-l");
   reveal.style.cssText = "margin-top:6px;padding:2px 10px;cursor:pointer";
   box.appendChild(reveal);
   const solution = document.createElement("div");

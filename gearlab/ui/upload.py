@@ -47,8 +47,14 @@ function render({ model, el }) {
     }
     model.send({ name: file.name, size: file.size }, undefined, [await file.arrayBuffer()]);
   });
-  label.append(name, input, note);
-  el.appendChild(label);
+  // the limit (or a refusal) describes the file field; it is not part of its name
+  note.id = "gearlab-upload-" + Math.random().toString(36).slice(2, 10);
+  input.setAttribute("aria-describedby", note.id);
+  label.append(name, input);
+  const row = document.createElement("div");
+  row.style.cssText = "display:flex;gap:8px;align-items:center;flex-wrap:wrap";
+  row.append(label, note);
+  el.appendChild(row);
 }
 export default { render };
 """
