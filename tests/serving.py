@@ -41,46 +41,60 @@ def axe_violations(page) -> list:
     return [(v["id"], v["impact"], [n["target"] for n in v["nodes"]]) for v in result.response["violations"]]
 
 
-def as_a_student(page):
-    """On a drawn lesson page, do what a student does, yielding what was just done: ``"drawn"``
-    first, then ``"prediction committed"`` (its first prediction, the first choice), ``"answer
-    checked"`` (its first exercise, a wrong answer) and ``"worked solution revealed"`` (wrong
-    answers until it is offered), each as the page has it; a page without a prediction or an
-    exercise skips those steps. The widgets are found by role and name, as a screen reader finds
-    them (``gearlab.ui.question``)."""
-    # (Voila's placeholder, until a widget's view is drawn: the last cell may be there before it)
-    widgets_drawn = "() => !document.body.innerText.includes('Loading widget...')"
-    page.wait_for_function(widgets_drawn, timeout=180_000)
+def as_a_student(page, notebook, timeout: float = 120_000):
+    """On the page of the lesson ``notebook`` (a path), do what a student does, yielding what was
+    just done: ``"drawn"`` (once every widget is, and every question the notebook makes), then
+    ``"prediction committed"`` (its first prediction, the first choice), ``"answer checked"`` (its
+    first exercise, a wrong answer) and ``"worked solution revealed"`` (wrong answers until it is
+    offered), each as the page has it; a notebook without a prediction or an exercise skips those
+    steps. The widgets are found by role and name, as a screen reader finds them
+    (``gearlab.ui.question``); each action and what it waits for is bounded by ``timeout`` (ms)."""
+    import json
+    import re
+    code = "".join("".join(c["source"]) for c in json.loads(pathlib.Path(notebook).read_text())["cells"]
+                   if c["cell_type"] == "code")
+    predictions, exercises = (len(re.findall(rf"\b{kind}\('", code)) for kind in ("predict", "exercise"))
+    # Voila mounts the widgets' outputs (its placeholders first) after the page's last cell is
+    # there, and each question draws itself later still
+    widgets_drawn = f"""() => !document.querySelector('script[type="application/vnd.voila.cell-output+json"]')
+        && !document.body.innerText.includes('Loading widget...')
+        && document.querySelectorAll('.gearlab-question').length >= {predictions + exercises}"""
+    page.wait_for_function(widgets_drawn, timeout=timeout)
     yield "drawn"
     questions = page.locator(".gearlab-question")
-    prediction = questions.filter(has=page.get_by_role("button", name="Commit my prediction")).first
-    if prediction.count():
+    commit = page.get_by_role("button", name="Commit my prediction")
+    prediction = questions.filter(has=commit).first
+    if predictions:
         choices = prediction.get_by_role("radio")
-        (choices.first.check() if choices.count() else prediction.get_by_role("textbox").fill("1"))
-        prediction.get_by_role("button", name="Commit my prediction").click()
+        if choices.count():
+            choices.first.check(timeout=timeout)
+        else:
+            prediction.get_by_role("textbox").fill("1", timeout=timeout)
+        prediction.locator(commit).click(timeout=timeout)
         page.wait_for_function("q => q.dataset.state === 'committed'", arg=prediction.element_handle(),
-                               timeout=60_000)
-        prediction.locator(".gearlab-explanation").wait_for(state="visible", timeout=30_000)
-        page.wait_for_function(widgets_drawn, timeout=60_000)
+                               timeout=timeout)
+        prediction.locator(".gearlab-explanation").wait_for(state="visible", timeout=timeout)
+        page.wait_for_function(widgets_drawn, timeout=timeout)
         yield "prediction committed"
-    exercise = questions.filter(has=page.get_by_role("button", name="Check", exact=True)).first
-    if not exercise.count():
+    check = page.get_by_role("button", name=re.compile(r"^Check Exercise"))
+    exercise = questions.filter(has=check).first
+    if not exercises:
         return
     choices, reveal = exercise.get_by_role("radio"), exercise.get_by_role("button", name="Show the worked solution")
     for attempt in range(1, 2 * max(choices.count(), 1) + 3):      # a choice may be the right one: go round
         if choices.count():
-            choices.nth((attempt - 1) % choices.count()).check()
+            choices.nth((attempt - 1) % choices.count()).check(timeout=timeout)
         else:
-            exercise.get_by_role("textbox").fill("123456789")
-        exercise.get_by_role("button", name="Check", exact=True).click()
+            exercise.get_by_role("textbox").fill("123456789", timeout=timeout)
+        exercise.locator(check).click(timeout=timeout)
         page.wait_for_function(f"q => q.dataset.attempts === '{attempt}'", arg=exercise.element_handle(),
-                               timeout=60_000)
+                               timeout=timeout)
         if attempt == 1:
             yield "answer checked"
         if reveal.is_visible():
             break
-    reveal.click()
-    exercise.locator(".gearlab-solution").wait_for(state="visible", timeout=30_000)
+    reveal.click(timeout=timeout)
+    exercise.locator(".gearlab-solution").wait_for(state="visible", timeout=timeout)
     yield "worked solution revealed"
 
 

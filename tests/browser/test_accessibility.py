@@ -1,8 +1,8 @@
 """WCAG 2.1 AA in a real browser: axe-core (axe-playwright-python, tags wcag2a, wcag2aa, wcag21a,
-wcag21aa) finds no violation on the explorer, the noise dashboard, the class view and lessons 01
-and 02 (every lesson: the every-lesson test of test_lessons.py, marked slow), served as `make app`,
-`make noise`, `make class` and `make lessons` serve them, each once drawn and again after the
-interactions a student makes; and the explorer works from the keyboard alone."""
+wcag21aa) finds no violation on the explorer, the noise dashboard, the class view and every lesson
+(lessons 00 and 03-99 with the slow tests), served as `make app`, `make noise`, `make class` and
+`make lessons` serve them, each once drawn and again after the interactions a student makes; and
+the explorer works from the keyboard alone."""
 
 import time
 
@@ -77,24 +77,28 @@ def test_the_class_view_has_no_violations(class_server, browser):
     page.close()
 
 
-@pytest.mark.parametrize("lesson, hides_the_mesh", [("01_spur_pair", True), ("02_mesh_stiffness", False)])
-def test_lessons_have_no_violations(lessons_server, browser, lesson, hides_the_mesh):
-    """Lessons 01 and 02 scanned drawn and after each step of ``serving.as_a_student`` (every
-    lesson: the every-lesson test of test_lessons.py, marked slow). Lesson 01's mesh picture,
-    which shows how many pairs carry the load, appears only once its prediction is committed
-    (kept as screenshots to look at)."""
+#: every lesson page; lessons 01 and 02 in the default suite, the others with the slow tests (CI)
+LESSONS = [name if name[:2] in ("01", "02") else pytest.param(name, marks=pytest.mark.slow)
+           for name in sorted(p.stem for p in (ROOT / "lessons").glob("*.ipynb"))]
+
+
+@pytest.mark.parametrize("lesson", LESSONS)
+def test_lessons_have_no_violations(lessons_server, browser, lesson):
+    """Every lesson page, one at a time, scanned drawn and after each step of
+    ``serving.as_a_student`` (a prediction committed, an answer checked, a worked solution
+    revealed). Lesson 01's mesh picture, which shows how many pairs carry the load, appears only
+    once its prediction is committed (kept as screenshots to look at)."""
     page = browser.new_page(viewport={"width": 1280, "height": 1000})
-    page.goto(lessons_server + f"voila/render/{lesson}.ipynb", **OPEN)
+    # (Voila streams the cells: the document is complete once the last has run)
+    page.goto(lessons_server + f"voila/render/{lesson}.ipynb", wait_until="domcontentloaded", timeout=300_000)
     mesh = page.locator(".gearlab-mesh").first
-    mesh.wait_for(state="attached", timeout=180_000)
-    page.wait_for_function("() => document.querySelectorAll('a[href=\"00_index.ipynb\"]').length >= 2",
-                           timeout=180_000)                     # the last cell is on the page
-    for step in as_a_student(page):
-        if step == "drawn" and hides_the_mesh:
+    for step in as_a_student(page, ROOT / "lessons" / f"{lesson}.ipynb", timeout=300_000):
+        if lesson.startswith("01") and step == "drawn":
+            mesh.wait_for(state="attached", timeout=60_000)
             assert not mesh.is_visible(), "the mesh picture gives the prediction's answer away"
-        else:
-            mesh.wait_for(state="visible", timeout=30_000)
-        if hides_the_mesh and step in ("drawn", "prediction committed"):
+        elif lesson[:2] in ("01", "02"):
+            mesh.locator("svg text", has_text="pinion").first.wait_for(timeout=60_000)
+        if lesson.startswith("01") and step in ("drawn", "prediction committed"):
             page.screenshot(path=str(OUT / f"{lesson}_{step.replace(' ', '_')}.png"), full_page=True)
         clean(page, f"lesson {lesson}, {step}")
     page.close()

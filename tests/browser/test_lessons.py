@@ -152,9 +152,13 @@ def test_every_lesson_renders_without_an_error(lessons_server, browser):
             page.screenshot(path=str(OUT / f"lesson_{pathlib.Path(name).stem}.png"), full_page=True)
             raise AssertionError(f"{name} was not drawn to its end in 300 s") from None
         times[name] = round(time.perf_counter() - t0, 1)
-        if name[:2] in ("01", "02"):                   # a prediction first, and the mesh picture names the pair
+        if name[:2] in ("01", "02"):                   # a prediction first
             page.locator(".gearlab-question", has_text="Predict first.").first.wait_for(timeout=60_000)
+        if name[:2] == "02":                           # the mesh picture names the pair
             page.locator(".gearlab-mesh svg text", has_text="pinion").first.wait_for(timeout=60_000)
+        if name[:2] == "01":                           # and waits for lesson 01's prediction, whose answer it shows
+            page.locator(".gearlab-mesh").first.wait_for(state="attached", timeout=60_000)
+            assert not page.locator(".gearlab-mesh").first.is_visible(), "the mesh picture gives the answer away"
         if name in explorers:                          # the run's summary, which says how it started
             page.wait_for_selector("text=teeth out of contact", timeout=120_000)
         body = page.inner_text("body")
