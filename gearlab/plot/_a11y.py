@@ -16,6 +16,7 @@ CSS = f"""
 .jupyter-widgets button:focus-visible, .jupyter-widgets select:focus-visible,
 .jupyter-widgets input[type=checkbox]:focus-visible, .jupyter-widgets summary:focus-visible,
 .gearlab-mesh button:focus-visible, .gearlab-mesh input:focus-visible, .gearlab-alt-table summary:focus-visible,
+.gearlab-question button:focus-visible, .gearlab-question input:focus-visible,
 .noUi-handle:focus-visible, .widget-readout:focus-visible, .jp-OutputArea-output:focus-visible {{
   outline: 3px solid {FOCUS} !important; outline-offset: 2px !important; box-shadow: none !important;
 }}

@@ -144,6 +144,39 @@ def test_the_explorer_from_the_keyboard_alone(voila, browser):
     page.close()
 
 
+def test_lesson_01_from_the_keyboard_alone(lessons_server, browser):
+    """From the top of lesson 01, Tab, arrows, Space and Enter alone commit the prediction (the mesh
+    picture then appears) and answer Exercise 1.2 right; each focused control shows a focus ring
+    (kept as screenshots to look at)."""
+    page = browser.new_page(viewport={"width": 1280, "height": 1000})
+    page.goto(lessons_server + "voila/render/01_spur_pair.ipynb", **OPEN)
+    prediction = page.locator(".gearlab-question", has_text="Predict first.").first
+    prediction.wait_for(timeout=180_000)
+    page.wait_for_function("() => document.querySelectorAll('.gearlab-question').length >= 3", timeout=120_000)
+    assert not page.locator(".gearlab-mesh").first.is_visible()        # hidden until the commit
+    _tab_to(page, "el => el.type === 'radio'")
+    page.keyboard.press("ArrowDown")                                    # the second choice
+    assert page.evaluate("() => document.activeElement.checked")
+    _tab_to(page, "el => el.textContent.trim() === 'Commit my prediction'", most=10)
+    assert page.evaluate("() => getComputedStyle(document.activeElement).outlineWidth") == "3px"
+    page.screenshot(path=str(OUT / "keyboard_lesson01_commit.png"))
+    page.keyboard.press("Enter")
+    page.wait_for_function("q => q.dataset.state === 'committed'", arg=prediction.element_handle(), timeout=60_000)
+    page.locator(".gearlab-mesh svg text", has_text="pinion").first.wait_for(timeout=60_000)
+    in_exercise = "el.closest('.gearlab-question')?.textContent.includes('Exercise 1.2.')"
+    _tab_to(page, f"el => el.type === 'text' && {in_exercise}")
+    assert page.evaluate("() => getComputedStyle(document.activeElement).outlineWidth") == "3px"
+    page.keyboard.type("1.65 kHz")
+    _tab_to(page, f"el => el.tagName === 'BUTTON' && el.textContent.trim() === 'Check' && {in_exercise}", most=5)
+    assert page.evaluate("() => getComputedStyle(document.activeElement).outlineWidth") == "3px"
+    page.keyboard.press("Enter")
+    exercise = page.locator(".gearlab-question", has_text="Exercise 1.2.")
+    page.wait_for_function("q => q.dataset.state === 'right'", arg=exercise.element_handle(), timeout=60_000)
+    assert "is right" in exercise.get_by_role("status").inner_text()
+    page.screenshot(path=str(OUT / "keyboard_lesson01_answered.png"))
+    page.close()
+
+
 def test_reduced_motion_starts_the_mesh_animation_paused(lessons_server, browser):
     context = browser.new_context(viewport={"width": 1200, "height": 1000}, reduced_motion="reduce")
     page = context.new_page()
