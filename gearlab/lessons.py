@@ -900,7 +900,8 @@ PREDICTIONS: dict[str, Prediction] = {
         "With per-tooth errors on the 33/26 study pair at 2000 rpm, how far from f_m (in Hz) do you expect the "
         "nearest sideband of the <b>pinion</b>'s teeth?",
         (), "The pinion turns at 2000/60 = 33.3 Hz, so its errors repeat every 30 ms and put lines at "
-            "f_m ± 33.3 Hz (and the gear's at ± 42.3 Hz). Find them in the spectrum below.",
+            "f_m ± 33.3 Hz (and the gear's at ± 42.3 Hz). Find them in the spectrum below, named by shaft order: "
+            "the line 200 Hz below f_m is the pinion's 6th order, 6 × 33.3 Hz.",
         expected=lambda: 2000 / 60, unit="Hz", rel_tol=0.05),
     "07-poincare": Prediction(
         "Deterministic, settled run: is its Poincaré section (the state once per mesh period) one point, "

@@ -53,7 +53,7 @@ def test_random_waviness_lines_rise_six_db_per_doubling_in_the_linear_model():
 
 
 def test_shaft_orders_past_five_are_named(study):
-    """Lesson 06: the line 200 Hz below f_m is the pinion's 6th order."""
+    """Lesson 06 (its prediction's explanation): the line 200 Hz below f_m is the pinion's 6th order."""
     r = gearlab.simulate(*study, Scenario(random_error=True, noise_model="per-tooth"), duration=1.0)
     labels = {round(p.offset): p.label for p in gearlab.psd(r, "dte", "displacement").peaks(harmonics=(1,))}
     assert labels.get(-200) == "f_m − 6×f_pinion" and labels.get(200) == "f_m + 6×f_pinion"
