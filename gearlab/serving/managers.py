@@ -166,9 +166,9 @@ class LeanMappingKernelManager(AsyncMappingKernelManager):
             503, if the server keeps ``max_kernels`` and every one of them has a page open.
         """
         self._had_page &= set(self.list_kernel_ids())        # (those shut down since)
-        oldest = None
         if kwargs.get("kernel_id") in self:                   # (an existing kernel: jupyter-server's to reuse)
             return await super().start_kernel(*args, **kwargs)
+        oldest = None
         kernel_id = kwargs.setdefault("kernel_id", str(uuid.uuid4()))
         # a kernel is listed before it is ready (and before start_kernel returns): counted once
         kept = len((set(self.list_kernel_ids()) | self._starting) - self._leaving)
@@ -176,11 +176,10 @@ class LeanMappingKernelManager(AsyncMappingKernelManager):
             closed = [k for k in self.list_kernel_ids()
                       if k in self._had_page and k not in self._leaving and not self._kernel_connections.get(k)]
             if not closed:
-                n = kept
-                message = (f"Too many pages open: this server keeps {n} page{'s' * (n > 1)} running at once and "
+                message = (f"Too many pages open: this server keeps {kept} page{'s' * (kept > 1)} running at once and "
                            f"every one is still open. Close a tab of this course you no longer need, or wait a "
                            f"few minutes, then reload this page.")
-                self.log.warning("gearlab: a page refused, %d kernels with their pages open (max_kernels)", n)
+                self.log.warning("gearlab: a page refused, %d kernels with their pages open (max_kernels)", kept)
                 raise HTTPError(503, message, reason=message)           # (Voila's error page shows the reason)
             oldest = min(closed, key=lambda k: self._kernels[k].last_activity)
             self._leaving.add(oldest)
