@@ -6,9 +6,10 @@ of :mod:`gearlab.serving.settings`, its preheated pool, ``max_kernels`` 40), wai
 then times one student's first dashboard in Chromium (the page opened until its three panels are
 drawn, ``DRAWN_JS``) three times alone, each in a fresh browser context. Then ``--loads`` page
 loads come at once, as one flooding student's script would send them: plain HTTP GETs of the
-page (``get``: each renders the notebook in a kernel of its own, and no page ever connects to
-it), or headless pages that open and close (``pages``: each one's kernel then has a closed page,
-which the cap may take for a new page). Two seconds in, the other student opens the dashboard
+page from another address (``get``, from ``--source``: each renders the notebook in a kernel of
+its own and no page ever connects to it, unless the server's pace for that address refuses it),
+or headless pages that open and close (``pages``, from the server's own unpaced 127.0.0.1: each
+one's kernel then has a closed page, which the cap may take for a new page). Two seconds in, the other student opens the dashboard
 again. Printed: the first dashboard alone (median of three) and during the flood, their ratio
 (the target: within 2x), what the flood's loads got (HTTP codes, or why none came), the kernels
 the server kept at the end and their memory. ``--voila-option`` changes a setting (for example the
@@ -21,13 +22,13 @@ import argparse
 import asyncio
 import collections
 import concurrent.futures
+import http.client
 import pathlib
 import statistics
 import sys
 import threading
 import time
-import urllib.error
-import urllib.request
+import urllib.parse
 
 import psutil
 from playwright.sync_api import TimeoutError as PlaywrightTimeout, sync_playwright
@@ -72,16 +73,20 @@ def first_dashboard(browser, url: str, log: pathlib.Path | None = None) -> float
         context.close()
 
 
-def get(url: str) -> str:
-    """One plain page load: its HTTP status (the whole page read), or the error."""
+def get(url: str, source: str) -> str:
+    """One plain page load from address ``source``: its HTTP status (the whole page read), or
+    the error."""
+    address = urllib.parse.urlsplit(url)
+    connection = http.client.HTTPConnection(address.hostname, address.port, timeout=600, source_address=(source, 0))
     try:
-        with urllib.request.urlopen(url, timeout=600) as response:
-            response.read()
-            return str(response.status)
-    except urllib.error.HTTPError as exc:
-        return str(exc.code)
+        connection.request("GET", address.path or "/")
+        response = connection.getresponse()
+        response.read()
+        return str(response.status)
     except OSError as exc:
         return type(exc).__name__
+    finally:
+        connection.close()
 
 
 async def _pages(url: str, n: int) -> list[str]:
@@ -111,18 +116,21 @@ async def _pages(url: str, n: int) -> list[str]:
             await browser.close()
 
 
-def flood(url: str, n: int, kind: str) -> list[str]:
+def flood(url: str, n: int, kind: str, source: str) -> list[str]:
     """What each of ``n`` page loads at once got (see the module doc)."""
     if kind == "pages":
         return asyncio.run(_pages(url, n))
     with concurrent.futures.ThreadPoolExecutor(n) as loads:
-        return list(loads.map(get, [url] * n))
+        return list(loads.map(get, [url] * n, [source] * n))
 
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--loads", type=int, default=50)
     parser.add_argument("--flood", choices=("get", "pages"), default="get")
+    parser.add_argument("--source", default="127.0.0.2", metavar="ADDRESS",
+                        help="the address the GETs come from: a machine of its own, as a flooding student's on a "
+                             "class's network (the server's own 127.0.0.1 is not paced)")
     parser.add_argument("--voila-option", action="append", default=[], metavar="--Class.trait=VALUE",
                         help="a Voila option over make serve's settings (repeatable), e.g. "
                              "--MappingKernelManager.kernel_manager_class=jupyter_server.services.kernels."
@@ -154,7 +162,7 @@ def main() -> None:
             t0 = time.perf_counter()
 
             def loads_at_once() -> None:
-                done["got"] = flood(url, args.loads, args.flood)
+                done["got"] = flood(url, args.loads, args.flood, args.source)
                 done["took"] = time.perf_counter() - t0
             loads = threading.Thread(target=loads_at_once)
             loads.start()

@@ -51,6 +51,8 @@ TABLE: dict[str, tuple[Any, Any, Any]] = {
     "Voila.kernel_websocket_connection_class": (_METER, _METER, None),
     "ServerApp.kernel_websocket_connection_class": (None, None, _METER),
     "MeteredConnection.rate": (None, 5, 5),
+    # a class's server paces the pages each client address opens (4 at once, then 6 a minute)
+    "Voila.identity_provider_class": (None, "gearlab.serving.pacing.PacedIdentityProvider", None),
     # a hub student's server shows the course's files read-only, and serves Voila only: no
     # terminal, no kernel started nor code run from the REST API (gearlab.hubauth), and on a
     # page's kernel connection only the widgets' messages (as Voila's own server)

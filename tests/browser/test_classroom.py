@@ -366,3 +366,44 @@ def test_a_server_keeps_max_kernels_a_new_page_taking_the_kernel_of_a_closed_one
     assert refused is not None and refused.code == 503
     assert "keeps 2 pages running at once and every one is still open. Close a tab" in refused.response.body.decode()
     assert redrawn is not None
+
+
+def test_a_class_server_paces_the_pages_each_address_opens_and_the_others_are_served(tmp_path):
+    """A class's server (the ``serve`` settings' identity provider, here 2 pages at once) serves
+    one address its first pages and refuses the next with HTTP 429 and a message saying how long
+    to wait, while another address and the server's own machine are still served."""
+    import http.client
+    import nbformat
+    OUTPUT.mkdir(parents=True, exist_ok=True)
+    notebook = tmp_path / "page.ipynb"
+    nb = nbformat.v4.new_notebook(metadata={"kernelspec": {"name": "python3", "display_name": "Python 3",
+                                                           "language": "python"}})
+    nb.cells = [nbformat.v4.new_code_cell("print('drawn')")]
+    nbformat.write(nb, notebook)
+    log = OUTPUT / "voila-pacing.log"
+    provider = config("serve")["Voila"]["identity_provider_class"]
+    proc, url = start_voila(notebook, log, flags=(f"--Voila.identity_provider_class={provider}",
+                                                  "--PacedIdentityProvider.burst=2",
+                                                  "--PacedIdentityProvider.per_minute=0.5"))
+    port = int(url.rsplit(":", 1)[1].strip("/"))
+
+    def get(source: str) -> tuple[int, str]:
+        connection = http.client.HTTPConnection("127.0.0.1", port, timeout=180, source_address=(source, 0))
+        try:
+            connection.request("GET", "/")
+            response = connection.getresponse()
+            return response.status, response.read().decode()
+        finally:
+            connection.close()
+    try:
+        flood = [get("127.0.0.2") for _ in range(3)]
+        other, own = get("127.0.0.3"), [get("127.0.0.1") for _ in range(3)]
+    finally:
+        stop(proc)
+    assert [status for status, _ in flood] == [200, 200, 429], flood
+    assert all("drawn" in page for _, page in flood[:2])
+    assert "Too many pages opened from your address" in flood[2][1] and "Wait 120 s" in flood[2][1]
+    assert "drawn" not in flood[2][1]
+    assert other[0] == 200 and "drawn" in other[1]
+    assert [status for status, _ in own] == [200] * 3
+    assert "a page for 127.0.0.2 refused" in log.read_text()
