@@ -139,7 +139,7 @@ def main() -> None:
     if args.loads < 1:
         parser.error("--loads must be >= 1")
     settings = config("serve")
-    pool, cap = settings["VoilaConfiguration"]["default_pool_size"], settings["LeanMappingKernelManager"]["max_kernels"]
+    pool, cap = settings["VoilaConfiguration"]["default_pool_size"], settings["CappedKernelManager"]["max_kernels"]
     out = ROOT / "test-output" / "bench"
     out.mkdir(parents=True, exist_ok=True)
     log = out / "voila-flood.log"

@@ -24,6 +24,9 @@ process of its own, as on a machine of its own, reading only the kernel's idle s
 sends. The script then first runs one student alone and prints the others' p95 against the one
 student's, the figure a hammering page must not double. ``--share S`` serves the pool's kernels
 with ``GEARLAB_MAX_SHARE=S`` instead of the class server's, to size a class's share of a core.
+``--set Class.trait=VALUE`` changes one of the class server's settings (a JSON value, else a
+string), e.g. to take out one of gearlab's overrides and measure what it buys (the meter:
+``--set Voila.kernel_websocket_connection_class=jupyter_server.services.kernels.connection.channels.ZMQChannelsWebsocketConnection``).
 """
 
 from __future__ import annotations
@@ -195,7 +198,8 @@ def pct(values, q):
     return values[min(len(values) - 1, round(q * (len(values) - 1)))] if values else float("nan")
 
 
-def run(n: int, duration: float, hammers: int = 0, flood: bool = False, share: str | None = None) -> dict:
+def run(n: int, duration: float, hammers: int = 0, flood: bool = False, share: str | None = None,
+        changes: tuple[str, ...] = ()) -> dict:
     out_dir = ROOT / "test-output" / "bench"
     out_dir.mkdir(parents=True, exist_ok=True)
     with tempfile.TemporaryDirectory() as tmp:
@@ -207,6 +211,14 @@ def run(n: int, duration: float, hammers: int = 0, flood: bool = False, share: s
         settings["VoilaConfiguration"]["default_pool_size"] = n
         if share is not None:
             settings["VoilaKernelManager"]["default_env_variables"]["GEARLAB_MAX_SHARE"] = share
+        for change in changes:
+            name, _, value = change.partition("=")
+            section, _, trait = name.partition(".")
+            try:
+                value = json.loads(value)
+            except ValueError:
+                pass                                     # (a string: a class's name)
+            settings.setdefault(section, {})[trait] = value
         (config / "voila.json").write_text(json.dumps(settings))
         refill = settings["VoilaKernelManager"]["fill_delay"]
         log = out_dir / f"voila-load-{n}.log"
@@ -243,17 +255,21 @@ def main():
                                     "GEARLAB_MAX_SHARE; by default the class server's)")
     ap.add_argument("--flood", action="store_true",
                     help="the hammering students send a change every 10 ms without waiting for the kernel")
+    ap.add_argument("--set", action="append", default=[], metavar="Class.trait=VALUE", dest="changes",
+                    help="one of the class server's settings changed (repeatable)")
     args = ap.parse_args()
+    if any("=" not in c or "." not in c.partition("=")[0] for c in args.changes):
+        ap.error("--set takes Class.trait=VALUE")
     if max(args.students) > 40 or args.duration > 600 or not 0 <= args.hammer < min(args.students):
         raise SystemExit("bounded: at most 40 students and 600 s, and fewer hammering than students")
     alone = None
     if args.hammer:
-        alone = pct([x * 1e3 for x in run(1, args.duration, share=args.share)["latency"]], 0.95)
+        alone = pct([x * 1e3 for x in run(1, args.duration, share=args.share, changes=args.changes)["latency"]], 0.95)
         print(f"one student alone: update p95 {alone:.0f} ms")
     print(f"classroom load test: apps/explorer.ipynb served as `make serve`, {psutil.cpu_count()} cores, "
-          f"{args.duration:g} s of changes per class")
+          f"{args.duration:g} s of changes per class" + "".join(f", {c}" for c in args.changes))
     for n in args.students:
-        r = run(n, args.duration, args.hammer, args.flood, args.share)
+        r = run(n, args.duration, args.hammer, args.flood, args.share, tuple(args.changes))
         lat = [x * 1e3 for x in r["latency"]]
         first = r["first"] or [float("nan")]
         print(f"\n{n} students (pool of {n} preheated in {r['pool']:.0f} s):")

@@ -43,8 +43,8 @@ singleuser:
     - jupyterhub-singleuser
     - --VoilaConfiguration.show_tracebacks=False
     - --VoilaConfiguration.strip_sources=True
-    - --ServerApp.kernel_manager_class=gearlab.serving.managers.LeanMappingKernelManager
-    - --LeanMappingKernelManager.max_kernels=3
+    - --ServerApp.kernel_manager_class=gearlab.serving.managers.CappedKernelManager
+    - --CappedKernelManager.max_kernels=3
     - --MappingKernelManager.cull_idle_timeout=120
     - --MappingKernelManager.cull_interval=30
     - --MappingKernelManager.cull_connected=False

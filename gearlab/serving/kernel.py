@@ -2,7 +2,7 @@
 versions sent to the page, a memory cap), and in a preheated kernel the loading (at the lowest
 priority) and the wait for a student's request.
 
-The server's kernel manager (:class:`gearlab.serving.managers.LeanMappingKernelManager`) starts
+The server's kernel manager (:class:`gearlab.serving.managers.CappedKernelManager`) starts
 every kernel with :data:`KERNEL_ARGUMENTS`, which load this module as an IPython extension:
 :func:`load_ipython_extension` hardens the kernel if it is served. Importing it changes nothing.
 (Starting servers and driving browsers is the tests' and benchmarks' business:

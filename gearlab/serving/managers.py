@@ -1,8 +1,7 @@
-"""The kernel managers of gearlab's servers: :class:`LeanMappingKernelManager` (every server's:
-a cap on its kernels, a lean reading of their activity, a culler that never takes the kernel of
-a page being drawn, a pool that never makes a page wait for its refill, each kernel started
-hardened) and :class:`TurnTakingKernelManager` (a class server's
-kernels: the pool preheats a few at a time).
+"""The kernel managers of gearlab's servers: :class:`CappedKernelManager` (every server's: a cap
+on its kernels, a culler that never takes the kernel of a page being drawn, a pool that never
+makes a page wait for its refill, each kernel started hardened) and
+:class:`TurnTakingKernelManager` (a class server's kernels: the pool preheats a few at a time).
 A server-side module: the settings name them (:mod:`gearlab.serving.settings`)."""
 
 from __future__ import annotations
@@ -20,7 +19,7 @@ from traitlets import Float, Int, Set
 from .client import open_clients
 from .kernel import KERNEL_ARGUMENTS
 
-__all__ = ["TurnTakingKernelManager", "LeanMappingKernelManager"]
+__all__ = ["TurnTakingKernelManager", "CappedKernelManager"]
 
 
 def _cpu_seconds(pid: int) -> float | None:
@@ -85,20 +84,8 @@ class TurnTakingKernelManager(ServerKernelManager):
         return len(kept) < before
 
 
-class LeanMappingKernelManager(AsyncMappingKernelManager):
-    """jupyter-server's manager of a server's kernels, reading a kernel's activity (what the idle
-    culler goes by) from the headers of its IOPub messages alone.
-
-    The server reads every message each kernel publishes to record when it was last active and
-    whether it is busy; jupyter-server's own reading checks each message's signature and parses
-    its dates, and parses a status message twice. With twenty students it was the largest share
-    of the one server process's time after relaying the messages themselves (30 % with two
-    pages sending changes nonstop, measured with py-spy). Here the header, the parent's header
-    and a status message's content are unpacked and nothing else; what is recorded, and when, is
-    jupyter-server's (``untracked_message_types``, a busy kernel active throughout, a status
-    after start read as idle). A message it cannot read is logged and skipped: an exception in
-    the stream's callback would leave every later message unread (pyzmq's ``ZMQStream``), the
-    kernel's state and activity frozen.
+class CappedKernelManager(AsyncMappingKernelManager):
+    """jupyter-server's manager of a server's kernels, with a cap on them.
 
     The idle culler takes a kernel no page is connected to once it has been idle for
     ``cull_idle_timeout``, but never one whose page Voila is still drawing
@@ -212,31 +199,3 @@ class LeanMappingKernelManager(AsyncMappingKernelManager):
             kernel.last_activity = utcnow()
             return
         await super().cull_kernel_if_idle(kernel_id)
-
-    def start_watching_activity(self, kernel_id: str) -> None:
-        """Record the activity of kernel ``kernel_id`` from its IOPub messages."""
-        kernel = self._kernels[kernel_id]
-        kernel.reason = ""
-        kernel.last_activity = utcnow()
-        kernel._activity_stream = kernel.connect_iopub()
-        session = kernel.session
-
-        def record_activity(msg_list: list) -> None:
-            try:
-                _, parts = session.feed_identities(msg_list)      # signature, header, parent, metadata, content
-                msg_type = session.unpack(parts[1]).get("msg_type")
-                parent_type = (session.unpack(parts[2]) or {}).get("msg_type")       # (a null parent: none)
-                state = session.unpack(parts[4])["execution_state"] if msg_type == "status" else None
-            except Exception as exc:        # raised here, it would leave the stream unread for good
-                self.log.warning("gearlab: an IOPub message of kernel %s not read (%r)", kernel_id, exc)
-                return
-            if self.track_message_type(msg_type) or self.track_message_type(parent_type) \
-                    or kernel.execution_state == "busy":
-                self.last_kernel_activity = kernel.last_activity = utcnow()
-            if msg_type == "status":
-                if self.track_message_type(parent_type):
-                    kernel.execution_state = state
-                elif kernel.execution_state == "starting" and state != "starting":
-                    kernel.execution_state = "idle"
-
-        kernel._activity_stream.on_recv(record_activity)

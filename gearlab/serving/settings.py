@@ -22,7 +22,7 @@ __all__ = ["KINDS", "TABLE", "KERNEL_ENV", "config", "flags", "configure", "kern
 #: machine (``make serve``), and a hub student's single-user server (Voila as an extension)
 KINDS = ("app", "serve", "hub")
 
-_LEAN = "gearlab.serving.managers.LeanMappingKernelManager"
+_CAPPED = "gearlab.serving.managers.CappedKernelManager"
 _METER = "gearlab.serving.meter.MeteredConnection"
 
 #: option → its value on each of :data:`KINDS` (None: left to Voila's or jupyter-server's default)
@@ -33,13 +33,13 @@ TABLE: dict[str, tuple[Any, Any, Any]] = {
     # students see messages, never tracebacks or the notebook's code
     "VoilaConfiguration.show_tracebacks": (False, False, False),
     "VoilaConfiguration.strip_sources": (True, True, True),
-    # the kernels: a cap (a page past it takes a closed page's kernel, or is refused), the
-    # activity read from message headers alone; under a hub it is the server's manager
-    "VoilaConfiguration.multi_kernel_manager_class": (_LEAN, _LEAN, None),
-    "ServerApp.kernel_manager_class": (None, None, _LEAN),
-    "LeanMappingKernelManager.max_kernels": (8, 40, 3),
+    # the kernels: a cap (a page past it takes a closed page's kernel, or is refused), a culler
+    # that spares a page being drawn; under a hub it is the server's manager
+    "VoilaConfiguration.multi_kernel_manager_class": (_CAPPED, _CAPPED, None),
+    "ServerApp.kernel_manager_class": (None, None, _CAPPED),
+    "CappedKernelManager.max_kernels": (8, 40, 3),
     # a kernel whose page has gone is shut down after 2 idle minutes; an open page keeps its own,
-    # and so does a page still being drawn (LeanMappingKernelManager.cull_kernel_if_idle)
+    # and so does a page still being drawn (CappedKernelManager.cull_kernel_if_idle)
     "MappingKernelManager.cull_idle_timeout": (120, 120, 120),
     "MappingKernelManager.cull_interval": (30, 30, 30),
     "MappingKernelManager.cull_connected": (False, False, False),

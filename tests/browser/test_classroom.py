@@ -26,7 +26,7 @@ def test_the_shipped_configuration_serves_a_class_safely():
     assert cfg["Voila"]["ip"] == "127.0.0.1"
     cull = cfg["MappingKernelManager"]
     assert 0 < cull["cull_idle_timeout"] <= 150 and cull["cull_connected"] is False   # open pages are kept
-    assert cfg["LeanMappingKernelManager"]["max_kernels"] > vc["default_pool_size"]
+    assert cfg["CappedKernelManager"]["max_kernels"] > vc["default_pool_size"]
     assert cfg["VoilaKernelManager"]["fill_delay"] >= 10     # refill after the rush, not during it
     assert cfg["KernelManager"]["transport"] == "ipc"        # kernels on Unix sockets, not TCP ports
 
@@ -269,9 +269,10 @@ def test_a_page_being_drawn_keeps_its_kernel_past_the_grace_and_gives_it_back_on
 
 def test_fifty_page_loads_never_hold_more_kernels_than_the_cap(tmp_path):
     """gearlab.serving.settings caps the kernels of every gearlab server (``max_kernels``, here
-    3): fifty pages loaded in five floods of ten at once, each flood's pages closed before the
-    next, never hold more kernels than the cap. In each flood some pages are served (taking the
-    kernels of the pages closed before), the others refused with the message saying why."""
+    3): five floods of ten pages loaded at once, each flood's pages closed before the next, never
+    hold more kernels than the cap. In each flood some pages are served (taking the kernels of the
+    pages closed before), the others refused with the message saying why; a flood refused whole
+    (the server has not yet noticed the last one's pages gone) comes again."""
     from tornado.httpclient import HTTPClientError
     OUTPUT.mkdir(parents=True, exist_ok=True)
     notebook = tmp_path / "page.ipynb"
@@ -281,7 +282,7 @@ def test_fifty_page_loads_never_hold_more_kernels_than_the_cap(tmp_path):
                                                                 "language": "python"}},
                                     "nbformat": 4, "nbformat_minor": 5}))
     cap = 3
-    proc, url = start_voila(notebook, OUTPUT / "voila-cap.log", flags=(f"--LeanMappingKernelManager.max_kernels={cap}",))
+    proc, url = start_voila(notebook, OUTPUT / "voila-cap.log", flags=(f"--CappedKernelManager.max_kernels={cap}",))
     server = psutil.Process(proc.pid)
 
     async def load():
@@ -301,13 +302,18 @@ def test_fifty_page_loads_never_hold_more_kernels_than_the_cap(tmp_path):
         counting = asyncio.ensure_future(count())
         try:
             for _ in range(5):
-                pages = await asyncio.gather(*(load() for _ in range(10)))
-                opened = [p for p in pages if isinstance(p, DashboardClient)]
+                for _ in range(60):
+                    # until the server has noticed the last flood's pages gone, it keeps their
+                    # kernels and refuses every page of this one: then the flood comes again
+                    pages = await asyncio.gather(*(load() for _ in range(10)))
+                    opened = [p for p in pages if isinstance(p, DashboardClient)]
+                    refused += [p for p in pages if not isinstance(p, DashboardClient)]
+                    if opened:
+                        break
+                    await asyncio.sleep(0.5)
                 served.append(len(opened))
-                refused += [p for p in pages if not isinstance(p, DashboardClient)]
                 for page in opened:
                     page.close()
-                await asyncio.sleep(1.0)                # (the server notices the pages have gone)
         finally:
             counting.cancel()
         return most, served, refused
@@ -315,8 +321,7 @@ def test_fifty_page_loads_never_hold_more_kernels_than_the_cap(tmp_path):
         most, served, refused = in_thread(floods)
     finally:
         stop(proc)
-    assert most <= cap and all(1 <= n <= cap for n in served), (most, served)
-    assert len(refused) == 50 - sum(served)
+    assert most <= cap and len(served) == 5 and all(1 <= n <= cap for n in served), (most, served)
     assert all(r.code == 503 and "Too many pages open" in r.response.body.decode() for r in refused)
 
 
@@ -329,8 +334,8 @@ def test_a_server_keeps_max_kernels_a_new_page_taking_the_kernel_of_a_closed_one
     OUTPUT.mkdir(parents=True, exist_ok=True)
     proc, url = start_voila(ROOT / "apps" / "explorer.ipynb", OUTPUT / "voila-max-kernels.log",
                             flags=("--VoilaConfiguration.multi_kernel_manager_class="
-                                   "gearlab.serving.managers.LeanMappingKernelManager",
-                                   "--LeanMappingKernelManager.max_kernels=2"))
+                                   "gearlab.serving.managers.CappedKernelManager",
+                                   "--CappedKernelManager.max_kernels=2"))
     server = psutil.Process(proc.pid)
 
     def kernel_ids(clients):

@@ -62,7 +62,7 @@ def test_the_schema_check_refuses_what_helm_would(path, value):
 
 
 def test_a_students_pod_runs_the_server_make_hub_runs():
-    """The same single-user server arguments (kernel culling, the meter, the lean activity reading,
+    """The same single-user server arguments (kernel culling, the meter, the kernels' cap,
     read-only files, no terminals) and the same per-student settings in the environment."""
     hub = hub_config(("Spawner.args", "Spawner.environment", "Spawner.mem_limit", "Spawner.cpu_limit"))
     pod = VALUES["singleuser"]

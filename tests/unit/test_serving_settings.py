@@ -54,7 +54,7 @@ def test_every_voila_the_makefile_runs_takes_the_tables_settings():
 def test_every_server_bounds_and_culls_its_kernels_and_hides_tracebacks():
     for kind in settings.KINDS:
         table = _column(kind)
-        assert 0 < table["LeanMappingKernelManager.max_kernels"] <= 40, kind
+        assert 0 < table["CappedKernelManager.max_kernels"] <= 40, kind
         assert table["MappingKernelManager.cull_idle_timeout"] <= 150, kind          # a couple of minutes
         assert table["MappingKernelManager.cull_connected"] is False, kind            # open pages are kept
         assert table["VoilaConfiguration.show_tracebacks"] is False, kind
