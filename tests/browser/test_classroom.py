@@ -193,9 +193,10 @@ def test_a_page_that_floods_its_kernel_is_metered_and_the_others_are_answered():
 
 
 def _kernels(server: psutil.Process) -> list[psutil.Process]:
-    """The kernels server ``server`` runs now."""
+    """The kernels server ``server`` runs now: its own children (a process a kernel forks carries
+    the kernel's command line until it execs, and is not a kernel)."""
     found = []
-    for child in server.children(recursive=True):
+    for child in server.children():
         try:
             if "ipykernel" in " ".join(child.cmdline()):
                 found.append(child)
@@ -269,8 +270,8 @@ def test_a_page_being_drawn_keeps_its_kernel_past_the_grace_and_gives_it_back_on
 
 def test_fifty_page_loads_never_hold_more_kernels_than_the_cap(tmp_path):
     """gearlab.serving.settings caps the kernels of every gearlab server (``max_kernels``, here
-    3): five floods of ten pages loaded at once, each flood's pages closed before the next, never
-    hold more kernels than the cap. In each flood some pages are served (taking the kernels of the
+    3): five floods of ten pages loaded at once, each flood's pages closed before the next, hold
+    as many kernels as the cap and never more. In each flood some pages are served (taking the kernels of the
     pages closed before), the others refused with the message saying why; a flood refused whole
     (the server has not yet noticed the last one's pages gone) comes again."""
     from tornado.httpclient import HTTPClientError
@@ -321,7 +322,7 @@ def test_fifty_page_loads_never_hold_more_kernels_than_the_cap(tmp_path):
         most, served, refused = in_thread(floods)
     finally:
         stop(proc)
-    assert most <= cap and len(served) == 5 and all(1 <= n <= cap for n in served), (most, served)
+    assert most == cap and len(served) == 5 and all(1 <= n <= cap for n in served), (most, served)
     assert all(r.code == 503 and "Too many pages open" in r.response.body.decode() for r in refused)
 
 
