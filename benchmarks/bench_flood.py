@@ -34,10 +34,10 @@ import psutil
 from playwright.sync_api import TimeoutError as PlaywrightTimeout, sync_playwright
 
 sys.path.insert(0, str(pathlib.Path(__file__).resolve().parents[1] / "tests"))  # the serving helpers
-from serving import CHROMIUM, CHROMIUM_FLAGS, DRAWN_JS, OPEN, start_voila, stop  # noqa: E402
+from serving import CHROMIUM, CHROMIUM_FLAGS, DRAWN_JS, OPEN, kernels, start_voila, stop  # noqa: E402
 
 from gearlab.serving.settings import config  # noqa: E402
-from load_test import kernels, wait_for_pool  # noqa: E402
+from load_test import wait_for_pool  # noqa: E402
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
 DRAWN = f"[0, 1, 2].every(i => ({DRAWN_JS})(i).length > 1000)"

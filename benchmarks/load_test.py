@@ -47,22 +47,11 @@ import psutil
 
 sys.path.insert(0, str(pathlib.Path(__file__).resolve().parents[1] / "tests"))  # the serving helpers
 from client import DashboardClient
-from serving import start_voila, stop
+from serving import kernels, start_voila, stop
 
 from gearlab.serving.settings import config as server_config
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
-
-
-def kernels(server: psutil.Process) -> list[psutil.Process]:
-    found = []
-    for c in server.children(recursive=True):
-        try:
-            if "ipykernel" in " ".join(c.cmdline()):
-                found.append(c)
-        except psutil.Error:                       # a kernel exiting (a zombie) or gone
-            pass
-    return found
 
 
 def cpu_seconds(process: psutil.Process) -> float:

@@ -153,6 +153,21 @@ def start_voila(notebook, log_path, port: int | None = None, env: dict | None = 
             time.sleep(0.3)
 
 
+def kernels(server) -> list:
+    """The kernels a server (a ``psutil.Process``) runs now: its own children whose command line
+    names ipykernel. (Not their children: a kernel runs ``uname -p`` as it starts, and between its
+    fork and its exec that process carries the kernel's command line.)"""
+    import psutil
+    found = []
+    for child in server.children():
+        try:
+            if "ipykernel" in " ".join(child.cmdline()):
+                found.append(child)
+        except psutil.Error:            # one that has just ended (a zombie, or gone)
+            pass
+    return found
+
+
 def stop(proc: subprocess.Popen) -> None:
     """Stop a server started by :func:`start_voila` (it may take a while to stop its kernels)."""
     proc.terminate()

@@ -10,7 +10,7 @@ import psutil
 
 from client import DashboardClient
 from gearlab.serving.settings import config
-from serving import start_voila, stop
+from serving import kernels, start_voila, stop
 from helpers import OUTPUT as _OUT, in_thread
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
@@ -47,8 +47,8 @@ def test_a_preheated_kernel_still_starts_from_the_students_url(tmp_path):
         server = psutil.Process(proc.pid)
 
         def data_limit():                                # the kernel's soft limit, or None before it
-            kernels = [c for c in server.children(recursive=True) if "ipykernel" in " ".join(c.cmdline())]
-            lines = pathlib.Path(f"/proc/{kernels[0].pid}/limits").read_text().splitlines() if kernels else []
+            found = kernels(server)
+            lines = pathlib.Path(f"/proc/{found[0].pid}/limits").read_text().splitlines() if found else []
             soft = next((line.split()[3] for line in lines if line.startswith("Max data size")), "unlimited")
             return None if soft == "unlimited" else soft
         # the kernel caps itself as it starts: on a busy machine that can take a minute (Voila
@@ -58,7 +58,7 @@ def test_a_preheated_kernel_still_starts_from_the_students_url(tmp_path):
             assert time.time() < deadline and proc.poll() is None, "no pool kernel capped its memory"
             time.sleep(0.5)
         assert data_limit() == str(1500 << 20), data_limit()
-        kernel = next(c for c in server.children(recursive=True) if "ipykernel" in " ".join(c.cmdline()))
+        kernel = kernels(server)[0]
         busy = 1.0                                      # then it preheats, and waits for its student
         while busy > 0.05:
             assert time.time() < deadline, "the pool kernel did not finish preheating"
@@ -95,17 +95,16 @@ def test_the_pools_kernels_preheat_one_at_a_time(tmp_path):
     proc, _ = start_voila(apps / "explorer.ipynb", log, classroom=True)
     try:
         server = psutil.Process(proc.pid)
-        kernels, deadline = {}, time.time() + 300
+        seen, deadline = {}, time.time() + 300
         while "is filled with 3 kernel" not in log.read_text(errors="replace"):
             assert time.time() < deadline, "the pool did not fill"
-            for c in server.children(recursive=True):
-                if c.pid not in kernels and "ipykernel" in " ".join(c.cmdline()):
-                    kernels[c.pid] = c
+            for c in kernels(server):
+                seen.setdefault(c.pid, c)
             time.sleep(0.1)
-        assert len(kernels) == 3, kernels
+        assert len(seen) == 3, seen
         if pathlib.Path("/proc/self/autogroup").exists():          # Linux with autogroups: each kernel a
             nice = {pid: (pathlib.Path(f"/proc/{pid}/autogroup").read_text().split() or ["0"])[-1]
-                    for pid in kernels}                         # session of its own, at the default nice
+                    for pid in seen}                         # session of its own, at the default nice
             assert set(nice.values()) == {"0"}, nice
     finally:
         stop(proc)
@@ -192,19 +191,6 @@ def test_a_page_that_floods_its_kernel_is_metered_and_the_others_are_answered():
     assert "dropping" in log.read_text()
 
 
-def _kernels(server: psutil.Process) -> list[psutil.Process]:
-    """The kernels server ``server`` runs now: its own children (a process a kernel forks carries
-    the kernel's command line until it execs, and is not a kernel)."""
-    found = []
-    for child in server.children():
-        try:
-            if "ipykernel" in " ".join(child.cmdline()):
-                found.append(child)
-        except psutil.Error:            # one that has just ended (a zombie, or gone)
-            pass
-    return found
-
-
 def test_the_kernel_of_a_closed_page_is_shut_down_once_idle_and_an_open_one_is_kept():
     """Every gearlab server culls (gearlab.serving.settings: after 2 idle minutes), here
     after 4 s: a page that has gone gives its kernel back within that grace; one still open
@@ -221,10 +207,10 @@ def test_the_kernel_of_a_closed_page_is_shut_down_once_idle_and_an_open_one_is_k
         async with await DashboardClient.open(url) as gone:
             assert await gone.wait_for_dashboard("f_m =") and await kept.wait_for_dashboard("f_m =")
         closed = time.monotonic()
-        assert len(_kernels(server)) == 2
-        while len(_kernels(server)) > 1 and time.monotonic() - closed < 40:
+        assert len(kernels(server)) == 2
+        while len(kernels(server)) > 1 and time.monotonic() - closed < 40:
             await asyncio.sleep(0.25)
-        left, taken = len(_kernels(server)), time.monotonic() - closed
+        left, taken = len(kernels(server)), time.monotonic() - closed
         kept.close()
         return left, taken
     try:
@@ -258,9 +244,9 @@ def test_a_page_being_drawn_keeps_its_kernel_past_the_grace_and_gives_it_back_on
     try:
         page = urllib.request.urlopen(url, timeout=180).read().decode()      # returns once drawn
         deadline = time.monotonic() + 60                                      # (a loaded machine's bound)
-        while _kernels(server) and time.monotonic() < deadline:
+        while kernels(server) and time.monotonic() < deadline:
             time.sleep(0.25)
-        left = _kernels(server)
+        left = kernels(server)
     finally:
         stop(proc)
     assert "drawn to its end" in page and "voila_finish" in page
@@ -271,9 +257,9 @@ def test_a_page_being_drawn_keeps_its_kernel_past_the_grace_and_gives_it_back_on
 def test_fifty_page_loads_never_hold_more_kernels_than_the_cap(tmp_path):
     """gearlab.serving.settings caps the kernels of every gearlab server (``max_kernels``, here
     3): five floods of ten pages loaded at once, each flood's pages closed before the next, hold
-    as many kernels as the cap and never more. In each flood some pages are served (taking the kernels of the
-    pages closed before), the others refused with the message saying why; a flood refused whole
-    (the server has not yet noticed the last one's pages gone) comes again."""
+    as many kernels as the cap and never more. In each flood some pages are served (taking the
+    kernels of the pages closed before), the others refused with the message saying why; a flood
+    refused whole (the server has not yet noticed the last one's pages gone) comes again."""
     from tornado.httpclient import HTTPClientError
     OUTPUT.mkdir(parents=True, exist_ok=True)
     notebook = tmp_path / "page.ipynb"
@@ -298,7 +284,7 @@ def test_fifty_page_loads_never_hold_more_kernels_than_the_cap(tmp_path):
         async def count():
             nonlocal most
             while True:
-                most = max(most, len(_kernels(server)))
+                most = max(most, len(kernels(server)))
                 await asyncio.sleep(0.05)
         counting = asyncio.ensure_future(count())
         try:
